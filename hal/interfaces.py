@@ -1,0 +1,379 @@
+"""Device interfaces every backend implements, with one lifecycle and one error path.
+
+Lifecycle (after ros2_control): DISCONNECTED -connect()-> ACTIVE -estop()-> ESTOPPED
+-reset_estop()-> ACTIVE; a failed call puts the device in FAULT; close() -> DISCONNECTED.
+Limits are checked here, before any backend sees a command, so every backend rejects the
+same commands with the same errors.
+"""
+
+from __future__ import annotations
+
+import time
+from abc import ABC, abstractmethod
+from collections.abc import Callable
+from enum import Enum
+
+import numpy as np
+
+from .config import ArmConfig, BaseConfig, GripperConfig, PanTiltConfig
+from .errors import (
+    DeviceTimeoutError,
+    EmergencyStopError,
+    HardwareError,
+    LimitError,
+    NotConnectedError,
+)
+from .geometry import Pose
+from .types import Frame, GripperState, Intrinsics, Odometry
+
+
+class Clock(ABC):
+    """Time source for waits: wall time on hardware, simulated time in simulation."""
+
+    @abstractmethod
+    def now(self) -> float:
+        """Seconds since an arbitrary origin."""
+
+    @abstractmethod
+    def sleep(self, seconds: float) -> None:
+        """Let `seconds` pass (in simulation: step the physics)."""
+
+
+class WallClock(Clock):
+    def now(self) -> float:
+        return time.monotonic()
+
+    def sleep(self, seconds: float) -> None:
+        time.sleep(max(0.0, seconds))
+
+
+class DeviceState(str, Enum):
+    DISCONNECTED = "disconnected"
+    ACTIVE = "active"
+    ESTOPPED = "estopped"
+    FAULT = "fault"
+
+
+class Device(ABC):
+    """Lifecycle and waiting shared by every device."""
+
+    def __init__(self, name: str, clock: Clock, poll_period: float = 0.01) -> None:
+        self.name = name
+        self.clock = clock
+        self.poll_period = poll_period
+        self._state = DeviceState.DISCONNECTED
+
+    @property
+    def state(self) -> DeviceState:
+        return self._state
+
+    def connect(self) -> None:
+        if self._state is DeviceState.ACTIVE:
+            return
+        try:
+            self._connect()
+        except HardwareError:
+            self._state = DeviceState.FAULT
+            raise
+        self._state = DeviceState.ACTIVE
+
+    def close(self) -> None:
+        """Stop safely and release the device; safe to call twice."""
+        if self._state is DeviceState.DISCONNECTED:
+            return
+        try:
+            self._halt()
+        finally:
+            self._disconnect()
+            self._state = DeviceState.DISCONNECTED
+
+    def estop(self) -> None:
+        """Stop all motion now and refuse motion commands until reset_estop()."""
+        if self._state is not DeviceState.DISCONNECTED:
+            self._halt()
+            self._state = DeviceState.ESTOPPED
+
+    def reset_estop(self) -> None:
+        if self._state in (DeviceState.ESTOPPED, DeviceState.FAULT):
+            self._state = DeviceState.ACTIVE
+
+    def _require_connected(self) -> None:
+        if self._state is DeviceState.DISCONNECTED:
+            raise NotConnectedError(self.name, "not connected: call connect() first")
+
+    def _require_active(self) -> None:
+        self._require_connected()
+        if self._state is DeviceState.ESTOPPED:
+            raise EmergencyStopError(self.name, "e-stopped: call reset_estop() before moving")
+        if self._state is DeviceState.FAULT:
+            raise HardwareError(self.name, "in fault: call reset_estop() after fixing the cause")
+
+    def _wait_until(self, done: Callable[[], bool], timeout: float, what: str) -> None:
+        """Poll `done` on the device clock; on timeout halt the device and raise."""
+        deadline = self.clock.now() + timeout
+        while not done():
+            if self.clock.now() >= deadline:
+                self._halt()
+                raise DeviceTimeoutError(self.name, f"{what} not reached within {timeout:.2f} s")
+            self.clock.sleep(self.poll_period)
+
+    @abstractmethod
+    def _connect(self) -> None: ...
+
+    @abstractmethod
+    def _disconnect(self) -> None: ...
+
+    @abstractmethod
+    def _halt(self) -> None:
+        """Bring the device to a safe stop (zero velocity, hold position)."""
+
+
+def check_limit(device: str, quantity: str, value: float, low: float, high: float,
+                unit: str = "") -> None:
+    """Raise LimitError naming the limit when `value` is outside [low, high]."""
+    if not np.isfinite(value) or not low <= value <= high:
+        raise LimitError(device, quantity, float(value), low, high, unit)
+
+
+class DifferentialBase(Device):
+    """Unicycle base: forward speed v (m/s) along x and yaw rate omega (rad/s)."""
+
+    def __init__(self, name: str, clock: Clock, config: BaseConfig, poll_period: float = 0.01):
+        super().__init__(name, clock, poll_period)
+        self.config = config
+
+    def set_velocity(self, v: float, omega: float) -> None:
+        self._require_active()
+        check_limit(self.name, "v", v, -self.config.max_linear_speed,
+                    self.config.max_linear_speed, "m/s")
+        check_limit(self.name, "omega", omega, -self.config.max_angular_speed,
+                    self.config.max_angular_speed, "rad/s")
+        self._command_velocity(float(v), float(omega))
+
+    def stop(self) -> None:
+        self._require_connected()
+        self._command_velocity(0.0, 0.0)
+
+    def odometry(self) -> Odometry:
+        self._require_connected()
+        return self._read_odometry()
+
+    def drive(self, v: float, omega: float, duration: float) -> Odometry:
+        """Drive at (v, omega) for `duration` seconds, then stop; returns the final odometry."""
+        self.set_velocity(v, omega)
+        try:
+            self.clock.sleep(duration)
+        finally:
+            self.stop()
+        return self.odometry()
+
+    def _halt(self) -> None:
+        self._command_velocity(0.0, 0.0)
+
+    @abstractmethod
+    def _command_velocity(self, v: float, omega: float) -> None: ...
+
+    @abstractmethod
+    def _read_odometry(self) -> Odometry: ...
+
+
+class Arm(Device):
+    """6-DoF arm with a two-finger gripper; poses are in the robot base frame."""
+
+    dof = 6
+
+    def __init__(self, name: str, clock: Clock, config: ArmConfig, gripper: GripperConfig,
+                 poll_period: float = 0.01) -> None:
+        super().__init__(name, clock, poll_period)
+        self.config = config
+        self.gripper_config = gripper
+
+    @property
+    def joint_limits(self) -> np.ndarray:
+        """(6, 2) array of [low, high] joint limits in rad."""
+        return np.asarray(self.config.joint_limits, dtype=np.float64)
+
+    def joint_positions(self) -> np.ndarray:
+        self._require_connected()
+        return self._read_joints()
+
+    def move_joints(self, q, wait: bool = True, timeout: float | None = None) -> None:
+        self._require_active()
+        target = np.asarray(q, dtype=np.float64).reshape(-1)
+        if target.shape != (self.dof,):
+            raise ValueError(f"[{self.name}] move_joints needs {self.dof} joint values, "
+                             f"got {target.shape[0]}")
+        for i, (value, (low, high)) in enumerate(zip(target, self.joint_limits, strict=True)):
+            check_limit(self.name, f"joint {i + 1}", value, low, high, "rad")
+        self._command_joints(target)
+        if wait:
+            tolerance = self.config.joint_tolerance
+            self._wait_until(
+                lambda: bool(np.max(np.abs(self._read_joints() - target)) < tolerance),
+                timeout or self.config.timeout, "joint target")
+
+    def end_effector_pose(self) -> Pose:
+        """Grasp-centre pose in the base frame."""
+        return self.forward_kinematics(self.joint_positions())
+
+    def move_to_pose(self, pose: Pose, wait: bool = True, timeout: float | None = None) -> np.ndarray:
+        """Move the grasp centre to `pose` (base frame) by inverse kinematics; returns the joints."""
+        q = self.inverse_kinematics(pose, self.joint_positions())
+        self.move_joints(q, wait=wait, timeout=timeout)
+        return q
+
+    def open_gripper(self, wait: bool = True) -> GripperState:
+        self._require_active()
+        self._command_gripper(close=False)
+        return self._settle_gripper(wait)
+
+    def close_gripper(self, wait: bool = True) -> GripperState:
+        self._require_active()
+        self._command_gripper(close=True)
+        return self._settle_gripper(wait)
+
+    def gripper_state(self) -> GripperState:
+        self._require_connected()
+        return self._read_gripper()
+
+    def _settle_gripper(self, wait: bool) -> GripperState:
+        if wait:
+            self._wait_until(self._gripper_settled, self.gripper_config.timeout, "gripper target")
+        return self._read_gripper()
+
+    def _halt(self) -> None:
+        self._command_joints(self._read_joints())
+
+    @abstractmethod
+    def forward_kinematics(self, q: np.ndarray) -> Pose:
+        """Grasp-centre pose in the base frame for joint values `q`."""
+
+    @abstractmethod
+    def inverse_kinematics(self, pose: Pose, seed: np.ndarray) -> np.ndarray:
+        """Joint values that put the grasp centre at `pose`; raises UnreachablePoseError."""
+
+    @abstractmethod
+    def _read_joints(self) -> np.ndarray: ...
+
+    @abstractmethod
+    def _command_joints(self, q: np.ndarray) -> None: ...
+
+    @abstractmethod
+    def _command_gripper(self, close: bool) -> None: ...
+
+    @abstractmethod
+    def _gripper_settled(self) -> bool: ...
+
+    @abstractmethod
+    def _read_gripper(self) -> GripperState: ...
+
+
+class RGBDCamera(Device):
+    """RGB-D camera; `read()` returns the latest frame with its pose in the world frame."""
+
+    @property
+    @abstractmethod
+    def intrinsics(self) -> Intrinsics: ...
+
+    def read(self, timeout: float | None = None) -> Frame:
+        self._require_connected()
+        return self._capture(timeout)
+
+    def _halt(self) -> None:
+        """A camera has nothing to stop."""
+
+    @abstractmethod
+    def _capture(self, timeout: float | None) -> Frame: ...
+
+
+class PanTilt(Device):
+    """Pan-tilt head; angles in rad, positive pan turns left, positive tilt looks up."""
+
+    def __init__(self, name: str, clock: Clock, config: PanTiltConfig, poll_period: float = 0.01):
+        super().__init__(name, clock, poll_period)
+        self.config = config
+
+    @property
+    def pan_limits(self) -> tuple[float, float]:
+        low, high = np.deg2rad(self.config.pan_limits_deg)
+        return float(low), float(high)
+
+    @property
+    def tilt_limits(self) -> tuple[float, float]:
+        low, high = np.deg2rad(self.config.tilt_limits_deg)
+        return float(low), float(high)
+
+    def set_angles(self, pan: float, tilt: float, wait: bool = True,
+                   timeout: float | None = None) -> None:
+        self._require_active()
+        check_limit(self.name, "pan", pan, *self.pan_limits, "rad")
+        check_limit(self.name, "tilt", tilt, *self.tilt_limits, "rad")
+        self._command_angles(float(pan), float(tilt))
+        if wait:
+            tolerance = np.deg2rad(self.config.tolerance_deg)
+            target = np.array([pan, tilt])
+            self._wait_until(
+                lambda: bool(np.max(np.abs(np.array(self._read_angles()) - target)) < tolerance),
+                timeout or self.config.timeout, "pan-tilt target")
+
+    def angles(self) -> tuple[float, float]:
+        self._require_connected()
+        return self._read_angles()
+
+    def _halt(self) -> None:
+        self._command_angles(*self._read_angles())
+
+    @abstractmethod
+    def _command_angles(self, pan: float, tilt: float) -> None: ...
+
+    @abstractmethod
+    def _read_angles(self) -> tuple[float, float]: ...
+
+
+class Robot:
+    """A mobile manipulator: base, arm with gripper, RGB-D camera on a pan-tilt unit."""
+
+    def __init__(self, base: DifferentialBase, arm: Arm, camera: RGBDCamera, pan_tilt: PanTilt,
+                 clock: Clock) -> None:
+        self.base, self.arm, self.camera, self.pan_tilt = base, arm, camera, pan_tilt
+        self.clock = clock
+
+    @property
+    def devices(self) -> tuple[Device, ...]:
+        return (self.base, self.arm, self.pan_tilt, self.camera)
+
+    def connect(self) -> Robot:
+        """Connect every device; if one fails, close those already connected and re-raise."""
+        connected: list[Device] = []
+        try:
+            for device in self.devices:
+                device.connect()
+                connected.append(device)
+        except BaseException:
+            for device in reversed(connected):
+                device.close()
+            raise
+        return self
+
+    def close(self) -> None:
+        errors = []
+        for device in self.devices:
+            try:
+                device.close()
+            except HardwareError as exc:
+                errors.append(exc)
+        if errors:
+            raise errors[0]
+
+    def estop(self) -> None:
+        for device in self.devices:
+            device.estop()
+
+    def sleep(self, seconds: float) -> None:
+        self.clock.sleep(seconds)
+
+    def __enter__(self) -> Robot:
+        return self.connect()
+
+    def __exit__(self, *exc_info) -> None:
+        self.close()

@@ -1,0 +1,1 @@
+"""SAPIEN backend. Importing this package does not import SAPIEN; `robot` and `world` do."""

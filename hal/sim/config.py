@@ -1,0 +1,42 @@
+"""Configuration of the simulated world (no SAPIEN import here)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from vigil.config import check
+
+
+@dataclass(frozen=True)
+class LayoutConfig:
+    """How a seed randomises the lab: furniture jitter, which objects, where."""
+
+    room_size: float = 6.0  # m, square room
+    movable_min: int = 3  # movable objects placed per scene (besides distractors)
+    movable_max: int = 6
+    distractors_max: int = 2  # extra copies of movable classes
+    furniture_jitter: float = 0.3  # m, random shift of each furniture piece
+    yaw_jitter_deg: float = 20.0
+    toolbox_lid_open: bool = False
+
+    def __post_init__(self) -> None:
+        check(3.0 <= self.room_size <= 20.0, f"room_size: {self.room_size} is outside [3, 20]")
+        check(0 <= self.movable_min <= self.movable_max, "need 0 <= movable_min <= movable_max")
+        check(self.movable_max <= 6, "movable_max: at most 6 (one per movable class)")
+        check(self.distractors_max >= 0, "distractors_max must be >= 0")
+
+
+@dataclass(frozen=True)
+class SimConfig:
+    """SAPIEN world: physics rate, seed, layout and ground-truth outputs."""
+
+    seed: int = 0
+    physics_hz: float = 240.0
+    layout: LayoutConfig = field(default_factory=LayoutConfig)
+    segmentation: bool = True  # attach ground-truth instance segmentation to frames
+    ambient_light: float = 0.35
+    grasp_tolerance: float = 0.02  # m of slack around an object between the finger pads
+
+    def __post_init__(self) -> None:
+        check(30.0 <= self.physics_hz <= 2000.0, f"physics_hz: {self.physics_hz} is outside [30, 2000]")
+        check(self.seed >= 0, f"seed: {self.seed} must be >= 0")

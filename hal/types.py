@@ -1,0 +1,92 @@
+"""Values that devices return: camera frames, intrinsics, odometry, gripper state."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .geometry import Pose
+
+
+@dataclass(frozen=True)
+class Intrinsics:
+    """Pinhole intrinsics in pixels for an image of `width` x `height`."""
+
+    width: int
+    height: int
+    fx: float
+    fy: float
+    cx: float
+    cy: float
+
+    @classmethod
+    def from_fovy(cls, width: int, height: int, fovy: float) -> Intrinsics:
+        """Square pixels, principal point at the image centre, vertical field of view in rad."""
+        f = 0.5 * height / np.tan(0.5 * fovy)
+        return cls(width, height, f, f, 0.5 * width, 0.5 * height)
+
+    def matrix(self) -> np.ndarray:
+        return np.array([[self.fx, 0.0, self.cx], [0.0, self.fy, self.cy], [0.0, 0.0, 1.0]])
+
+    def project(self, points_camera: np.ndarray) -> np.ndarray:
+        """Pixel (u, v) of points (..., 3) in the optical frame (x right, y down, z forward)."""
+        p = np.asarray(points_camera, dtype=np.float64)
+        return np.stack([self.fx * p[..., 0] / p[..., 2] + self.cx,
+                         self.fy * p[..., 1] / p[..., 2] + self.cy], axis=-1)
+
+    def unproject(self, u: np.ndarray, v: np.ndarray, depth: np.ndarray) -> np.ndarray:
+        """Optical-frame points (..., 3) of pixels (u, v) at `depth` metres along z."""
+        z = np.asarray(depth, dtype=np.float64)
+        return np.stack([(u - self.cx) * z / self.fx, (v - self.cy) * z / self.fy, z], axis=-1)
+
+
+@dataclass(frozen=True)
+class Frame:
+    """One RGB-D capture.
+
+    `pose` is the optical frame (x right, y down, z forward) in the world frame. In simulation
+    `segmentation` holds an instance id per pixel and `labels` maps ids to class labels; they
+    are ground truth, for training and evaluation only.
+    """
+
+    rgb: np.ndarray
+    depth: np.ndarray
+    intrinsics: Intrinsics
+    timestamp: float
+    pose: Pose
+    segmentation: np.ndarray | None = None
+    labels: dict[int, str] = field(default_factory=dict)
+    names: dict[int, str] = field(default_factory=dict)
+
+    def project(self, points_world: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Pixels (..., 2) of world points and their depth along the optical axis."""
+        camera_points = self.pose.inverse().apply(points_world)
+        return self.intrinsics.project(camera_points), camera_points[..., 2]
+
+    def points_world(self, mask: np.ndarray | None = None) -> np.ndarray:
+        """World points (N, 3) of the pixels in `mask` (all pixels with valid depth if None)."""
+        valid = np.isfinite(self.depth) & (self.depth > 0)
+        if mask is not None:
+            valid &= mask
+        v, u = np.nonzero(valid)
+        return self.pose.apply(self.intrinsics.unproject(u + 0.5, v + 0.5, self.depth[v, u]))
+
+
+@dataclass(frozen=True)
+class Odometry:
+    """Planar base pose estimate at time `t` (s), in the odometry frame."""
+
+    x: float
+    y: float
+    yaw: float
+    t: float
+
+
+@dataclass(frozen=True)
+class GripperState:
+    """Finger opening (m, distance between the pads) and whether something is held."""
+
+    opening: float
+    closed: bool
+    holding: bool
