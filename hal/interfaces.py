@@ -11,7 +11,7 @@ from __future__ import annotations
 import time
 from abc import ABC, abstractmethod
 from collections.abc import Callable
-from enum import Enum
+from enum import StrEnum
 
 import numpy as np
 
@@ -47,7 +47,7 @@ class WallClock(Clock):
         time.sleep(max(0.0, seconds))
 
 
-class DeviceState(str, Enum):
+class DeviceState(StrEnum):
     DISCONNECTED = "disconnected"
     ACTIVE = "active"
     ESTOPPED = "estopped"
