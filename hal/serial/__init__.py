@@ -1,0 +1,1 @@
+"""Serial-driver backend: MAVLink and native serial drivers, and device emulators."""
