@@ -9,6 +9,7 @@ from typing import Any, Literal
 
 from vigil.config import check, from_dict, load_yaml, resolve_config_path
 
+from .serial.config import SerialConfig
 from .sim.config import SimConfig
 
 
@@ -40,7 +41,7 @@ class ArmConfig:
         (-2.0, 2.0),
         (-math.pi, math.pi),
     )
-    home: tuple[float, ...] = (0.0, -0.5, 1.9, 0.0, 0.2, 0.0)
+    home: tuple[float, ...] = (0.35, -1.2, 2.5, 0.0, 0.8, 0.0)  # folded back, out of the camera view
     joint_tolerance: float = 0.002  # rad
     ik_tolerance: float = 0.002  # m
     timeout: float = 10.0  # s
@@ -113,6 +114,7 @@ class RobotConfig:
     pan_tilt: PanTiltConfig = field(default_factory=PanTiltConfig)
     poll_period: float = 0.01  # s between checks while waiting for a motion
     sim: SimConfig = field(default_factory=SimConfig)
+    serial: SerialConfig = field(default_factory=SerialConfig)
 
 
 def load_robot_config(name_or_path: str | Path = "backend/sim",

@@ -82,6 +82,10 @@ class Odometry:
     yaw: float
     t: float
 
+    def pose(self) -> Pose:
+        """The base frame (origin on the floor) as a 3D pose."""
+        return Pose.from_xyz_rpy((self.x, self.y, 0.0), (0.0, 0.0, self.yaw))
+
 
 @dataclass(frozen=True)
 class GripperState:

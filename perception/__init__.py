@@ -1,0 +1,1 @@
+"""Perception: detection, segmentation, 3D localisation, relations and mental maps."""

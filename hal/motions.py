@@ -1,0 +1,26 @@
+"""Arm motions composed from the `Arm` interface alone, so they run on every backend."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .geometry import Pose
+from .interfaces import Robot
+from .types import GripperState
+
+
+def offset_along_world_z(pose: Pose, dz: float, base_pose: Pose) -> Pose:
+    """`pose` (base frame) shifted `dz` metres along the world's vertical."""
+    up_in_base = base_pose.rotation.T @ np.array([0.0, 0.0, 1.0])
+    return Pose(pose.position + dz * up_in_base, pose.quaternion)
+
+
+def pick_from_above(robot: Robot, grasp: Pose, base_pose: Pose, approach: float = 0.10,
+                    lift: float = 0.10) -> GripperState:
+    """Open, come down on `grasp` (base frame) from `approach` above, close, lift by `lift`."""
+    robot.arm.open_gripper()
+    robot.arm.move_to_pose(offset_along_world_z(grasp, approach, base_pose))
+    robot.arm.move_to_pose(grasp)
+    state = robot.arm.close_gripper()
+    robot.arm.move_to_pose(offset_along_world_z(grasp, lift, base_pose))
+    return state

@@ -1,0 +1,66 @@
+"""Grasping by constraint: a closing gripper attaches the object between its finger pads.
+
+The fingers have no collision shapes; while held, the object is kinematic and follows the
+grasp frame. Opening the gripper (or `release()`, used to inject drops) makes it dynamic again.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+
+import numpy as np
+
+from ..geometry import Pose
+from .objects import SimObject
+
+FINGER_PAD_HALF_WIDTH = 0.015  # m, pad extent across the closing axis (grasp frame x)
+FINGER_HALF_LENGTH = 0.05  # m, pad extent along the approach axis (grasp frame z)
+
+
+def _bounds_in(frame: Pose, obj: SimObject) -> tuple[np.ndarray, np.ndarray]:
+    low, high = obj.spec.bounds()
+    corners = np.array([[x, y, z] for x in (low[0], high[0]) for y in (low[1], high[1])
+                        for z in (low[2], high[2])])
+    local = frame.inverse().apply((obj.pose).apply(corners))
+    return local.min(axis=0), local.max(axis=0)
+
+
+class GraspConstraint:
+    def __init__(self, tolerance: float) -> None:
+        self.tolerance = tolerance
+        self.held: SimObject | None = None
+        self._offset: Pose | None = None
+
+    def candidate(self, grasp_frame: Pose, objects: Iterable[SimObject], max_opening: float
+                  ) -> tuple[SimObject, float] | None:
+        """The object between the open pads nearest the grasp centre, and its width there."""
+        best = None
+        for obj in objects:
+            low, high = _bounds_in(grasp_frame, obj)
+            width = high[1] - low[1]
+            between = low[1] < 0 < high[1] and width <= max_opening
+            pad = FINGER_PAD_HALF_WIDTH + self.tolerance
+            across = low[0] < pad and high[0] > -pad
+            along = low[2] < FINGER_HALF_LENGTH and high[2] > -FINGER_HALF_LENGTH - self.tolerance
+            if between and across and along:
+                distance = float(np.linalg.norm((low + high) / 2))
+                if best is None or distance < best[0]:
+                    best = (distance, obj, float(width))
+        return None if best is None else (best[1], best[2])
+
+    def attach(self, obj: SimObject, grasp_frame: Pose) -> None:
+        obj.body.kinematic = True
+        self.held = obj
+        self._offset = grasp_frame.inverse() @ obj.pose
+
+    def follow(self, grasp_frame: Pose) -> None:
+        if self.held is not None and self._offset is not None:
+            self.held.set_pose(grasp_frame @ self._offset)
+
+    def release(self) -> SimObject | None:
+        obj, self.held, self._offset = self.held, None, None
+        if obj is not None:
+            obj.body.kinematic = False
+            obj.body.set_linear_velocity([0, 0, 0])
+            obj.body.set_angular_velocity([0, 0, 0])
+        return obj

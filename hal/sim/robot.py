@@ -1,0 +1,32 @@
+"""Assemble the simulated robot: one SAPIEN world, four devices, one simulated clock."""
+
+from __future__ import annotations
+
+from ..config import RobotConfig
+from ..interfaces import Robot
+from .arm import SimArm
+from .base import SimBase
+from .camera import SimCamera
+from .clock import SimClock
+from .pan_tilt import SimPanTilt
+from .world import SimWorld
+
+
+class SimRobot(Robot):
+    """A `Robot` whose `world` gives simulation-only access: ground truth and fault injection."""
+
+    def __init__(self, world: SimWorld, config: RobotConfig) -> None:
+        clock = SimClock(world)
+        poll = config.poll_period
+        super().__init__(
+            base=SimBase(world, clock, config.base, poll),
+            arm=SimArm(world, clock, config.arm, config.gripper, poll),
+            camera=SimCamera(world, clock, config.camera, config.sim.segmentation),
+            pan_tilt=SimPanTilt(world, clock, config.pan_tilt, poll),
+            clock=clock,
+        )
+        self.world = world
+
+
+def build_sim_robot(config: RobotConfig) -> SimRobot:
+    return SimRobot(SimWorld(config), config)

@@ -1,0 +1,52 @@
+"""Simulation set-up helpers that use ground truth: where to park the base to grasp an
+object, and a top-down grasp pose for it. For checks and tests, not for the monitor."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..geometry import Pose
+from .world import SimWorld
+
+BASE_HALF_LENGTH = 0.225  # m, Pioneer 3-DX footprint
+STANDOFF = 0.05  # m between the base front and the furniture
+
+
+def approach_pose(world: SimWorld, name: str) -> tuple[float, float, float]:
+    """Base (x, y, yaw) in front of the furniture holding `name`, facing it, level with it."""
+    placement = next(p for p in world.layout.movables if p.name == name)
+    furniture = world.objects[placement.support]
+    low, high = furniture.spec.bounds()
+    front = high[0] + STANDOFF + BASE_HALF_LENGTH
+    local = furniture.pose.inverse().apply(world.objects[name].pose.position)
+    x, y, _ = furniture.pose.apply(np.array([front, local[1], 0.0]))
+    facing = -furniture.pose.rotation[:2, 0]  # furniture faces its +x; the robot faces back
+    yaw = float(np.arctan2(facing[1], facing[0]))
+    return float(x), float(y), yaw
+
+
+def top_down_grasp(world: SimWorld, name: str) -> Pose:
+    """World pose of the grasp centre for a vertical grasp across the object's narrow side."""
+    obj = world.objects[name]
+    low, high = obj.spec.bounds()
+    size = high - low
+    narrow = 1 if size[1] <= size[0] else 0
+    closing = obj.pose.rotation[:, narrow].copy()
+    closing[2] = 0.0
+    closing /= np.linalg.norm(closing)
+    down = np.array([0.0, 0.0, -1.0])
+    rotation = np.column_stack([np.cross(closing, down), closing, down])
+    centre = obj.pose.apply((low + high) / 2)
+    bottom = obj.pose.position[2] + low[2]
+    centre[2] = bottom + max(size[2] - 0.04, size[2] / 2)
+    return Pose.from_matrix(np.block([[rotation, centre[:, None]], [np.zeros((1, 3)), np.ones((1, 1))]]))
+
+
+def look_at(world: SimWorld, point: np.ndarray) -> tuple[float, float]:
+    """Pan and tilt (rad) that point the camera's optical axis near `point` (world frame)."""
+    base = world.base_pose()
+    pan_origin = world.robot.links["pan_link"].entity_pose.p
+    local = base.rotation.T @ (np.asarray(point) - np.asarray(pan_origin))
+    pan = float(np.arctan2(local[1], local[0]))
+    tilt = float(np.arctan2(local[2] - 0.13, np.hypot(local[0], local[1])))
+    return pan, tilt
