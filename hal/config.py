@@ -38,7 +38,7 @@ class ArmConfig:
         (-2.2, 2.2),
         (-2.6, 2.6),
         (-math.pi, math.pi),
-        (-2.0, 2.0),
+        (-2.6, 2.6),
         (-math.pi, math.pi),
     )
     home: tuple[float, ...] = (0.35, -1.2, 2.5, 0.0, 0.8, 0.0)  # folded back, out of the camera view

@@ -6,6 +6,8 @@ from dataclasses import dataclass, field
 
 from vigil.config import check
 
+from .language import MOVABLE_CLASSES
+
 
 @dataclass(frozen=True)
 class LayoutConfig:
@@ -18,12 +20,18 @@ class LayoutConfig:
     furniture_jitter: float = 0.3  # m, random shift of each furniture piece
     yaw_jitter_deg: float = 20.0
     toolbox_lid_open: bool = False
+    require: tuple[str, ...] = ()  # movable classes every layout must contain
+
 
     def __post_init__(self) -> None:
         check(3.0 <= self.room_size <= 20.0, f"room_size: {self.room_size} is outside [3, 20]")
         check(0 <= self.movable_min <= self.movable_max, "need 0 <= movable_min <= movable_max")
         check(self.movable_max <= 6, "movable_max: at most 6 (one per movable class)")
         check(self.distractors_max >= 0, "distractors_max must be >= 0")
+        unknown = sorted(set(self.require) - set(MOVABLE_CLASSES))
+        check(not unknown, f"require: unknown object class(es) {', '.join(unknown)}; "
+              f"valid: {', '.join(MOVABLE_CLASSES)}")
+        check(len(set(self.require)) <= self.movable_max, "require: more classes than movable_max")
 
 
 @dataclass(frozen=True)

@@ -11,7 +11,8 @@ import numpy as np
 
 from ..geometry import Pose
 from .config import LayoutConfig
-from .objects import MOVABLE_CLASSES, SPECS, ObjectSpec, Region
+from .language import MOVABLE_CLASSES
+from .objects import SPECS, ObjectSpec, Region
 
 WALL_OFFSETS = (-1.6, 0.0, 1.6)  # slot centres along each wall, m from the wall's middle
 FURNITURE_ORDER = ("table", "shelf", "toolbox", "person", "chair", "tv_monitor")
@@ -141,8 +142,10 @@ def sample_layout(seed: int, config: LayoutConfig) -> Layout:
     """The layout for `seed`: furniture along the walls, movables on surfaces, robot start."""
     rng = np.random.default_rng(seed)
     furniture = _place_furniture(rng, config)
-    count = int(rng.integers(config.movable_min, config.movable_max + 1))
-    labels = list(rng.choice(MOVABLE_CLASSES, size=count, replace=False))
+    required = list(dict.fromkeys(config.require))
+    count = max(len(required), int(rng.integers(config.movable_min, config.movable_max + 1)))
+    others = [c for c in MOVABLE_CLASSES if c not in required]
+    labels = required + list(rng.choice(others, size=count - len(required), replace=False))
     labels += list(rng.choice(MOVABLE_CLASSES, size=int(rng.integers(0, config.distractors_max + 1))))
     used: dict[str, int] = {}
     placed: list[Placement] = []

@@ -14,6 +14,7 @@ import numpy as np
 import sapien
 
 from ..geometry import Pose
+from .language import FURNITURE_CLASSES, MOVABLE_CLASSES
 from .robot_model import from_sapien, to_sapien
 
 Shape = Literal["box", "cylinder", "sphere"]
@@ -151,9 +152,8 @@ SPECS: dict[str, ObjectSpec] = {
         Part("box", (0.03, 0.06, 0.012), (0.04, -0.35, 1.0), METAL),
     )),
 }
-MOVABLE_CLASSES = tuple(label for label, spec in SPECS.items() if spec.kind == "movable")
-FURNITURE_CLASSES = tuple(label for label, spec in SPECS.items() if spec.kind == "furniture")
-LANGUAGE_OBJECTS = (*SPECS, "floor")
+assert {s.label for s in SPECS.values() if s.kind == "movable"} == set(MOVABLE_CLASSES)
+assert {s.label for s in SPECS.values() if s.kind == "furniture"} == set(FURNITURE_CLASSES)
 TOOLBOX_LID_HALF = (0.22, 0.13, 0.006)
 TOOLBOX_LID_OPEN = 1.9  # rad
 

@@ -14,6 +14,7 @@ STANDOFF = 0.05  # m between the base front and the furniture
 
 def approach_pose(world: SimWorld, name: str) -> tuple[float, float, float]:
     """Base (x, y, yaw) in front of the furniture holding `name`, facing it, level with it."""
+    world.get(name)
     placement = next(p for p in world.layout.movables if p.name == name)
     furniture = world.objects[placement.support]
     low, high = furniture.spec.bounds()
@@ -27,7 +28,7 @@ def approach_pose(world: SimWorld, name: str) -> tuple[float, float, float]:
 
 def top_down_grasp(world: SimWorld, name: str) -> Pose:
     """World pose of the grasp centre for a vertical grasp across the object's narrow side."""
-    obj = world.objects[name]
+    obj = world.get(name)
     low, high = obj.spec.bounds()
     size = high - low
     narrow = 1 if size[1] <= size[0] else 0

@@ -161,6 +161,13 @@ class SimWorld:
     def base_pose(self) -> Pose:
         return from_sapien(self.robot.links["base_link"].entity_pose)
 
+    def get(self, name: str) -> SimObject:
+        """The object called `name`, or an error listing the objects of the current layout."""
+        if name not in self.objects or (self.layout and name not in self.layout.active_names):
+            known = ", ".join(self.layout.active_names) if self.layout else ""
+            raise ValueError(f"unknown object {name!r}; objects in this world: {known}")
+        return self.objects[name]
+
     def active_movables(self) -> list[SimObject]:
         names = {p.name for p in self.layout.movables} if self.layout else set()
         return [self.objects[n] for n in names]

@@ -131,7 +131,7 @@
   </link>
   <joint name="arm_joint_5" type="revolute">
     <parent link="arm_link_4"/><child link="arm_link_5"/><origin xyz="0 0 0.08"/>
-    <axis xyz="0 1 0"/><limit lower="-2.0" upper="2.0" effort="20" velocity="2"/>
+    <axis xyz="0 1 0"/><limit lower="-2.6" upper="2.6" effort="20" velocity="2"/>
   </joint>
   <link name="hand_link">
     <inertial><origin xyz="0 0 0.03"/><mass value="0.4"/><inertia ixx="0.0005" iyy="0.0005" izz="0.0005" ixy="0" ixz="0" iyz="0"/></inertial>

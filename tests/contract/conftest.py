@@ -1,0 +1,21 @@
+"""The HAL contract suite runs once per backend; each backend supplies a harness."""
+
+from __future__ import annotations
+
+import pytest
+
+from .harness_sim import SimHarness
+
+HARNESSES = {"sim": SimHarness}
+
+
+@pytest.fixture(params=sorted(HARNESSES), scope="module")
+def harness(request):
+    made = HARNESSES[request.param]()
+    yield made
+    made.close()
+
+
+@pytest.fixture
+def robot(harness):
+    return harness.robot

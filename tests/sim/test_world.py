@@ -1,0 +1,70 @@
+"""The simulated world: resets, ground-truth relations, segmentation labels, drops."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from vigil.hal import load_robot_config, make_robot
+from vigil.hal.motions import pick_from_above
+from vigil.hal.sim.ground_truth import ground_truth
+from vigil.hal.sim.language import LANGUAGE_OBJECTS
+from vigil.hal.sim.staging import approach_pose, top_down_grasp
+
+
+@pytest.fixture(scope="module")
+def robot():
+    config = load_robot_config("backend/sim", {"sim.seed": 3, "sim.layout.require": ["cup"]})
+    made = make_robot(config).connect()
+    yield made
+    made.close()
+
+
+def test_reset_reproduces_object_poses(robot):
+    world = robot.world
+    world.reset(21)
+    first = {n: p.position.copy() for n, p in ground_truth(world).poses.items()}
+    world.reset(4)
+    world.reset(21)
+    second = {n: p.position for n, p in ground_truth(world).poses.items()}
+    assert first.keys() == second.keys()
+    for name in first:
+        assert np.allclose(first[name], second[name], atol=2e-3), name
+
+
+def test_every_placed_object_rests_on_or_inside_its_support(robot):
+    for seed in range(6):
+        layout = robot.world.reset(seed)
+        truth = ground_truth(robot.world)
+        for placement in layout.movables:
+            relation = "inside" if placement.region < 0 else "on"
+            assert (relation, placement.name, placement.support) in truth.relations, (seed, placement)
+
+
+def test_segmentation_labels_are_classes_of_the_language(robot):
+    robot.world.reset(2)
+    labels = set()
+    for pan in np.linspace(-2.6, 2.6, 7):
+        robot.pan_tilt.set_angles(pan, -0.3)
+        labels |= set(robot.camera.read().labels.values())
+    assert labels - {"robot", "wall"} <= set(LANGUAGE_OBJECTS)
+    assert {"floor", "table", "shelf"} <= labels
+
+
+def test_released_object_drops_to_a_support(robot):
+    world = robot.world
+    world.reset(11)
+    world.set_base_pose(*approach_pose(world, "cup_0"))
+    base_pose = robot.base.odometry().pose()
+    grasp = base_pose.inverse() @ top_down_grasp(world, "cup_0")
+    assert pick_from_above(robot, grasp, base_pose, lift=0.15).holding
+    assert ("holding", "robot", "cup_0") in ground_truth(robot.world).relations
+    robot.world.grasp.release()
+    robot.sleep(1.5)
+    truth = ground_truth(robot.world)
+    assert truth.held is None
+    assert truth.support_of("cup_0") is not None
+
+
+def test_unknown_object_names_the_valid_ones(robot):
+    with pytest.raises(ValueError, match="unknown object 'unicorn_0'; objects in this world: table_0"):
+        robot.world.get("unicorn_0")
