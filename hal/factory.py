@@ -16,9 +16,9 @@ def _build_sim(config: RobotConfig) -> Robot:
 
 
 def _build_serial(config: RobotConfig) -> Robot:
-    raise BackendUnavailableError(
-        "serial", "the serial-driver backend is not available yet in this version; "
-        "use `backend: sim`")
+    from .serial.robot import build_serial_robot
+
+    return build_serial_robot(config)
 
 
 BACKENDS: dict[str, Callable[[RobotConfig], Robot]] = {"sim": _build_sim, "serial": _build_serial}

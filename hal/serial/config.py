@@ -72,7 +72,6 @@ class PanTiltLinkConfig(LinkConfig):
     port: str = "/dev/ttyUSB1"
     target_component: int = 154  # MAV_COMP_ID_GIMBAL
     driver: Literal["mavlink"] = "mavlink"
-    max_speed: float = 1.0  # rad/s slew rate requested from the gimbal
 
 
 @dataclass(frozen=True)
@@ -90,9 +89,8 @@ class CameraSourceConfig:
 
     `source` is a device index ("0"), a stream URL or a video file for RGB only; `sequence` is
     a recorded RGB-D directory (rgb/NNNNNN.png and depth/NNNNNN.png, 16-bit depth) and wins
-    when both are set. The camera frame's pose comes from the base odometry and the pan-tilt
-    angles through `mount_xyz` (pan axis in the base frame) and `optical_xyz` (optical centre
-    from the tilt axis, in the head frame).
+    when both are set. A frame's pose comes from the base odometry and the pan-tilt angles
+    through the robot URDF.
     """
 
     source: str = "0"
@@ -100,8 +98,6 @@ class CameraSourceConfig:
     depth_scale: float = 0.001  # m per depth unit (16-bit PNG in mm)
     loop: bool = True  # restart a recorded sequence or file at its end
     read_timeout: float = 1.0  # s
-    mount_xyz: tuple[float, float, float] = (0.1, 0.0, 1.1)
-    optical_xyz: tuple[float, float, float] = (0.05, 0.0, 0.05)
 
     def __post_init__(self) -> None:
         check(bool(self.source) or self.sequence is not None, "need a source or a sequence")
@@ -115,9 +111,15 @@ class EmulatorConfig:
 
     tick_hz: float = 100.0  # kinematics and watchdog rate
     emulate_line_rate: bool = False  # on a pty, pace bytes at the link's baud rate
+    pan_tilt_speed: float = 2.0  # rad/s slew rate of each axis
+    joint_speed: float = 1.0  # rad/s of each arm joint when a target gives no speed
+    gripper_speed: float = 0.2  # m/s of the finger opening
+    max_opening: float = 0.12  # m between the finger pads when open
 
     def __post_init__(self) -> None:
         check(self.tick_hz > 0, "tick_hz must be > 0")
+        check(min(self.pan_tilt_speed, self.joint_speed, self.gripper_speed) > 0, "speeds must be > 0")
+        check(self.max_opening > 0, "max_opening must be > 0")
 
 
 @dataclass(frozen=True)

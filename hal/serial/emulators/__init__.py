@@ -1,0 +1,89 @@
+"""Device emulators: each device's far side on a pseudo-terminal or a loopback UDP port.
+
+Only the light kinematic mode exists so far. A SAPIEN-backed mode (emulators that drive the
+simulated world's joints and serve its rendered frames, making `backend: serial` against them
+hardware-in-the-loop with physics) is the next step; the `DeviceEmulator` hooks `handle`,
+`step`, `telemetry` and `halt` are where it plugs in.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+
+from vigil.config import replace
+
+from ...config import RobotConfig
+from ..endpoint import read_signing_key
+from ..faults import Fault
+from ..recording import synthetic_frames, write_sequence
+from .arm import ArmEmulator
+from .base import BaseEmulator
+from .device import DeviceEmulator
+from .pan_tilt import PanTiltEmulator
+
+DEVICES = ("base", "pan_tilt", "arm")
+Transport = Literal["pty", "udp"]
+
+
+@dataclass
+class Emulators:
+    """The emulated far side of every MAVLink device of one robot."""
+
+    base: BaseEmulator
+    pan_tilt: PanTiltEmulator
+    arm: ArmEmulator
+
+    @property
+    def devices(self) -> tuple[DeviceEmulator, ...]:
+        return (self.base, self.pan_tilt, self.arm)
+
+    def start(self) -> Emulators:
+        for device in self.devices:
+            device.start()
+        return self
+
+    def stop(self) -> None:
+        for device in self.devices:
+            device.stop()
+
+    def inject(self, fault: Fault) -> None:
+        for device in self.devices:
+            device.inject(fault)
+
+    def __enter__(self) -> Emulators:
+        return self.start()
+
+    def __exit__(self, *exc_info) -> None:
+        self.stop()
+
+
+def make_emulators(config: RobotConfig) -> Emulators:
+    """Kinematic emulators for the links of `config.serial` (the ports the drivers will open)."""
+    serial = config.serial
+    key = read_signing_key(serial.signing_key_file) if serial.signing_key_file else None
+    link_id, emulator = serial.signing_link_id, serial.emulator
+    return Emulators(
+        BaseEmulator(serial.base, emulator, key, link_id),
+        PanTiltEmulator(serial.pan_tilt, emulator, key, link_id),
+        ArmEmulator(serial.arm, emulator, config.arm.home, key, link_id))
+
+
+def loopback_config(config: RobotConfig, transport: Transport, directory: Path,
+                    udp_port: int = 14600, camera_frames: int = 30) -> RobotConfig:
+    """`config` with every link on loopback, as `make_emulators` then serves it: pty links named
+    after the devices in `directory`, or UDP ports `udp_port`, `udp_port` + 1, ...; and the
+    camera on a synthetic RGB-D sequence written to `directory`/camera."""
+    directory = Path(directory)
+    overrides: dict = {}
+    for index, device in enumerate(DEVICES):
+        overrides[f"serial.{device}.port"] = (str(directory / device) if transport == "pty"
+                                              else f"udpout:127.0.0.1:{udp_port + index}")
+    if camera_frames:
+        frames = synthetic_frames(config.camera.width, config.camera.height, camera_frames,
+                                  np.deg2rad(config.camera.fovy_deg))
+        overrides["serial.camera.sequence"] = str(write_sequence(directory / "camera", frames))
+    return replace(config, overrides)

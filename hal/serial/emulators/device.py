@@ -1,0 +1,184 @@
+"""The far side of one device link, as firmware would run it: heartbeats, commands, telemetry,
+a host-link watchdog, and fault injection on its own port."""
+
+from __future__ import annotations
+
+import logging
+import threading
+import time
+from abc import ABC, abstractmethod
+from types import ModuleType
+
+from ..config import EmulatorConfig, LinkConfig
+from ..endpoint import FrameCounters, MavEndpoint
+from ..faults import Fault, FaultyTransport
+from ..transport import open_device_transport
+
+log = logging.getLogger(__name__)
+
+MAV_STATE_ACTIVE = 4
+MAV_AUTOPILOT_GENERIC = 0
+WRONG_KEY = bytes(range(32))  # what a device holding another network's key would sign with
+
+
+class DeviceEmulator(ABC):
+    """Runs a device's protocol on a worker thread; subclasses add kinematics and messages.
+
+    `halt()` runs when the host's heartbeats stop for `link_timeout` (link-lost failsafe).
+    """
+
+    mav_type: int = 0  # MAV_TYPE sent in heartbeats
+    telemetry_period: float
+
+    def __init__(self, name: str, link: LinkConfig, dialect: ModuleType, emulator: EmulatorConfig,
+                 key: bytes | None = None, link_id: int = 0) -> None:
+        self.name, self.link, self.dialect = name, link, dialect
+        self.tick = 1.0 / emulator.tick_hz
+        self.pace = emulator.emulate_line_rate
+        self.telemetry_period = 1.0 / link.telemetry_hz
+        self._key, self._link_id = key, link_id
+        self.fault = Fault.NOMINAL
+        self.fault_at: float | None = None
+        self.counters = FrameCounters()  # totals of the ports already closed
+        self.damaged = 0
+        self.host_seen = 0.0
+        self.host_lost = True
+        self._transport: FaultyTransport | None = None
+        self._endpoint: MavEndpoint | None = None
+        self._lock = threading.RLock()
+        self._stop = threading.Event()
+        self._thread: threading.Thread | None = None
+
+    # lifecycle ---------------------------------------------------------------------------
+
+    def start(self) -> DeviceEmulator:
+        self._open()
+        self._stop.clear()
+        self._thread = threading.Thread(target=self._run, name=f"{self.name}-emulator", daemon=True)
+        self._thread.start()
+        return self
+
+    def stop(self) -> None:
+        self._stop.set()
+        if self._thread is not None:
+            self._thread.join(timeout=1.0)
+        with self._lock:
+            self._close()
+
+    def __enter__(self) -> DeviceEmulator:
+        return self.start()
+
+    def __exit__(self, *exc_info) -> None:
+        self.stop()
+
+    # faults ------------------------------------------------------------------------------
+
+    def inject(self, fault: Fault) -> None:
+        """Start `fault` now (NOMINAL clears it: the port reopens and the key is restored)."""
+        with self._lock:
+            self.fault = fault
+            self.fault_at = time.monotonic()
+            if fault is Fault.DISCONNECT:
+                self._close()
+                return
+            if self._transport is None:
+                self._open()
+            self._transport.fault = fault
+            self._endpoint.set_key(WRONG_KEY if fault is Fault.BAD_SIGNATURE and self._key else self._key,
+                                   self._link_id)
+
+    def clear_fault(self) -> None:
+        self.inject(Fault.NOMINAL)
+
+    # protocol ----------------------------------------------------------------------------
+
+    def send(self, message) -> None:
+        endpoint = self._endpoint
+        if endpoint is not None:
+            try:
+                endpoint.send(message)
+            except OSError as exc:
+                log.debug("%s: send failed: %s", self.name, exc)
+
+    def ack(self, command: int, result: int) -> None:
+        self.send(self.dialect.MAVLink_command_ack_message(
+            command, result, target_system=self.link.system_id, target_component=self.link.component_id))
+
+    @abstractmethod
+    def handle(self, message, now: float) -> None:
+        """Act on one accepted message from the host (heartbeats excluded)."""
+
+    @abstractmethod
+    def step(self, dt: float, now: float) -> None:
+        """Advance the kinematics by `dt` and apply the device's own watchdogs."""
+
+    @abstractmethod
+    def telemetry(self, now: float) -> list:
+        """Messages sent every telemetry period."""
+
+    @abstractmethod
+    def halt(self, reason: str, now: float) -> None:
+        """Stop all motion (link lost, watchdog)."""
+
+    # worker ------------------------------------------------------------------------------
+
+    def _open(self) -> None:
+        self._transport = FaultyTransport(open_device_transport(self.link.port, self.link.baud, self.pace))
+        self._endpoint = MavEndpoint(self.dialect, self._transport, self.link.target_system,
+                                     self.link.target_component, self._key, self._link_id)
+
+    def _close(self) -> None:
+        transport, endpoint = self._transport, self._endpoint
+        self._transport = self._endpoint = None
+        if endpoint is not None:
+            self.counters = self.counters + endpoint.counters
+            self.damaged += transport.damaged
+            transport.close()
+
+    def frame_counters(self) -> FrameCounters:
+        """Totals including the port open now."""
+        with self._lock:
+            endpoint = self._endpoint
+            return self.counters + endpoint.counters if endpoint is not None else self.counters
+
+    def _run(self) -> None:
+        last = time.monotonic()
+        next_heartbeat = next_telemetry = 0.0
+        while not self._stop.is_set():
+            with self._lock:
+                endpoint = self._endpoint
+            messages = []
+            if endpoint is None:
+                self._stop.wait(self.tick)
+            else:
+                try:
+                    messages = endpoint.receive(self.tick)
+                except OSError as exc:
+                    log.debug("%s: read failed: %s", self.name, exc)
+                    self._stop.wait(self.tick)
+            now = time.monotonic()
+            with self._lock:
+                for message in messages:
+                    if message.get_srcSystem() != self.link.system_id:
+                        continue
+                    if message.get_type() == "HEARTBEAT":
+                        self.host_seen, self.host_lost = now, False
+                    else:
+                        self.handle(message, now)
+                if not self.host_lost and now - self.host_seen > self.link.link_timeout:
+                    self.host_lost = True
+                    self.halt("host heartbeat lost", now)
+                self.step(now - last, now)
+                last = now
+                if now >= next_heartbeat:
+                    self.send(self.dialect.MAVLink_heartbeat_message(
+                        self.mav_type, MAV_AUTOPILOT_GENERIC, self.base_mode(), 0, MAV_STATE_ACTIVE, 3))
+                    next_heartbeat = now + self.link.heartbeat_period
+                if now >= next_telemetry:
+                    for message in self.telemetry(now):
+                        self.send(message)
+                    next_telemetry = now + self.telemetry_period
+
+    def base_mode(self) -> int:
+        """MAV_MODE_FLAG bits for heartbeats."""
+        return 0

@@ -1,0 +1,37 @@
+"""Builds the serial-driver `Robot` from a config: one driver per device, one signing key."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..config import RobotConfig
+from ..geometry import Pose
+from ..interfaces import Robot, WallClock
+from ..kinematics import OPTICAL_FROM_CAMERA, KinematicChain, robot_urdf
+from .endpoint import read_signing_key
+from .mavlink_arm import MavlinkArm
+from .mavlink_base import MavlinkBase
+from .mavlink_pan_tilt import MavlinkPanTilt
+from .opencv_camera import OpenCVCamera
+
+
+def build_serial_robot(config: RobotConfig) -> Robot:
+    """Drivers for `config.serial`; the camera's pose comes from base odometry and head angles."""
+    serial = config.serial
+    key = read_signing_key(serial.signing_key_file) if serial.signing_key_file else None
+    link_id, clock, poll = serial.signing_link_id, WallClock(), config.poll_period
+    base = MavlinkBase("base", clock, config.base, serial.base, key, link_id, poll)
+    arm = MavlinkArm("arm", clock, config.arm, config.gripper, serial.arm, key, link_id, poll)
+    pan_tilt = MavlinkPanTilt("pan_tilt", clock, config.pan_tilt, serial.pan_tilt, key, link_id, poll)
+    head = KinematicChain.from_urdf(robot_urdf(), "base_link", "camera_link")
+    optical = np.eye(4)
+    optical[:3, :3] = OPTICAL_FROM_CAMERA
+    optical_pose = Pose.from_matrix(optical)
+
+    def camera_pose() -> Pose:
+        odometry = base.odometry()
+        world_base = Pose.from_xyz_rpy([odometry.x, odometry.y, 0.0], [0.0, 0.0, odometry.yaw])
+        return world_base @ head.forward(pan_tilt.angles()) @ optical_pose
+
+    camera = OpenCVCamera("camera", clock, config.camera, serial.camera, camera_pose)
+    return Robot(base, arm, camera, pan_tilt, clock)
