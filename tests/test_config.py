@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 import pytest
-from vigil.hal import load_robot_config
 
 from vigil.config import ConfigError
+from vigil.hal import load_robot_config
 
 
 @pytest.mark.parametrize("overrides, message", [

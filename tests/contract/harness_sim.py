@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+
 from vigil.hal import Pose, Robot, load_robot_config, make_robot
 from vigil.hal.sim.robot_model import to_sapien
 from vigil.hal.sim.staging import approach_pose, look_at, top_down_grasp

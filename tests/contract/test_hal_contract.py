@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+
 from vigil.hal import DeviceState, EmergencyStopError, LimitError, Pose
 
 

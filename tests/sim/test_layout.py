@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+
+from vigil.config import ConfigError
 from vigil.hal import load_robot_config
 from vigil.hal.sim.config import LayoutConfig
 from vigil.hal.sim.layout import sample_layout
-
-from vigil.config import ConfigError
 
 
 def _signature(layout):

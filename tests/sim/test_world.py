@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+
 from vigil.hal import load_robot_config, make_robot
 from vigil.hal.motions import pick_from_above
 from vigil.hal.sim.ground_truth import ground_truth
