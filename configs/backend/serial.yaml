@@ -9,6 +9,7 @@ serial:
     baud: 57600
     command_timeout: 0.5  # the base stops 0.5 s after the last setpoint it accepted
     setpoint_hz: 20.0
+    telemetry_hz: 10.0  # ODOMETRY is 255 bytes signed: 20 Hz would fill 90 % of a 57600 baud line
     link_timeout: 0.35
   pan_tilt:
     port: /dev/ttyUSB1

@@ -74,6 +74,10 @@ class MavlinkLink:
     def healthy(self) -> bool:
         return self._healthy
 
+    @property
+    def worker_alive(self) -> bool:
+        return self._thread is not None and self._thread.is_alive()
+
     def require_healthy(self) -> None:
         """Raise CommunicationError naming the device, the port and the fault when the link is down."""
         if not self._healthy:
@@ -98,6 +102,11 @@ class MavlinkLink:
         """Seconds since the last accepted `message_type` (infinite if none yet)."""
         entry = self._latest.get(message_type)
         return time.monotonic() - entry[0] if entry else float("inf")
+
+    def received_after(self, message_type: str, since: float):
+        """The newest `message_type` if it arrived after monotonic time `since`, else None."""
+        entry = self._latest.get(message_type)
+        return entry[1] if entry and entry[0] > since else None
 
     def latest(self, message_type: str, timeout: float | None = None):
         """The newest accepted `message_type`, waiting up to `timeout` (reply_timeout) for the first."""

@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import contextlib
 import threading
 import time
 
 from ..config import BaseConfig
+from ..errors import DeviceTimeoutError
 from ..geometry import yaw_of
 from ..interfaces import Clock, DifferentialBase
 from ..types import Odometry
@@ -52,11 +54,25 @@ class MavlinkBase(DifferentialBase):
         with self._setpoint_lock:
             self._setpoint = (v, omega)
         if stopping:
-            self.link.try_send(self._setpoint_message(0.0, 0.0))  # a stop goes out even on a bad link
+            self._stop_and_settle()
             return
         self.link.require_healthy()
-        self.link.send(self._setpoint_message(v, omega))
+        self.link.send(self.setpoint_message(v, omega))
         self._next_stream = time.monotonic() + 1.0 / self.link_config.setpoint_hz
+
+    def _stop_and_settle(self) -> None:
+        """Send a zero setpoint even on a bad link; on a good one, wait (briefly, without raising)
+        for odometry taken at rest, so that odometry() right after stop() is final."""
+        sent = time.monotonic()
+        if not self.link.try_send(self.setpoint_message(0.0, 0.0)) or not self.link.healthy:
+            return
+
+        def at_rest() -> bool:
+            message = self.link.received_after("ODOMETRY", sent)
+            return message is not None and message.vx == 0.0 and message.yawspeed == 0.0
+
+        with contextlib.suppress(DeviceTimeoutError):
+            self.link.wait_for(at_rest, 3.0 / self.link_config.telemetry_hz, "ODOMETRY at rest")
 
     def _read_odometry(self) -> Odometry:
         message = self.link.latest("ODOMETRY")
@@ -71,14 +87,15 @@ class MavlinkBase(DifferentialBase):
         self._next_stream = now + 1.0 / self.link_config.setpoint_hz
         with self._setpoint_lock:
             v, omega = self._setpoint
-        self.link.try_send(self._setpoint_message(v, omega))
+        self.link.try_send(self.setpoint_message(v, omega))
 
     def _on_lost(self, reason: str) -> None:
         with self._setpoint_lock:
             self._setpoint = (0.0, 0.0)
-        self.link.try_send(self._setpoint_message(0.0, 0.0))
+        self.link.try_send(self.setpoint_message(0.0, 0.0))
 
-    def _setpoint_message(self, v: float, omega: float):
+    def setpoint_message(self, v: float, omega: float):
+        """SET_POSITION_TARGET_LOCAL_NED for forward speed `v` and yaw rate `omega` (z up)."""
         mav = common()
         return mav.MAVLink_set_position_target_local_ned_message(
             int(time.monotonic() * 1000) & 0xFFFFFFFF, self.link_config.target_system,

@@ -4,8 +4,10 @@ from __future__ import annotations
 
 import contextlib
 import os
+import queue
 import select
 import socket
+import threading
 import time
 import tty
 from abc import ABC, abstractmethod
@@ -103,39 +105,61 @@ class PtyTransport(Transport):
     """The device side of a pseudo-terminal pair; `link` is a stable path to the slave side.
 
     Each instance makes a new pair and points `link` at its slave, as a USB adapter that is
-    unplugged and plugged back reappears under the same name.
+    unplugged and plugged back reappears under the same name. With `baud` set the pair behaves
+    like a full-duplex UART at that rate: received bytes are delivered no faster than the line
+    carries them, and sent bytes drain from a bounded transmit buffer at the line rate on their
+    own thread (frames that do not fit are dropped and counted in `overruns`).
     """
 
-    def __init__(self, link: Path, baud: int = 0) -> None:
+    def __init__(self, link: Path, baud: int = 0, tx_buffer: int = 64) -> None:
         self.link = Path(link)
         self.name = str(self.link)
         self._master, self._slave = os.openpty()
         tty.setraw(self._slave)  # no echo, no line editing: the driver sees raw bytes
+        self._slave_path = os.ttyname(self._slave)
         temporary = self.link.with_name(self.link.name + ".new")
         temporary.unlink(missing_ok=True)
-        temporary.symlink_to(os.ttyname(self._slave))
+        temporary.symlink_to(self._slave_path)
         temporary.replace(self.link)
-        self._slave_path = os.ttyname(self._slave)
         self._byte_time = 10.0 / baud if baud else 0.0  # start + 8 data + stop bits
+        self._rx_free_at = 0.0
+        self.overruns = 0
+        self._tx: queue.Queue[bytes | None] | None = None
+        if self._byte_time:
+            self._tx = queue.Queue(maxsize=tx_buffer)
+            threading.Thread(target=self._drain, name=f"{self.link.name}-tx", daemon=True).start()
 
     def read(self, timeout: float) -> bytes:
         ready, _, _ = select.select([self._master], [], [], timeout)
         if not ready:
             return b""
         data = os.read(self._master, READ_CHUNK)
-        self._pace(len(data))
+        if self._byte_time:
+            now = time.monotonic()
+            self._rx_free_at = max(now, self._rx_free_at) + len(data) * self._byte_time
+            time.sleep(self._rx_free_at - now)
         return data
 
     def write(self, data: bytes) -> None:
-        self._pace(len(data))
-        os.write(self._master, data)
+        if self._tx is None:
+            os.write(self._master, data)
+            return
+        try:
+            self._tx.put_nowait(data)
+        except queue.Full:
+            self.overruns += 1
 
-    def _pace(self, size: int) -> None:
-        if self._byte_time:
-            time.sleep(size * self._byte_time)
+    def _drain(self) -> None:
+        while (data := self._tx.get()) is not None:
+            time.sleep(len(data) * self._byte_time)
+            with contextlib.suppress(OSError):
+                os.write(self._master, data)
 
     def close(self) -> None:
         """Hang up: the slave path disappears until a new pair is made."""
+        if self._tx is not None:
+            with contextlib.suppress(queue.Full):
+                self._tx.put_nowait(None)
         if self.link.is_symlink() and os.readlink(self.link) == self._slave_path:
             self.link.unlink()
         for fd in (self._master, self._slave):

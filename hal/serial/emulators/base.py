@@ -77,8 +77,11 @@ class BaseEmulator(DeviceEmulator):
     def halt(self, reason: str, now: float) -> None:
         self._set_motion(0.0, 0.0, now, reason)
 
+    def deadline(self) -> float:
+        return self.last_setpoint_at + self.command_timeout if self.moving else float("inf")
+
     def step(self, dt: float, now: float) -> None:
-        if self.moving and now - self.last_setpoint_at > self.command_timeout:
+        if self.moving and now >= self.deadline():
             self.halt(f"no setpoint for {self.command_timeout:.2f} s (watchdog)", now)
         self.x += self.v * math.cos(self.yaw) * dt
         self.y += self.v * math.sin(self.yaw) * dt

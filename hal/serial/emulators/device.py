@@ -135,6 +135,11 @@ class DeviceEmulator(ABC):
             self.damaged += transport.damaged
             transport.close()
 
+    def frames_damaged(self) -> int:
+        """Frames the injected faults damaged or swallowed so far."""
+        with self._lock:
+            return self.damaged + (self._transport.damaged if self._transport is not None else 0)
+
     def frame_counters(self) -> FrameCounters:
         """Totals including the port open now."""
         with self._lock:
@@ -152,7 +157,8 @@ class DeviceEmulator(ABC):
                 self._stop.wait(self.tick)
             else:
                 try:
-                    messages = endpoint.receive(self.tick)
+                    wait = min(self.tick, max(0.0, self.deadline() - time.monotonic()))
+                    messages = endpoint.receive(wait)
                 except OSError as exc:
                     log.debug("%s: read failed: %s", self.name, exc)
                     self._stop.wait(self.tick)
@@ -178,6 +184,10 @@ class DeviceEmulator(ABC):
                     for message in self.telemetry(now):
                         self.send(message)
                     next_telemetry = now + self.telemetry_period
+
+    def deadline(self) -> float:
+        """Monotonic time of the next watchdog expiry, so the worker wakes for it exactly."""
+        return float("inf")
 
     def base_mode(self) -> int:
         """MAV_MODE_FLAG bits for heartbeats."""

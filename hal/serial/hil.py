@@ -1,0 +1,178 @@
+"""Hardware-in-the-loop scenarios on loopback links: one fault case at a time against the base
+emulator, signature probes and link timing. Shared by the tests and `vigil bench hil`."""
+
+from __future__ import annotations
+
+import contextlib
+import secrets
+import statistics
+import threading
+import time
+from collections.abc import Callable
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+from vigil.config import replace
+
+from ..config import RobotConfig, load_robot_config
+from ..errors import HardwareError
+from ..interfaces import WallClock
+from .dialect import common
+from .emulators import loopback_config
+from .emulators.base import BaseEmulator
+from .endpoint import MavEndpoint, read_signing_key
+from .faults import Fault
+from .mavlink_base import MavlinkBase
+from .transport import open_transport
+
+CRUISE = (0.3, 0.2)  # (v, omega) driven before each fault
+STOP_WAIT = 2.0  # s: longest wait for the base to stop
+RECOVER_WAIT = 3.0  # s: longest wait for the link to come back
+
+
+@dataclass
+class FaultCaseResult:
+    transport: str
+    fault: str
+    stop_s: float | None  # fault (or stop command) to standstill; None if it never stopped
+    crashed: bool  # an exception other than a HardwareError, or a dead link worker
+    recovered: bool  # after the fault cleared, the base moved again on a new command
+    error: str  # what the driver raised for a command during the fault ("" if nothing)
+    stop_reason: str
+    frames_damaged: int  # frames the fault corrupted, truncated or swallowed
+    frames_rejected: int  # frames refused by either side: bad CRC, bad framing, bad signature
+    recover_s: float | None
+
+    def as_dict(self) -> dict:
+        return asdict(self)
+
+
+def hil_config(directory: Path, transport: str, udp_port: int, baud: int | None = None,
+               line_rate: bool = False) -> RobotConfig:
+    """Serial config on loopback with a fresh signing key in `directory` (pty links there too)."""
+    directory.mkdir(parents=True, exist_ok=True)
+    key_file = directory / "signing.key"
+    key_file.write_text(secrets.token_hex(32))
+    overrides: dict = {"serial.signing_key_file": str(key_file),
+                       "serial.emulator.emulate_line_rate": line_rate}
+    if baud is not None:
+        overrides["serial.base.baud"] = baud
+    config = replace(load_robot_config("backend/serial"), overrides)
+    return loopback_config(config, transport, directory, udp_port, camera_frames=0)
+
+
+@contextlib.contextmanager
+def base_pair(config: RobotConfig):
+    """A started base emulator and a connected base driver on `config.serial.base`."""
+    serial = config.serial
+    key = read_signing_key(serial.signing_key_file)
+    emulator = BaseEmulator(serial.base, serial.emulator, key, serial.signing_link_id).start()
+    driver = MavlinkBase("base", WallClock(), config.base, serial.base, key, serial.signing_link_id)
+    try:
+        driver.connect()
+        yield emulator, driver
+    finally:
+        with contextlib.suppress(HardwareError):
+            driver.close()
+        emulator.stop()
+
+
+def _wait(condition: Callable[[], bool], timeout: float, period: float = 0.005) -> bool:
+    deadline = time.monotonic() + timeout
+    while not condition():
+        if time.monotonic() > deadline:
+            return False
+        time.sleep(period)
+    return True
+
+
+def run_fault_case(transport: str, fault: Fault, directory: Path, udp_port: int) -> FaultCaseResult:
+    """Cruise, apply `fault` (NOMINAL: an ordinary stop()), time the stop, clear it, try again."""
+    config = hil_config(directory, transport, udp_port)
+    crashed, error, stop_s, recover_s, recovered = False, "", None, None, False
+    stop_reason = "did not stop"
+    with base_pair(config) as (emulator, driver):
+        try:
+            driver.set_velocity(*CRUISE)
+            _wait(lambda: emulator.moving, 1.0)
+            time.sleep(0.3)
+            if fault is Fault.NOMINAL:
+                started = time.monotonic()
+                driver.stop()
+            else:
+                emulator.inject(fault)
+                started = emulator.fault_at
+            if _wait(lambda: not emulator.moving, STOP_WAIT):
+                stop_s, stop_reason = emulator.stopped_at - started, emulator.stop_reason
+            time.sleep(config.serial.base.link_timeout)
+            try:
+                driver.set_velocity(*CRUISE)
+            except HardwareError as exc:
+                error = str(exc)
+            emulator.clear_fault()
+            cleared = time.monotonic()
+            if _wait(lambda: driver.link.healthy, RECOVER_WAIT):
+                driver.set_velocity(*CRUISE)
+                recovered = _wait(lambda: emulator.moving, 0.5)
+                recover_s = time.monotonic() - cleared
+            driver.stop()
+        except HardwareError as exc:
+            error = error or str(exc)
+        except Exception as exc:  # noqa: BLE001 - a crash is what this measures
+            crashed, error = True, f"{type(exc).__name__}: {exc}"
+        crashed = crashed or not driver.link.worker_alive
+        device, host = emulator.frame_counters(), driver.link.frame_counters()
+    rejected = sum(c.bad_crc + c.bad_frames + c.rejected_signature for c in (device, host))
+    return FaultCaseResult(transport, str(fault), stop_s, crashed, recovered, error,
+                           stop_reason, emulator.frames_damaged(), rejected, recover_s)
+
+
+def probe_signature_rejection(transport: str, directory: Path, udp_port: int, frames: int = 20) -> float:
+    """Fraction of forged setpoints (unsigned, and signed with a wrong key) the base refuses;
+    the base must not move."""
+    config = hil_config(directory, transport, udp_port)
+    link = config.serial.base
+    with base_pair(config) as (emulator, driver):
+        accepted_before = emulator.setpoints
+        driver.link.close()  # keep the genuine host quiet while the forger talks
+        forger = MavEndpoint(common(), open_transport(link.port, link.baud), link.system_id,
+                             link.component_id)
+        try:
+            for key in (None, secrets.token_bytes(32)):
+                forger.set_key(key)
+                for _ in range(frames):
+                    forger.send(driver.setpoint_message(*CRUISE))
+                    time.sleep(0.005)
+            time.sleep(0.2)
+        finally:
+            forger.transport.close()
+        accepted = emulator.setpoints - accepted_before
+        moved = emulator.moving or emulator.stopped_at is not None
+    return 0.0 if moved else 1.0 - accepted / (2 * frames)
+
+
+def command_round_trip(transport: str, directory: Path, udp_port: int, baud: int,
+                       samples: int = 30) -> dict[str, float]:
+    """COMMAND_LONG -> COMMAND_ACK round trip (median and worst, ms) and setpoint throughput
+    (frames/s) with the pty paced at `baud`."""
+    config = hil_config(directory, transport, udp_port, baud=baud, line_rate=True)
+    mav = common()
+    with base_pair(config) as (emulator, driver):
+        times = []
+        for _ in range(samples):
+            started = time.perf_counter()
+            driver.link.command_long(mav.MAV_CMD_SET_MESSAGE_INTERVAL, mav.MAVLINK_MSG_ID_ODOMETRY,
+                                     1e6 / config.serial.base.telemetry_hz)
+            times.append((time.perf_counter() - started) * 1000)
+        burst = 200
+        before = emulator.setpoints
+        started = time.perf_counter()
+        sender = threading.Thread(target=lambda: [driver.link.send(driver.setpoint_message(0.0, 0.0))
+                                                  for _ in range(burst)])
+        sender.start()
+        _wait(lambda: emulator.setpoints - before >= burst, 10.0, period=0.001)
+        elapsed = time.perf_counter() - started
+        sender.join()
+        received = emulator.setpoints - before
+    return {"round_trip_ms": statistics.median(times), "round_trip_max_ms": max(times),
+            "setpoints_per_s": received / elapsed}
