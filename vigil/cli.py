@@ -11,6 +11,7 @@ from vigil.config import ConfigError
 # Each module defines `register(subparsers)`, which adds its parser with `func` as default.
 COMMAND_MODULES = (
     "vigil.commands.sim_check",
+    "vigil.commands.emulate",
 )
 
 
