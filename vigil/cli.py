@@ -12,6 +12,7 @@ from vigil.config import ConfigError
 COMMAND_MODULES = (
     "vigil.commands.sim_check",
     "vigil.commands.emulate",
+    "vigil.commands.bench_hil",
 )
 
 

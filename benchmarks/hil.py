@@ -1,0 +1,65 @@
+"""Hardware-in-the-loop reliability of the serial backend against its emulators: per fault case
+the time from fault to stop and whether the link recovered; forged-frame rejection; command
+round-trip latency and setpoint throughput over a pty paced at 57600 and 115200 baud."""
+
+from __future__ import annotations
+
+import tempfile
+from pathlib import Path
+
+from vigil.hal.serial.faults import Fault
+from vigil.hal.serial.hil import command_round_trip, probe_signature_rejection, run_fault_case
+from vigil.io import write_json_atomic
+
+from .provenance import RESULTS, commit, machine
+
+BAUDS = (57600, 115200)
+TRANSPORTS = ("pty", "udp")
+TARGET_STOP_S = 0.5  # issue 6: the base stops within 0.5 s of its last command
+
+
+def run(udp_port: int = 14650, samples: int = 30, out: Path = RESULTS / "hil.json") -> dict:
+    """Run every case one after another (about 30 s) and write the results to `out`."""
+    ports = iter(range(udp_port, udp_port + 3 * 100, 3))
+    with tempfile.TemporaryDirectory(prefix="vigil-hil-") as tmp:
+        work = Path(tmp)
+        cases = [run_fault_case(transport, fault, work / f"{transport}-{fault}", next(ports))
+                 for transport in TRANSPORTS for fault in Fault]
+        for case in cases:  # keep the temporary folder's name out of the committed results
+            case.error = case.error.replace(str(work), "<work>")
+        rejected = min(probe_signature_rejection(transport, work / f"probe-{transport}", next(ports))
+                       for transport in TRANSPORTS)
+        links = {str(baud): command_round_trip("pty", work / f"baud-{baud}", next(ports), baud, samples)
+                 for baud in BAUDS}
+    result = {
+        "cases": [case.as_dict() for case in cases],
+        "bad_signature_rejected": rejected,
+        "latency_ms": {baud: round(link["round_trip_ms"], 2) for baud, link in links.items()},
+        "links": links,
+        "target_stop_s": TARGET_STOP_S,
+        "commit": commit(),
+        "machine": machine(),
+        "config": {"base": "configs/backend/serial.yaml (base link), signed, loopback",
+                   "latency_samples": samples},
+    }
+    write_json_atomic(out, result)
+    return result
+
+
+def table(result: dict) -> str:
+    """The results as a plain-text table."""
+    lines = [f"{'transport':9} {'fault':17} {'stop_s':>7} {'<=0.5':>5} {'crashed':>7} {'recovered':>9} "
+             f"{'damaged':>7} {'rejected':>8}  stopped by"]
+    for case in result["cases"]:
+        stop = case["stop_s"]
+        stop_text = "None" if stop is None else f"{stop:.3f}"
+        lines.append(
+            f"{case['transport']:9} {case['fault']:17} {stop_text:>7} "
+            f"{'yes' if stop is not None and stop <= TARGET_STOP_S else 'NO':>5} "
+            f"{str(case['crashed']):>7} {str(case['recovered']):>9} {case['frames_damaged']:7d} "
+            f"{case['frames_rejected']:8d}  {case['stop_reason']}")
+    lines.append(f"forged setpoints rejected: {result['bad_signature_rejected']:.0%}")
+    for baud, link in result["links"].items():
+        lines.append(f"pty at {baud} baud: round trip {link['round_trip_ms']:.1f} ms median, "
+                     f"{link['round_trip_max_ms']:.1f} ms worst; {link['setpoints_per_s']:.0f} setpoints/s")
+    return "\n".join(lines)
