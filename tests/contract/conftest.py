@@ -4,9 +4,10 @@ from __future__ import annotations
 
 import pytest
 
+from .harness_serial import SerialHarness
 from .harness_sim import SimHarness
 
-HARNESSES = {"sim": SimHarness}
+HARNESSES = {"serial": SerialHarness, "sim": SimHarness}
 
 
 @pytest.fixture(params=sorted(HARNESSES), scope="module")
