@@ -94,10 +94,6 @@ class MavlinkLink:
         return (f"{c.bad_crc} bad CRC, {c.bad_frames} bad frames, "
                 f"{c.rejected_signature} rejected signatures, {self.reconnects} reconnects")
 
-    def received_types(self) -> set[str]:
-        """Message types accepted on this connection so far."""
-        return set(self._latest)
-
     def age(self, message_type: str) -> float:
         """Seconds since the last accepted `message_type` (infinite if none yet)."""
         entry = self._latest.get(message_type)

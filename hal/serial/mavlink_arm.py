@@ -15,15 +15,16 @@ from .link import MavlinkLink
 
 
 class MavlinkArm(Arm):
-    """ARM_JOINT_TARGET / GRIPPER_COMMAND out, ARM_JOINT_STATE / GRIPPER_STATE in; kinematics from
-    the robot URDF. The device holds its joints when the link is lost."""
+    """ARM_JOINT_TARGET / ARM_HALT / GRIPPER_COMMAND out, ARM_JOINT_STATE / GRIPPER_STATE in; kinematics from
+    the robot URDF. On a lost link the driver sends a hold and the device holds by itself."""
 
     def __init__(self, name: str, clock: Clock, config: ArmConfig, gripper: GripperConfig,
                  link: ArmLinkConfig, key: bytes | None = None, link_id: int = 0,
                  poll_period: float = 0.01) -> None:
         super().__init__(name, clock, config, gripper, poll_period)
         self.link_config = link
-        self.link = MavlinkLink(name, link, arm_dialect(), "ARM_JOINT_STATE", key, link_id)
+        self.link = MavlinkLink(name, link, arm_dialect(), "ARM_JOINT_STATE", key, link_id,
+                                on_lost=lambda _reason: self._halt())
         self.chain = KinematicChain.from_urdf(robot_urdf(), "base_link", "grasp_link")
         self._close_commanded = False
 
@@ -49,9 +50,9 @@ class MavlinkArm(Arm):
         self.link.send(self._target(q))
 
     def _halt(self) -> None:
-        """Hold the last measured joints; best effort, the device also holds on link loss."""
-        if "ARM_JOINT_STATE" in self.link.received_types():
-            self.link.try_send(self._target(self._read_joints()))
+        """ARM_HALT: the device stops where it is; best effort, it also holds on link loss."""
+        self.link.try_send(self.link.dialect.MAVLink_arm_halt_message(
+            self.link_config.target_system, self.link_config.target_component))
 
     def _command_gripper(self, close: bool) -> None:
         self.link.require_healthy()

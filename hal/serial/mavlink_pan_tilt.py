@@ -15,13 +15,15 @@ from .link import MavlinkLink
 
 class MavlinkPanTilt(PanTilt):
     """GIMBAL_MANAGER_SET_PITCHYAW targets (yaw = -pan, pitch = tilt, vehicle frame) and
-    GIMBAL_DEVICE_ATTITUDE_STATUS feedback. The device holds its angles when the link is lost."""
+    GIMBAL_DEVICE_ATTITUDE_STATUS feedback. On a lost link the driver sends a hold and the
+    device holds by itself."""
 
     def __init__(self, name: str, clock: Clock, config: PanTiltConfig, link: PanTiltLinkConfig,
                  key: bytes | None = None, link_id: int = 0, poll_period: float = 0.01) -> None:
         super().__init__(name, clock, config, poll_period)
         self.link_config = link
-        self.link = MavlinkLink(name, link, common(), "GIMBAL_DEVICE_ATTITUDE_STATUS", key, link_id)
+        self.link = MavlinkLink(name, link, common(), "GIMBAL_DEVICE_ATTITUDE_STATUS", key, link_id,
+                                on_lost=lambda _reason: self._halt())
 
     def _connect(self) -> None:
         mav = common()
@@ -45,12 +47,12 @@ class MavlinkPanTilt(PanTilt):
         return -yaw, pitch
 
     def _halt(self) -> None:
-        """Hold the last measured angles; best effort, the device also holds on link loss."""
-        if "GIMBAL_DEVICE_ATTITUDE_STATUS" in self.link.received_types():
-            self.link.try_send(self._target(*self._read_angles()))
+        """No angles and zero rates: the gimbal stops where it is. Best effort; the device also
+        holds on link loss."""
+        self.link.try_send(self._target(math.nan, math.nan, rate=0.0))
 
-    def _target(self, pan: float, tilt: float):
+    def _target(self, pan: float, tilt: float, rate: float = math.nan):
         mav = common()
         return mav.MAVLink_gimbal_manager_set_pitchyaw_message(
             self.link_config.target_system, self.link_config.target_component,
-            mav.GIMBAL_MANAGER_FLAGS_YAW_IN_VEHICLE_FRAME, 0, tilt, -pan, math.nan, math.nan)
+            mav.GIMBAL_MANAGER_FLAGS_YAW_IN_VEHICLE_FRAME, 0, tilt, -pan, rate, rate)

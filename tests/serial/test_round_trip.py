@@ -15,6 +15,7 @@ from vigil.hal import (
     LimitError,
     make_robot,
 )
+from vigil.hal.serial.faults import Fault
 from vigil.hal.serial.hil import base_pair
 
 
@@ -133,3 +134,27 @@ def test_a_missing_serial_port_fails_connect_with_a_communication_error(tmp_path
     config = replace(unsigned_config, {"serial.base.port": str(tmp_path / "nothing")})
     with pytest.raises(CommunicationError, match=r"\[base\] cannot open .*nothing"):
         make_robot(config).connect()
+
+
+@pytest.mark.parametrize("fault", [Fault.SILENT, Fault.DISCONNECT], ids=str)
+def test_arm_and_pan_tilt_hold_still_when_their_link_fails_and_resume_after(robot, emulators, fault):
+    far = np.array([-3.0, 0.5, -2.0, 3.0, -2.0, 3.0])  # over a second away at the test speed
+    robot.arm.move_joints(far, wait=False)
+    robot.pan_tilt.set_angles(-2.5, 0.5, wait=False)
+    time.sleep(0.1)
+    for device in (emulators.arm, emulators.pan_tilt):
+        device.inject(fault)
+    time.sleep(robot.arm.link.config.link_timeout + 0.2)
+    held_joints, held_axes = emulators.arm.joints.position.copy(), emulators.pan_tilt.axes.position.copy()
+    assert not emulators.arm.joints.moving and not emulators.pan_tilt.axes.moving
+    assert np.max(np.abs(held_joints - far)) > 0.1  # stopped short of the target
+    with pytest.raises(CommunicationError, match=r"\[arm\] link to .* is down"):
+        robot.arm.move_joints(far)
+    with pytest.raises(CommunicationError, match=r"\[pan_tilt\] link to .* is down"):
+        robot.pan_tilt.set_angles(0.0, 0.0)
+    for device in (emulators.arm, emulators.pan_tilt):
+        device.clear_fault()
+    robot.arm.link.wait_for(lambda: robot.arm.link.healthy and robot.pan_tilt.link.healthy, 3.0, "recovery")
+    robot.pan_tilt.set_angles(0.0, 0.0)
+    assert robot.pan_tilt.angles() == pytest.approx((0.0, 0.0), abs=np.deg2rad(0.2))
+    assert np.abs(held_axes).max() > 0.1

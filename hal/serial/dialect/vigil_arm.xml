@@ -20,6 +20,11 @@
       <field type="float[6]" name="position" units="rad">Joint positions, base to wrist.</field>
       <field type="float[6]" name="velocity" units="rad/s">Joint velocities.</field>
     </message>
+    <message id="42404" name="ARM_HALT">
+      <description>Stop every joint and the gripper where they are now, and hold.</description>
+      <field type="uint8_t" name="target_system">System ID</field>
+      <field type="uint8_t" name="target_component">Component ID</field>
+    </message>
     <message id="42402" name="GRIPPER_COMMAND">
       <description>Open or close the gripper.</description>
       <field type="uint8_t" name="target_system">System ID</field>

@@ -9,7 +9,7 @@ from .motion import Slew
 
 
 class ArmEmulator(DeviceEmulator):
-    """ARM_JOINT_TARGET and GRIPPER_COMMAND in; ARM_JOINT_STATE and GRIPPER_STATE out.
+    """ARM_JOINT_TARGET, ARM_HALT and GRIPPER_COMMAND in; ARM_JOINT_STATE and GRIPPER_STATE out.
 
     Nothing is ever held in this mode (there are no objects); the SAPIEN-backed mode would
     report real grasps.
@@ -31,6 +31,8 @@ class ArmEmulator(DeviceEmulator):
         if kind == "ARM_JOINT_TARGET":
             self.joints.speed = message.max_speed if message.max_speed > 0 else self.default_speed
             self.joints.target[:] = message.position
+        elif kind == "ARM_HALT":
+            self.halt("halt command", now)
         elif kind == "GRIPPER_COMMAND":
             self.closed = bool(message.close)
             self.fingers.target[:] = 0.0 if self.closed else self.max_opening

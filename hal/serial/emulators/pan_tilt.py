@@ -12,7 +12,8 @@ from .motion import Slew
 
 
 class PanTiltEmulator(DeviceEmulator):
-    """GIMBAL_MANAGER_SET_PITCHYAW in, GIMBAL_DEVICE_ATTITUDE_STATUS out; pan = -yaw, tilt = pitch."""
+    """GIMBAL_MANAGER_SET_PITCHYAW in (angles, or no angles and zero rates: stop), and
+    GIMBAL_DEVICE_ATTITUDE_STATUS out; pan = -yaw, tilt = pitch."""
 
     mav_type = 26  # MAV_TYPE_GIMBAL
 
@@ -27,6 +28,8 @@ class PanTiltEmulator(DeviceEmulator):
         if kind == "GIMBAL_MANAGER_SET_PITCHYAW":
             if math.isfinite(message.pitch) and math.isfinite(message.yaw):
                 self.axes.target[:] = (-message.yaw, message.pitch)
+            elif message.pitch_rate == 0.0 and message.yaw_rate == 0.0:
+                self.halt("zero rates", now)  # rate control other than a stop is not emulated
         elif kind == "COMMAND_LONG":
             accepted = (message.command == mav.MAV_CMD_SET_MESSAGE_INTERVAL and message.param2 > 0
                         and int(message.param1) == mav.MAVLINK_MSG_ID_GIMBAL_DEVICE_ATTITUDE_STATUS)
