@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from dataclasses import dataclass
 from enum import StrEnum
 
 from .transport import Transport
@@ -21,20 +23,36 @@ class Fault(StrEnum):
     BAD_SIGNATURE = "bad_signature"  # the device holds a different signing key
 
 
-def split_frames(buffer: bytearray) -> tuple[list[bytes], bytearray]:
-    """Cut a byte stream into MAVLink 2 frames and stretches of other bytes; keeps the incomplete tail."""
+@dataclass(frozen=True)
+class Framing:
+    """Where a protocol's frames start, how long they are and where their checksum lies."""
+
+    marker: bytes
+    header: int  # bytes needed to know a frame's size
+    size: Callable[[bytes], int]  # frame size from its first `header` bytes
+    checksum_at: Callable[[bytes], int]  # index of a checksum byte in a whole frame
+
+
+MAVLINK2 = Framing(
+    bytes([MAVLINK2_MARKER]), 3,
+    lambda h: HEADER_LEN + h[1] + CRC_LEN + (SIGNATURE_LEN if h[2] & 1 else 0),
+    lambda frame: HEADER_LEN + frame[1])
+
+
+def split_frames(buffer: bytearray, framing: Framing = MAVLINK2) -> tuple[list[bytes], bytearray]:
+    """Cut a byte stream into frames and stretches of other bytes; keeps the incomplete tail."""
     pieces: list[bytes] = []
     i = 0
     while i < len(buffer):
-        if buffer[i] != MAVLINK2_MARKER:
-            j = buffer.find(MAVLINK2_MARKER, i)
+        if not buffer.startswith(framing.marker, i):
+            j = buffer.find(framing.marker, i + 1)
             j = len(buffer) if j < 0 else j
             pieces.append(bytes(buffer[i:j]))
             i = j
             continue
-        if len(buffer) - i < 3:
+        if len(buffer) - i < framing.header:
             break
-        size = HEADER_LEN + buffer[i + 1] + CRC_LEN + (SIGNATURE_LEN if buffer[i + 2] & 1 else 0)
+        size = framing.size(bytes(buffer[i:i + framing.header]))
         if len(buffer) - i < size:
             break
         pieces.append(bytes(buffer[i:i + size]))
@@ -42,13 +60,13 @@ def split_frames(buffer: bytearray) -> tuple[list[bytes], bytearray]:
     return pieces, buffer[i:]
 
 
-def damage(frame: bytes, fault: Fault) -> bytes:
+def damage(frame: bytes, fault: Fault, framing: Framing = MAVLINK2) -> bytes:
     """The frame as the fault delivers it (other bytes pass unchanged)."""
-    if not frame or frame[0] != MAVLINK2_MARKER:
+    if not frame.startswith(framing.marker):
         return frame
     if fault is Fault.CORRUPT_CRC:
-        crc_at = HEADER_LEN + frame[1]
-        return frame[:crc_at] + bytes([frame[crc_at] ^ 0xFF]) + frame[crc_at + 1:]
+        at = framing.checksum_at(frame)
+        return frame[:at] + bytes([frame[at] ^ 0xFF]) + frame[at + 1:]
     if fault is Fault.TRUNCATE:
         return frame[:len(frame) // 2]
     return frame
@@ -57,8 +75,9 @@ def damage(frame: bytes, fault: Fault) -> bytes:
 class FaultyTransport(Transport):
     """Wraps a transport and applies the current `fault` to the frames in both directions."""
 
-    def __init__(self, inner: Transport) -> None:
+    def __init__(self, inner: Transport, framing: Framing = MAVLINK2) -> None:
         self.inner = inner
+        self.framing = framing
         self.name = inner.name
         self.fault = Fault.NOMINAL
         self.damaged = 0  # frames damaged or dropped so far
@@ -85,8 +104,7 @@ class FaultyTransport(Transport):
             pending.clear()
             return out
         pending.extend(data)
-        pieces, rest = split_frames(pending)
+        pieces, rest = split_frames(pending, self.framing)
         self._pending[direction] = rest
-        frames = sum(1 for p in pieces if p and p[0] == MAVLINK2_MARKER)
-        self.damaged += frames
-        return b"".join(damage(p, self.fault) for p in pieces)
+        self.damaged += sum(1 for p in pieces if p.startswith(self.framing.marker))
+        return b"".join(damage(p, self.fault, self.framing) for p in pieces)

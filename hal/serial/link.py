@@ -1,19 +1,22 @@
-"""Host side of one MAVLink device link: a worker thread for heartbeats both ways, link-lost
-detection, reconnection with back-off, replies in a bounded queue, and the latest telemetry."""
+"""Host side of one device link: a worker thread for keep-alives, link-lost detection,
+reconnection with back-off, replies in a bounded queue and the latest telemetry; the MAVLink
+flavour adds heartbeats, signing and COMMAND_LONG."""
 
 from __future__ import annotations
 
 import logging
 import threading
 import time
+from abc import ABC, abstractmethod
 from collections import deque
 from collections.abc import Callable
 from types import ModuleType
+from typing import Any, Protocol
 
 from ..errors import CommunicationError, DeviceTimeoutError
 from .config import LinkConfig
 from .endpoint import FrameCounters, MavEndpoint
-from .transport import open_transport
+from .transport import Transport, open_transport
 
 log = logging.getLogger(__name__)
 
@@ -22,19 +25,35 @@ MAV_AUTOPILOT_INVALID = 8
 MAV_RESULT_ACCEPTED = 0
 
 
-class MavlinkLink:
-    """One device's link. `on_tick` runs on the worker every poll period while the link is healthy;
-    `on_lost` runs once each time the link is lost (heartbeat or telemetry too old, or I/O failed)."""
+class Codec(Protocol):
+    """Framing of one protocol on an open transport."""
 
-    def __init__(self, device: str, config: LinkConfig, dialect: ModuleType, telemetry: str,
-                 key: bytes | None = None, link_id: int = 0,
+    transport: Transport
+    counters: FrameCounters
+
+    def send(self, message: Any) -> None: ...
+
+    def receive(self, timeout: float) -> list: ...
+
+
+class DeviceLink(ABC):
+    """One device's link. `on_tick` runs on the worker every poll period while the link is healthy;
+    `on_lost` runs once each time the link is lost (keep-alive or telemetry too old, or I/O failed).
+
+    The link is healthy while `alive_kind` (the device's heartbeat) is fresh, and `telemetry`
+    too once it has been seen on the current connection.
+    """
+
+    alive_kind: str
+    reply_kinds: tuple[str, ...] = ()
+
+    def __init__(self, device: str, config: LinkConfig, telemetry: str,
                  on_tick: Callable[[], None] | None = None,
                  on_lost: Callable[[str], None] | None = None) -> None:
-        self.device, self.config, self.dialect = device, config, dialect
+        self.device, self.config = device, config
         self.telemetry = telemetry
-        self._key, self._link_id = key, link_id
         self._on_tick, self._on_lost = on_tick, on_lost
-        self._endpoint: MavEndpoint | None = None
+        self._codec: Codec | None = None
         self._latest: dict[str, tuple[float, object]] = {}
         self._replies: deque = deque(maxlen=config.queue_size)
         self._changed = threading.Condition()
@@ -44,6 +63,21 @@ class MavlinkLink:
         self._fault = "not connected"
         self.counters = FrameCounters()  # totals of the connections already closed
         self.reconnects = 0
+
+    @abstractmethod
+    def _make_codec(self, transport: Transport) -> Codec: ...
+
+    @abstractmethod
+    def _keepalive(self) -> Any | None:
+        """The message sent every heartbeat period (None: nothing)."""
+
+    @abstractmethod
+    def _classify(self, message: Any) -> str | None:
+        """The kind of a received message, or None to ignore it."""
+
+    @abstractmethod
+    def _on_open(self) -> None:
+        """Runs on each (re)opened port before anything else is sent: a handshake, if any."""
 
     # lifecycle -----------------------------------------------------------------------------
 
@@ -55,7 +89,7 @@ class MavlinkLink:
         self._thread.start()
         try:
             self.wait_for(lambda: self._healthy, self.config.connect_timeout,
-                          f"first HEARTBEAT from {self.config.port}")
+                          f"first {self.alive_kind} from {self.config.port}")
         except DeviceTimeoutError:
             self.close()
             raise
@@ -86,8 +120,8 @@ class MavlinkLink:
 
     def frame_counters(self) -> FrameCounters:
         """Totals over every connection, the open one included."""
-        endpoint = self._endpoint
-        return self.counters + endpoint.counters if endpoint is not None else self.counters
+        codec = self._codec
+        return self.counters + codec.counters if codec is not None else self.counters
 
     def describe_counters(self) -> str:
         c = self.frame_counters()
@@ -126,11 +160,11 @@ class MavlinkLink:
 
     def send(self, message) -> None:
         """Send one message; CommunicationError when the port is closed or failing."""
-        endpoint = self._endpoint
-        if endpoint is None:
+        codec = self._codec
+        if codec is None:
             raise CommunicationError(self.device, f"port {self.config.port} is not open: {self._fault}")
         try:
-            endpoint.send(message)
+            codec.send(message)
         except OSError as exc:
             raise CommunicationError(self.device, f"write to {self.config.port} failed: {exc}") from exc
 
@@ -141,6 +175,123 @@ class MavlinkLink:
         except CommunicationError:
             return False
         return True
+
+    # worker --------------------------------------------------------------------------------
+
+    def _open_endpoint(self) -> None:
+        try:
+            transport = open_transport(self.config.port, self.config.baud)
+        except (OSError, ValueError) as exc:
+            self._fault = f"cannot open {self.config.port}: {exc}"
+            raise CommunicationError(self.device, self._fault) from exc
+        self._codec = self._make_codec(transport)
+        self._latest.clear()
+        try:
+            self._on_open()
+        except OSError as exc:
+            self._close_endpoint()
+            self._fault = f"handshake on {self.config.port} failed: {exc}"
+            raise CommunicationError(self.device, self._fault) from exc
+
+    def _close_endpoint(self) -> None:
+        codec, self._codec = self._codec, None
+        if codec is not None:
+            self.counters = self.counters + codec.counters
+            codec.transport.close()
+
+    def _run(self) -> None:
+        next_heartbeat = 0.0
+        backoff = self.config.reconnect_backoff[0]
+        while not self._stop.is_set():
+            if self._codec is None:
+                if self._stop.wait(backoff):
+                    return
+                try:
+                    self._open_endpoint()
+                    self.reconnects += 1
+                    backoff = self.config.reconnect_backoff[0]
+                except CommunicationError:
+                    backoff = min(2 * backoff, self.config.reconnect_backoff[1])
+                continue
+            try:
+                messages = self._codec.receive(self.config.poll_period)
+                now = time.monotonic()
+                if now >= next_heartbeat:
+                    keepalive = self._keepalive()
+                    if keepalive is not None:
+                        self._codec.send(keepalive)
+                    next_heartbeat = now + self.config.heartbeat_period
+            except OSError as exc:
+                self._lose(f"I/O error on {self.config.port}: {exc}")
+                self._close_endpoint()
+                continue
+            self._dispatch(messages, now)
+            self._check_health(now)
+            if self._healthy and self._on_tick is not None:
+                self._on_tick()
+
+    def _dispatch(self, messages: list, now: float) -> None:
+        if not messages:
+            return
+        with self._changed:
+            for message in messages:
+                kind = self._classify(message)
+                if kind is None:
+                    continue
+                self._latest[kind] = (now, message)
+                if kind in self.reply_kinds:
+                    self._replies.append(message)
+            self._changed.notify_all()
+
+    def _check_health(self, now: float) -> None:
+        # Telemetry counts once it has been seen on this connection; keep-alives always do.
+        stale = [kind for kind in dict.fromkeys((self.alive_kind, self.telemetry))
+                 if self.age(kind) > self.config.link_timeout
+                 and (kind == self.alive_kind or kind in self._latest)]
+        if not stale:
+            if not self._healthy:
+                log.info("%s: link to %s is up", self.device, self.config.port)
+                with self._changed:
+                    self._healthy = True
+                    self._changed.notify_all()
+        elif self._healthy:
+            self._lose(f"no {' or '.join(stale)} for more than {self.config.link_timeout:.2f} s")
+
+    def _lose(self, reason: str) -> None:
+        was_healthy = self._healthy
+        self._healthy, self._fault = False, reason
+        if was_healthy:
+            log.warning("%s: link lost: %s", self.device, reason)
+            if self._on_lost is not None:
+                self._on_lost(reason)
+
+
+class MavlinkLink(DeviceLink):
+    """MAVLink 2 link: heartbeats both ways, optional signing, COMMAND_LONG with COMMAND_ACK."""
+
+    alive_kind = "HEARTBEAT"
+    reply_kinds = ("COMMAND_ACK",)
+
+    def __init__(self, device: str, config: LinkConfig, dialect: ModuleType, telemetry: str,
+                 key: bytes | None = None, link_id: int = 0,
+                 on_tick: Callable[[], None] | None = None,
+                 on_lost: Callable[[str], None] | None = None) -> None:
+        super().__init__(device, config, telemetry, on_tick, on_lost)
+        self.dialect = dialect
+        self._key, self._link_id = key, link_id
+
+    def _make_codec(self, transport: Transport) -> MavEndpoint:
+        return MavEndpoint(self.dialect, transport, self.config.system_id, self.config.component_id,
+                           self._key, self._link_id)
+
+    def _keepalive(self):
+        return self.dialect.MAVLink_heartbeat_message(MAV_TYPE_GCS, MAV_AUTOPILOT_INVALID, 0, 0, 0, 3)
+
+    def _classify(self, message) -> str | None:
+        return message.get_type() if message.get_srcSystem() == self.config.target_system else None
+
+    def _on_open(self) -> None:
+        """No handshake: the device's heartbeats bring the link up."""
 
     def command_message(self, command: int, *params: float):
         """COMMAND_LONG to this link's device; missing params are 0."""
@@ -164,86 +315,3 @@ class MavlinkLink:
         if ack[0].result != MAV_RESULT_ACCEPTED:
             raise CommunicationError(self.device, f"command {command} refused with MAV_RESULT "
                                      f"{ack[0].result} by {self.config.port}")
-
-    # worker --------------------------------------------------------------------------------
-
-    def _open_endpoint(self) -> None:
-        try:
-            transport = open_transport(self.config.port, self.config.baud)
-        except (OSError, ValueError) as exc:
-            self._fault = f"cannot open {self.config.port}: {exc}"
-            raise CommunicationError(self.device, self._fault) from exc
-        self._endpoint = MavEndpoint(self.dialect, transport, self.config.system_id,
-                                     self.config.component_id, self._key, self._link_id)
-        self._latest.clear()
-
-    def _close_endpoint(self) -> None:
-        endpoint, self._endpoint = self._endpoint, None
-        if endpoint is not None:
-            self.counters = self.counters + endpoint.counters
-            endpoint.transport.close()
-
-    def _run(self) -> None:
-        next_heartbeat = 0.0
-        backoff = self.config.reconnect_backoff[0]
-        while not self._stop.is_set():
-            if self._endpoint is None:
-                if self._stop.wait(backoff):
-                    return
-                try:
-                    self._open_endpoint()
-                    self.reconnects += 1
-                    backoff = self.config.reconnect_backoff[0]
-                except CommunicationError:
-                    backoff = min(2 * backoff, self.config.reconnect_backoff[1])
-                continue
-            try:
-                messages = self._endpoint.receive(self.config.poll_period)
-                now = time.monotonic()
-                if now >= next_heartbeat:
-                    self._endpoint.send(self.dialect.MAVLink_heartbeat_message(
-                        MAV_TYPE_GCS, MAV_AUTOPILOT_INVALID, 0, 0, 0, 3))
-                    next_heartbeat = now + self.config.heartbeat_period
-            except OSError as exc:
-                self._lose(f"I/O error on {self.config.port}: {exc}")
-                self._close_endpoint()
-                continue
-            self._dispatch(messages, now)
-            self._check_health(now)
-            if self._healthy and self._on_tick is not None:
-                self._on_tick()
-
-    def _dispatch(self, messages: list, now: float) -> None:
-        if not messages:
-            return
-        with self._changed:
-            for message in messages:
-                if message.get_srcSystem() != self.config.target_system:
-                    continue
-                kind = message.get_type()
-                self._latest[kind] = (now, message)
-                if kind == "COMMAND_ACK":
-                    self._replies.append(message)
-            self._changed.notify_all()
-
-    def _check_health(self, now: float) -> None:
-        # Telemetry counts once it has been seen on this connection; heartbeats always do.
-        stale = [kind for kind in ("HEARTBEAT", self.telemetry)
-                 if self.age(kind) > self.config.link_timeout
-                 and (kind == "HEARTBEAT" or kind in self._latest)]
-        if not stale:
-            if not self._healthy:
-                log.info("%s: link to %s is up", self.device, self.config.port)
-                with self._changed:
-                    self._healthy = True
-                    self._changed.notify_all()
-        elif self._healthy:
-            self._lose(f"no {' or '.join(stale)} for more than {self.config.link_timeout:.2f} s")
-
-    def _lose(self, reason: str) -> None:
-        was_healthy = self._healthy
-        self._healthy, self._fault = False, reason
-        if was_healthy:
-            log.warning("%s: link lost: %s", self.device, reason)
-            if self._on_lost is not None:
-                self._on_lost(reason)

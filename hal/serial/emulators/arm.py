@@ -4,11 +4,11 @@ from __future__ import annotations
 
 from ..config import ArmLinkConfig, EmulatorConfig
 from ..dialect import arm as arm_dialect
-from .device import DeviceEmulator
+from .device import MavlinkDeviceEmulator
 from .motion import Slew
 
 
-class ArmEmulator(DeviceEmulator):
+class ArmEmulator(MavlinkDeviceEmulator):
     """ARM_JOINT_TARGET, ARM_HALT and GRIPPER_COMMAND in; ARM_JOINT_STATE and GRIPPER_STATE out.
 
     Nothing is ever held in this mode (there are no objects); the SAPIEN-backed mode would
@@ -26,8 +26,7 @@ class ArmEmulator(DeviceEmulator):
         self.fingers = Slew([emulator.max_opening], emulator.gripper_speed)
         self.closed = False
 
-    def handle(self, message, now: float) -> None:
-        kind = message.get_type()
+    def handle(self, kind: str, message, now: float) -> None:
         if kind == "ARM_JOINT_TARGET":
             self.joints.speed = message.max_speed if message.max_speed > 0 else self.default_speed
             self.joints.target[:] = message.position

@@ -7,12 +7,12 @@ import math
 from ...geometry import rpy_to_quat, wrap_angle
 from ..config import BaseLinkConfig, EmulatorConfig
 from ..dialect import common
-from .device import DeviceEmulator
+from .device import MavlinkDeviceEmulator
 
 UNKNOWN_COVARIANCE = [math.nan] + [0.0] * 20
 
 
-class BaseEmulator(DeviceEmulator):
+class BaseEmulator(MavlinkDeviceEmulator):
     """Unicycle kinematics; a setpoint watchdog stops the base `command_timeout` after the last
     accepted setpoint. `stopped_at` is when it last came to rest, `stop_reason` why."""
 
@@ -37,8 +37,7 @@ class BaseEmulator(DeviceEmulator):
     def base_mode(self) -> int:
         return 128 if self.armed else 0  # MAV_MODE_FLAG_SAFETY_ARMED
 
-    def handle(self, message, now: float) -> None:
-        kind = message.get_type()
+    def handle(self, kind: str, message, now: float) -> None:
         if kind == "SET_POSITION_TARGET_LOCAL_NED":
             self._setpoint(message, now)
         elif kind == "COMMAND_LONG":

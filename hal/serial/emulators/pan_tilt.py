@@ -7,11 +7,11 @@ import math
 from ...geometry import rpy_to_quat
 from ..config import EmulatorConfig, PanTiltLinkConfig
 from ..dialect import common
-from .device import DeviceEmulator
+from .device import MavlinkDeviceEmulator
 from .motion import Slew
 
 
-class PanTiltEmulator(DeviceEmulator):
+class PanTiltEmulator(MavlinkDeviceEmulator):
     """GIMBAL_MANAGER_SET_PITCHYAW in (angles, or no angles and zero rates: stop), and
     GIMBAL_DEVICE_ATTITUDE_STATUS out; pan = -yaw, tilt = pitch."""
 
@@ -22,9 +22,8 @@ class PanTiltEmulator(DeviceEmulator):
         super().__init__(name, link, common(), emulator, key, link_id)
         self.axes = Slew([0.0, 0.0], emulator.pan_tilt_speed)  # (pan, tilt) in rad
 
-    def handle(self, message, now: float) -> None:
+    def handle(self, kind: str, message, now: float) -> None:
         mav = common()
-        kind = message.get_type()
         if kind == "GIMBAL_MANAGER_SET_PITCHYAW":
             if math.isfinite(message.pitch) and math.isfinite(message.yaw):
                 self.axes.target[:] = (-message.yaw, message.pitch)
