@@ -1,0 +1,1 @@
+"""TorchRL environments built on hal.Robot."""

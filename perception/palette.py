@@ -5,11 +5,22 @@ from __future__ import annotations
 import numpy as np
 
 CLASS_COLORS: dict[str, tuple[int, int, int]] = {
-    "brush": (31, 119, 180), "chair": (255, 127, 14), "cup": (44, 160, 44), "floor": (90, 90, 90),
-    "hammer": (214, 39, 40), "person": (148, 103, 189), "spray_bottle": (140, 86, 75),
-    "screwdriver": (227, 119, 194), "spanner": (188, 189, 34), "shelf": (23, 190, 207),
-    "toolbox": (255, 187, 120), "tv_monitor": (152, 223, 138), "table": (255, 152, 150),
-    "door": (197, 176, 213), "robot": (40, 40, 40), "wall": (200, 200, 200),
+    "brush": (31, 119, 180),
+    "chair": (255, 127, 14),
+    "cup": (44, 160, 44),
+    "floor": (90, 90, 90),
+    "hammer": (214, 39, 40),
+    "person": (148, 103, 189),
+    "spray_bottle": (140, 86, 75),
+    "screwdriver": (227, 119, 194),
+    "spanner": (188, 189, 34),
+    "shelf": (23, 190, 207),
+    "toolbox": (255, 187, 120),
+    "tv_monitor": (152, 223, 138),
+    "table": (255, 152, 150),
+    "door": (197, 176, 213),
+    "robot": (40, 40, 40),
+    "wall": (200, 200, 200),
 }
 UNKNOWN_COLOR = (0, 0, 0)
 

@@ -13,6 +13,8 @@ COMMAND_MODULES = (
     "vigil.commands.sim_check",
     "vigil.commands.emulate",
     "vigil.commands.bench_hil",
+    "vigil.commands.train_search",
+    "vigil.commands.eval_search",
 )
 
 

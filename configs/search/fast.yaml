@@ -1,0 +1,26 @@
+# A recipe for a small CPU budget, after the data-efficient DQN literature: double DQN with
+# a dueling head, 3-step returns, a larger replay, more updates per step, random-shift
+# augmentation and soft target updates.
+env:
+  episode_steps: 50
+  mental_map: {history: 15, size: 84}
+qnet:
+  conv: paper
+  dueling: true
+train:
+  total_steps: 160000
+  frames_per_batch: 100
+  replay_size: 100000
+  learning_starts: 2000
+  batch_size: 32
+  updates_per_step: 0.25
+  n_steps: 3
+  double_dqn: true
+  loss: smooth_l1
+  lr: 0.0001
+  target_update: soft
+  target_tau: 0.01
+  eps_fraction: 0.3
+  eps_end: 0.05
+  random_shift: 4
+  checkpoint_every: 10000

@@ -1,0 +1,174 @@
+"""The paper's visual search as a TorchRL environment over any `hal.Robot` and `Detector`.
+
+Observation: the mental map (last N detection frames) and the target class (one-hot).
+Eight discrete actions move the pan-tilt unit or the base. The reward follows the paper:
+50 * score**5 when the target's score exceeds 0.3, else -0.1. Training episodes last a fixed
+number of steps and go on after a detection; evaluation episodes end on success.
+"""
+
+from __future__ import annotations
+
+from enum import IntEnum
+
+import numpy as np
+import torch
+from tensordict import TensorDict, TensorDictBase
+from torchrl.data import Bounded, Categorical, Composite, OneHot, Unbounded
+from torchrl.envs import EnvBase
+
+from vigil.hal import Robot
+from vigil.perception.detection import Detection, Detector
+from vigil.perception.mental_map import MentalMap
+
+from .config import RewardConfig, SearchEnvConfig
+from .scene import Scene
+
+
+class SearchAction(IntEnum):
+    LOOK_UP = 0
+    LOOK_DOWN = 1
+    LOOK_LEFT = 2
+    LOOK_RIGHT = 3
+    MOVE_FORWARD = 4
+    MOVE_BACKWARD = 5
+    TURN_LEFT = 6
+    TURN_RIGHT = 7
+
+
+def search_reward(score: float, config: RewardConfig) -> float:
+    """The paper's reward for a target detected with `score` (0 when not detected)."""
+    if score > config.threshold:
+        return float(config.scale * score**config.power)
+    return float(config.penalty)
+
+
+def target_score(detections: list[Detection], target: str) -> float:
+    return max((d.score for d in detections if d.label == target), default=0.0)
+
+
+class VisualSearchEnv(EnvBase):
+    def __init__(self, robot: Robot, detector: Detector, scene: Scene, config: SearchEnvConfig) -> None:
+        super().__init__(batch_size=torch.Size([]))
+        self.robot, self.detector, self.scene, self.config = robot, detector, scene, config
+        self.targets = config.targets
+        self.mental_map = MentalMap(config.mental_map, detector.classes)
+        self._rng = np.random.default_rng(0)
+        self.target = self.targets[0]
+        self.steps_taken = 0
+        self.last_detections: list[Detection] = []
+        self.last_frame = None
+        self._make_specs()
+
+    def _make_specs(self) -> None:
+        m = self.config.mental_map
+        stack = (m.history * m.channels_per_frame, m.size, m.size)
+        single = (m.channels_per_frame, m.size, m.size)
+        self.observation_spec = Composite(
+            mental_map=Bounded(0, 255, shape=stack, dtype=torch.uint8),
+            frame=Bounded(0, 255, shape=single, dtype=torch.uint8),
+            target=OneHot(len(self.targets), dtype=torch.float32),
+            target_score=Unbounded(shape=(1,), dtype=torch.float32),
+            success=Categorical(2, shape=(1,), dtype=torch.bool),
+            episode_seed=Unbounded(shape=(), dtype=torch.int64),
+            step_count=Unbounded(shape=(1,), dtype=torch.int64),
+        )
+        self.action_spec = OneHot(len(SearchAction))
+        self.reward_spec = Unbounded(shape=(1,))
+        flag = Categorical(2, shape=(1,), dtype=torch.bool)
+        self.done_spec = Composite(done=flag, terminated=flag.clone(), truncated=flag.clone())
+
+    def reset_input(self, episode_seed: int) -> TensorDict:
+        """Input to `reset()` that lays out the episode of `episode_seed`."""
+        return TensorDict({"episode_seed": torch.tensor(episode_seed, dtype=torch.int64)}, batch_size=[])
+
+    # -- TorchRL hooks -------------------------------------------------------------------
+    def _set_seed(self, seed: int | None) -> None:
+        self._rng = np.random.default_rng(seed)
+
+    def _reset(self, tensordict: TensorDictBase | None = None) -> TensorDictBase:
+        if tensordict is not None and "episode_seed" in tensordict:
+            episode_seed = int(tensordict["episode_seed"])
+        else:
+            episode_seed = 2 * int(self._rng.integers(0, 2**30))  # even: odd seeds are for evaluation
+        rng = np.random.default_rng(episode_seed)
+        present = self.scene.reset(episode_seed)
+        candidates = [t for t in self.targets if t in present] or list(self.targets)
+        self.target = str(rng.choice(candidates))
+        self.detector.reset(episode_seed)
+        self.mental_map.reset()
+        self._random_camera(rng)
+        low, high = self.config.random_start_actions
+        for _ in range(int(rng.integers(low, high + 1))):
+            self.apply(SearchAction(int(rng.integers(len(SearchAction)))))
+        self.steps_taken = 0
+        score = self._observe()
+        return self._observation(score, episode_seed)
+
+    def _step(self, tensordict: TensorDictBase) -> TensorDictBase:
+        action = SearchAction(int(tensordict["action"].to(torch.uint8).argmax()))
+        self.apply(action)
+        self.steps_taken += 1
+        score = self._observe()
+        success = score >= self.config.success_threshold
+        out = self._observation(score, int(tensordict.get("episode_seed", torch.tensor(0))))
+        out["reward"] = torch.tensor([search_reward(score, self.config.reward)], dtype=torch.float32)
+        truncated = self.steps_taken >= self.config.episode_steps
+        terminated = success and self.config.mode == "eval"
+        out["terminated"] = torch.tensor([terminated])
+        out["truncated"] = torch.tensor([truncated and not terminated])
+        out["done"] = torch.tensor([terminated or truncated])
+        return out
+
+    # -- acting and observing -----------------------------------------------------------
+    def _random_camera(self, rng: np.random.Generator) -> None:
+        pan = np.deg2rad(rng.uniform(*self.config.start_pan_deg))
+        tilt = np.deg2rad(rng.uniform(*self.config.start_tilt_deg))
+        low_pan, high_pan = self.robot.pan_tilt.pan_limits
+        low_tilt, high_tilt = self.robot.pan_tilt.tilt_limits
+        self.robot.pan_tilt.set_angles(
+            float(np.clip(pan, low_pan, high_pan)), float(np.clip(tilt, low_tilt, high_tilt))
+        )
+
+    def apply(self, action: SearchAction) -> None:
+        """Execute one action. Head moves that would pass a limit stop at the limit."""
+        s = self.config.steps
+        if action in (SearchAction.MOVE_FORWARD, SearchAction.MOVE_BACKWARD):
+            sign = 1.0 if action is SearchAction.MOVE_FORWARD else -1.0
+            self.robot.base.drive(sign * s.speed, 0.0, s.move / s.speed)
+            return
+        if action in (SearchAction.TURN_LEFT, SearchAction.TURN_RIGHT):
+            sign = 1.0 if action is SearchAction.TURN_LEFT else -1.0
+            self.robot.base.drive(0.0, sign * s.turn_rate, np.deg2rad(s.turn_deg) / s.turn_rate)
+            return
+        pan, tilt = self.robot.pan_tilt.angles()
+        d_pan = {SearchAction.LOOK_LEFT: 1.0, SearchAction.LOOK_RIGHT: -1.0}.get(action, 0.0)
+        d_tilt = {SearchAction.LOOK_UP: 1.0, SearchAction.LOOK_DOWN: -1.0}.get(action, 0.0)
+        pan = float(np.clip(pan + d_pan * np.deg2rad(s.pan_deg), *self.robot.pan_tilt.pan_limits))
+        tilt = float(np.clip(tilt + d_tilt * np.deg2rad(s.tilt_deg), *self.robot.pan_tilt.tilt_limits))
+        self.robot.pan_tilt.set_angles(pan, tilt)
+
+    def _observe(self) -> float:
+        frame = self.robot.camera.read()
+        detections = self.detector.detect(frame)
+        rendered = self.mental_map.render(detections, frame.depth.shape, frame.depth)
+        self.mental_map.push(rendered)
+        self.last_detections, self.last_frame = detections, frame
+        return target_score(detections, self.target)
+
+    def _observation(self, score: float, episode_seed: int) -> TensorDict:
+        target = torch.zeros(len(self.targets))
+        target[self.targets.index(self.target)] = 1.0
+        return TensorDict(
+            {
+                "mental_map": torch.from_numpy(self.mental_map.stack()),
+                "frame": torch.from_numpy(
+                    self.mental_map.stack()[-self.config.mental_map.channels_per_frame :]
+                ),
+                "target": target,
+                "target_score": torch.tensor([score], dtype=torch.float32),
+                "success": torch.tensor([score >= self.config.success_threshold]),
+                "episode_seed": torch.tensor(episode_seed, dtype=torch.int64),
+                "step_count": torch.tensor([self.steps_taken], dtype=torch.int64),
+            },
+            batch_size=[],
+        )

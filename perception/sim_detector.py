@@ -1,0 +1,124 @@
+"""Detections from the simulator's segmentation, with a seeded noise model.
+
+Scores fall with the visible size and the distance of an object; detections are missed,
+confused with another class, and invented (false positives) at rates set in config. It is the
+fast detector for training the visual search and the reference for ablations.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from vigil.config import check
+from vigil.hal.types import Frame
+
+from .detection import Detection
+
+REFERENCE_PIXELS = 320 * 240  # pixel counts are scaled to this image size
+
+
+@dataclass(frozen=True)
+class SimDetectorConfig:
+    classes: tuple[str, ...] = (
+        "brush",
+        "chair",
+        "cup",
+        "hammer",
+        "person",
+        "spray_bottle",
+        "screwdriver",
+        "spanner",
+        "shelf",
+        "toolbox",
+        "tv_monitor",
+        "table",
+        "door",
+    )
+    pixel_scale: float = 150.0  # visible pixels (at 320x240) giving a size term of 1 - 1/e
+    near_distance: float = 1.5  # m; no distance penalty closer than this
+    distance_scale: float = 3.0  # m; the distance term decays by 1/e over this beyond `near`
+    truncated_factor: float = 0.8  # score factor for objects cut by the image border
+    score_noise: float = 0.05  # standard deviation of additive score noise
+    miss_rate: float = 0.05
+    confusion_rate: float = 0.03
+    confusion_factor: float = 0.7  # score factor of a confused detection
+    false_positives_per_frame: float = 0.05
+    false_positive_score: tuple[float, float] = (0.3, 0.55)
+    min_pixels: int = 4  # at the frame's own resolution
+    min_score: float = 0.1  # weaker detections are not reported
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        for name in ("miss_rate", "confusion_rate", "truncated_factor", "confusion_factor", "min_score"):
+            value = getattr(self, name)
+            check(0.0 <= value <= 1.0, f"{name}: {value} is outside [0, 1]")
+        check(self.pixel_scale > 0 and self.distance_scale > 0, "pixel_scale and distance_scale must be > 0")
+        check(len(self.classes) > 0, "classes: need at least one class")
+
+
+class SimDetector:
+    def __init__(self, config: SimDetectorConfig | None = None) -> None:
+        self.config = config or SimDetectorConfig()
+        self.classes = self.config.classes
+        self._rng = np.random.default_rng(self.config.seed)
+
+    def reset(self, seed: int | None = None) -> None:
+        self._rng = np.random.default_rng(self.config.seed if seed is None else seed)
+
+    def clean_score(self, pixels: int, distance: float, truncated: bool, image_pixels: int) -> float:
+        """Noise-free score of an object showing `pixels` pixels at `distance` metres."""
+        c = self.config
+        size = 1.0 - np.exp(-pixels * REFERENCE_PIXELS / image_pixels / c.pixel_scale)
+        far = np.exp(-max(0.0, distance - c.near_distance) / c.distance_scale)
+        return float(size * far * (c.truncated_factor if truncated else 1.0))
+
+    def detect(self, frame: Frame) -> list[Detection]:
+        if frame.segmentation is None:
+            raise ValueError(
+                "SimDetector needs frames with ground-truth segmentation "
+                "(set sim.segmentation: true in the backend config)"
+            )
+        detections = [
+            d
+            for d in (
+                self._detect_instance(frame, i, label)
+                for i, label in frame.labels.items()
+                if label in self.classes
+            )
+            if d is not None
+        ]
+        return detections + self._false_positives(frame)
+
+    def _detect_instance(self, frame: Frame, instance: int, label: str) -> Detection | None:
+        c = self.config
+        mask = frame.segmentation == instance
+        pixels = int(mask.sum())
+        if pixels < c.min_pixels or self._rng.random() < c.miss_rate:
+            return None
+        rows, cols = np.nonzero(mask)
+        box = (int(cols.min()), int(rows.min()), int(cols.max()) + 1, int(rows.max()) + 1)
+        height, width = mask.shape
+        truncated = box[0] == 0 or box[1] == 0 or box[2] == width or box[3] == height
+        depth = frame.depth[mask]
+        distance = float(np.median(depth[depth > 0])) if np.any(depth > 0) else np.inf
+        score = self.clean_score(pixels, distance, truncated, mask.size) + self._rng.normal(0, c.score_noise)
+        if self._rng.random() < c.confusion_rate and len(self.classes) > 1:
+            label = str(self._rng.choice([k for k in self.classes if k != label]))
+            score *= c.confusion_factor
+        score = float(np.clip(score, 0.0, 1.0))
+        return Detection(label, score, box, mask) if score >= c.min_score else None
+
+    def _false_positives(self, frame: Frame) -> list[Detection]:
+        c = self.config
+        height, width = frame.depth.shape
+        made = []
+        for _ in range(self._rng.poisson(c.false_positives_per_frame)):
+            w, h = (int(self._rng.integers(max(2, n // 20), max(3, n // 4))) for n in (width, height))
+            x0, y0 = int(self._rng.integers(0, width - w)), int(self._rng.integers(0, height - h))
+            label = str(self._rng.choice(self.classes))
+            made.append(
+                Detection(label, float(self._rng.uniform(*c.false_positive_score)), (x0, y0, x0 + w, y0 + h))
+            )
+        return made

@@ -1,0 +1,64 @@
+"""Configuration of visual-search training: environment, Q-network and DQN recipe."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Literal
+
+from vigil.config import check, from_dict, load_yaml, resolve_config_path
+from vigil.envs.config import SearchEnvConfig
+
+from .qnet import QNetConfig
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    total_steps: int = 200_000  # environment steps
+    frames_per_batch: int = 100  # environment steps per collector batch
+    updates_per_step: float = 0.25  # gradient updates per environment step (0.25: every 4 steps)
+    replay_size: int = 1000
+    learning_starts: int = 160
+    batch_size: int = 32
+    gamma: float = 0.99
+    n_steps: int = 1
+    double_dqn: bool = False
+    loss: Literal["l2", "smooth_l1"] = "l2"
+    lr: float = 2.5e-4
+    grad_clip: float = 10.0
+    target_update: Literal["hard", "soft"] = "hard"
+    target_update_interval: int = 1000  # gradient updates between hard target updates
+    target_tau: float = 0.005  # soft target updates
+    eps_start: float = 1.0
+    eps_end: float = 0.1
+    eps_fraction: float = 0.5  # of total_steps over which epsilon anneals linearly
+    random_shift: int = 0  # pixels of random-shift augmentation (0: off)
+    workers: int = 1  # >1: MultiSyncCollector over that many processes
+    checkpoint_every: int = 10_000  # environment steps
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        check(
+            self.total_steps > 0 and self.frames_per_batch > 0, "total_steps and frames_per_batch must be > 0"
+        )
+        check(self.replay_size >= self.batch_size, "replay_size must be >= batch_size")
+        check(self.n_steps >= 1, "n_steps must be >= 1")
+        check(0.0 < self.eps_fraction <= 1.0, "eps_fraction must be in (0, 1]")
+        check(self.workers >= 1, "workers must be >= 1")
+        check(self.updates_per_step > 0, "updates_per_step must be > 0")
+
+
+@dataclass(frozen=True)
+class SearchConfig:
+    env: SearchEnvConfig = field(default_factory=SearchEnvConfig)
+    qnet: QNetConfig = field(default_factory=QNetConfig)
+    train: TrainConfig = field(default_factory=TrainConfig)
+
+
+def load_search_config(
+    name_or_path: str | Path = "search/fast", overrides: dict | None = None
+) -> SearchConfig:
+    from vigil.config import replace
+
+    config = from_dict(SearchConfig, load_yaml(resolve_config_path(name_or_path)))
+    return replace(config, overrides) if overrides else config

@@ -1,0 +1,97 @@
+"""The paper's evaluation of visual search: a fixed budget of steps per searcher, episodes
+ending on success or after the step limit, and SPL against a privileged oracle."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import torch
+from tqdm import tqdm
+
+from vigil.envs.visual_search import VisualSearchEnv
+
+from .baselines import OracleSearcher, Searcher
+
+EVAL_SEED_BASE = 1_000_001  # evaluation episodes use odd seeds; training draws even ones
+
+
+def eval_seed(k: int) -> int:
+    return EVAL_SEED_BASE + 2 * k
+
+
+@dataclass
+class EpisodeResult:
+    seed: int
+    success: bool
+    steps: int
+
+
+@dataclass
+class SearcherResult:
+    name: str
+    episodes: list[EpisodeResult] = field(default_factory=list)
+    spl: float = 0.0
+
+    def summary(self) -> dict[str, float | int]:
+        wins = [e for e in self.episodes if e.success]
+        return {
+            "episodes": len(self.episodes),
+            "successful": len(wins),
+            "unsuccessful": len(self.episodes) - len(wins),
+            "success_rate": len(wins) / max(1, len(self.episodes)),
+            "mean_success_steps": float(np.mean([e.steps for e in wins])) if wins else 0.0,
+            "spl": self.spl,
+            "steps": sum(e.steps for e in self.episodes),
+        }
+
+
+def run_episode(env: VisualSearchEnv, searcher: Searcher, seed: int) -> EpisodeResult:
+    observation = env.reset(env.reset_input(seed))
+    searcher.reset(env, seed)
+    for step in range(1, env.config.episode_steps + 1):
+        action = searcher.act(env, observation)
+        observation["action"] = torch.nn.functional.one_hot(
+            torch.tensor(int(action)), env.action_spec.shape[-1]
+        )
+        observation = env.step(observation)["next"]
+        if bool(observation["success"]):
+            return EpisodeResult(seed, True, step)
+    return EpisodeResult(seed, False, env.config.episode_steps)
+
+
+def evaluate(
+    env: VisualSearchEnv, searchers: list[Searcher], budget_steps: int, progress: bool = True
+) -> dict[str, SearcherResult]:
+    """Run each searcher on the same seed sequence until it has used `budget_steps` steps."""
+    if env.config.mode != "eval":
+        raise ValueError("evaluate needs an environment in eval mode (env.mode: eval)")
+    results = {}
+    oracle_steps: dict[int, int] = {}
+    oracle = OracleSearcher()
+    for searcher in searchers:
+        result = SearcherResult(searcher.name)
+        used, k = 0, 0
+        with tqdm(total=budget_steps, desc=f"eval {searcher.name}", disable=not progress, unit="step") as bar:
+            while used < budget_steps:
+                episode = run_episode(env, searcher, eval_seed(k))
+                result.episodes.append(episode)
+                used += episode.steps
+                bar.update(episode.steps)
+                k += 1
+        for episode in result.episodes:
+            if episode.seed not in oracle_steps:
+                reference = (
+                    episode if searcher.name == oracle.name else run_episode(env, oracle, episode.seed)
+                )
+                oracle_steps[episode.seed] = reference.steps
+        result.spl = spl(result.episodes, oracle_steps)
+        results[searcher.name] = result
+    return results
+
+
+def spl(episodes: list[EpisodeResult], shortest: dict[int, int]) -> float:
+    """Success weighted by path length (Anderson et al. 2018), path length in actions."""
+    if not episodes:
+        return 0.0
+    return float(np.mean([e.success * shortest[e.seed] / max(shortest[e.seed], e.steps) for e in episodes]))

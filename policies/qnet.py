@@ -1,0 +1,57 @@
+"""Q-networks over mental maps: the paper's 3 conv + ReLU and 2 fully connected layers, with
+the target class joined before the fully connected part; a dueling head as an option."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+import torch
+from torch import nn
+
+# (out_channels, kernel, stride) per conv layer
+CONV_STACKS = {
+    "paper": ((8, 4, 2), (64, 8, 4), (128, 4, 2)),  # the paper's filters and strides
+    "nature": ((32, 8, 4), (64, 4, 2), (64, 3, 1)),  # Mnih et al. 2015
+}
+
+
+@dataclass(frozen=True)
+class QNetConfig:
+    conv: Literal["paper", "nature"] = "paper"
+    hidden: int = 512
+    dueling: bool = False
+
+
+class MentalMapQNet(nn.Module):
+    def __init__(self, in_channels: int, size: int, n_targets: int, n_actions: int, config: QNetConfig):
+        super().__init__()
+        layers: list[nn.Module] = []
+        channels = in_channels
+        for out, kernel, stride in CONV_STACKS[config.conv]:
+            layers += [nn.Conv2d(channels, out, kernel, stride), nn.ReLU()]
+            channels = out
+        self.conv = nn.Sequential(*layers, nn.Flatten())
+        minimum = 1
+        for _, kernel, stride in reversed(CONV_STACKS[config.conv]):
+            minimum = (minimum - 1) * stride + kernel
+        if size < minimum:
+            raise ValueError(
+                f"mental_map.size {size} is too small for the {config.conv!r} conv stack; "
+                f"use at least {minimum}"
+            )
+        with torch.no_grad():
+            features = self.conv(torch.zeros(1, in_channels, size, size)).shape[-1]
+        self.dueling = config.dueling
+        self.hidden = nn.Sequential(nn.Linear(features + n_targets, config.hidden), nn.ReLU())
+        self.advantage = nn.Linear(config.hidden, n_actions)
+        self.value = nn.Linear(config.hidden, 1) if config.dueling else None
+
+    def forward(self, mental_map: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
+        batch_shape = mental_map.shape[:-3]
+        x = mental_map.reshape(-1, *mental_map.shape[-3:]).float() / 255.0
+        h = self.hidden(torch.cat([self.conv(x), target.reshape(-1, target.shape[-1])], dim=-1))
+        q = self.advantage(h)
+        if self.value is not None:
+            q = self.value(h) + q - q.mean(dim=-1, keepdim=True)
+        return q.reshape(*batch_shape, -1)

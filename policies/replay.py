@@ -1,0 +1,125 @@
+"""A replay buffer that stores each step's newest mental-map frame once and rebuilds the
+frame stacks at sample time, with n-step returns.
+
+Every stored transition keeps a pointer to its predecessor in the same episode, so stacks are
+rebuilt by following pointers, whatever order collectors (one env or several workers) deliver
+the steps in. A predecessor that was overwritten, or that precedes the episode, reads as an
+empty (zero) frame, as the environment's own mental map does after a reset.
+"""
+
+from __future__ import annotations
+
+import torch
+from tensordict import TensorDict, TensorDictBase
+from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
+
+COLLECTOR_TRAJ = ("collector", "traj_ids")
+
+
+class FrameStackReplay:
+    def __init__(
+        self, capacity: int, history: int, channels_per_frame: int, gamma: float, n_steps: int = 1
+    ) -> None:
+        self.capacity, self.history, self.channels = capacity, history, channels_per_frame
+        self.gamma, self.n_steps = gamma, n_steps
+        self.buffer = TensorDictReplayBuffer(storage=LazyTensorStorage(capacity))
+        self._written = 0  # transitions ever written: the next uid
+        self._last: dict[int, tuple[int, int]] = {}  # trajectory id -> (index, uid) of its last step
+
+    def __len__(self) -> int:
+        return len(self.buffer)
+
+    def extend(self, batch: TensorDictBase) -> None:
+        """Store a collector batch (flat, in time order per trajectory)."""
+        batch = batch.reshape(-1)
+        count = batch.shape[0]
+        uids = torch.arange(self._written, self._written + count)
+        indices = uids % self.capacity
+        traj = batch.get(COLLECTOR_TRAJ).reshape(-1).tolist()
+        step = batch.get("step_count").reshape(-1).tolist()
+        prev_index, prev_uid = torch.full((count,), -1), torch.full((count,), -1)
+        for k in range(count):
+            if step[k] > 0 and traj[k] in self._last:
+                prev_index[k], prev_uid[k] = self._last[traj[k]]
+            self._last[traj[k]] = (int(indices[k]), int(uids[k]))
+        reward_n, steps_n, boot, done_n = self._n_step(batch, traj)
+        record = TensorDict(
+            {
+                "frame": batch["frame"],
+                "next_frame": batch["next", "frame"],
+                "target": batch["target"],
+                "action": batch["action"],
+                "reward": reward_n,
+                "steps_to_next_obs": steps_n,
+                "terminated": done_n,
+                "boot": indices[boot],
+                "uid": uids,
+                "prev_index": prev_index,
+                "prev_uid": prev_uid,
+            },
+            batch_size=[count],
+        )
+        self.buffer.extend(record)
+        self._written += count
+
+    def _n_step(self, batch: TensorDictBase, traj: list[int]):
+        """n-step discounted rewards within the batch; the bootstrap step is the last one
+        reached before the episode or the batch ends."""
+        count = batch.shape[0]
+        rewards = batch["next", "reward"].reshape(-1)
+        terminated = batch["next", "terminated"].reshape(-1)
+        done = batch["next", "done"].reshape(-1)
+        reward_n, steps_n = torch.zeros(count), torch.ones(count, dtype=torch.int64)
+        boot, done_n = torch.arange(count), torch.zeros(count, dtype=torch.bool)
+        for k in range(count):
+            total, j = 0.0, k
+            for n in range(self.n_steps):
+                j = k + n
+                total += (self.gamma**n) * float(rewards[j])
+                if done[j] or j + 1 >= count or traj[j + 1] != traj[k] or n + 1 == self.n_steps:
+                    break
+            reward_n[k], steps_n[k], boot[k], done_n[k] = total, j - k + 1, j, bool(terminated[j])
+        return reward_n.unsqueeze(-1), steps_n.unsqueeze(-1), boot, done_n.unsqueeze(-1)
+
+    @property
+    def _stored(self) -> TensorDictBase:
+        """The storage's tensordict, for gathering single keys without copying whole records."""
+        return self.buffer.storage._storage
+
+    def _walk(self, index: torch.Tensor, count: int) -> list[torch.Tensor]:
+        """`count` frames going back from transitions `index` (inclusive), newest first."""
+        stored = self._stored
+        frames, current = [], index.clone()
+        valid = torch.ones(index.shape, dtype=torch.bool)
+        for k in range(count):
+            frame = stored["frame"][current]
+            frames.append(torch.where(valid.view(-1, 1, 1, 1), frame, torch.zeros_like(frame)))
+            if k + 1 < count:
+                prev = stored["prev_index"][current]
+                intact = stored["uid"][prev.clamp(min=0)] == stored["prev_uid"][current]
+                valid = valid & (prev >= 0) & intact
+                current = torch.where(valid, prev, current)
+        return frames
+
+    def sample(self, batch_size: int) -> TensorDict:
+        """A batch in the layout DQNLoss reads, with both stacks rebuilt."""
+        data = self.buffer.sample(batch_size)
+        obs = torch.cat(self._walk(data["index"], self.history)[::-1], dim=-3)
+        boot = data["boot"]
+        next_frames = self._walk(boot, self.history - 1)[::-1] + [self._stored["next_frame"][boot]]
+        return TensorDict(
+            {
+                "mental_map": obs,
+                "target": data["target"],
+                "action": data["action"],
+                "steps_to_next_obs": data["steps_to_next_obs"],
+                "next": {
+                    "mental_map": torch.cat(next_frames, dim=-3),
+                    "target": data["target"],
+                    "reward": data["reward"],
+                    "terminated": data["terminated"],
+                    "done": data["terminated"],
+                },
+            },
+            batch_size=[batch_size],
+        )

@@ -1,0 +1,210 @@
+"""DQN training of the visual-search policy with TorchRL collectors, atomic checkpoints and
+resume. A run folder holds `checkpoint.pt` (latest), `policy.pt` (weights only), the CSV log."""
+
+from __future__ import annotations
+
+import functools
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import torch
+from tensordict.nn import TensorDictSequential
+from torchrl.collectors import Collector, MultiSyncCollector
+from torchrl.modules import EGreedyModule
+from torchrl.objectives import DQNLoss, HardUpdate, SoftUpdate
+from torchrl.record.loggers.csv import CSVLogger
+from tqdm import tqdm
+
+from vigil.config import from_dict, to_dict
+from vigil.envs.config import SearchEnvConfig
+from vigil.envs.factory import make_search_env
+
+from .actor import build_actor
+from .augment import random_shift
+from .checkpoint import load_checkpoint, save_checkpoint
+from .config import SearchConfig
+from .replay import COLLECTOR_TRAJ, FrameStackReplay
+
+
+def _env_from_dict(env_config: dict, seed: int):
+    """Module-level factory so worker processes can rebuild the environment."""
+    return make_search_env(from_dict(SearchEnvConfig, env_config), seed=seed)
+
+
+@dataclass
+class EpisodeTracker:
+    """Per-trajectory returns and successes from collector batches."""
+
+    window: int = 100
+    running: dict[int, list[float]] = field(default_factory=dict)
+    finished: list[tuple[float, bool]] = field(default_factory=list)
+
+    def update(self, batch) -> None:
+        traj = batch.get(COLLECTOR_TRAJ).reshape(-1).tolist()
+        reward = batch["next", "reward"].reshape(-1).tolist()
+        success = batch["next", "success"].reshape(-1).tolist()
+        done = batch["next", "done"].reshape(-1).tolist()
+        for t, r, s, d in zip(traj, reward, success, done, strict=True):
+            ret, found = self.running.get(t, [0.0, 0.0])
+            self.running[t] = [ret + r, max(found, float(s))]
+            if d:
+                ret, found = self.running.pop(t)
+                self.finished.append((ret, bool(found)))
+        self.finished = self.finished[-self.window :]
+
+    def summary(self) -> dict[str, float]:
+        if not self.finished:
+            return {}
+        returns, found = zip(*self.finished, strict=True)
+        return {"episode_return": float(np.mean(returns)), "episode_success": float(np.mean(found))}
+
+
+class SearchTrainer:
+    def __init__(self, config: SearchConfig, run_dir: Path) -> None:
+        self.config, self.run_dir = config, Path(run_dir)
+        t = config.train
+        torch.manual_seed(t.seed)
+        self.env = make_search_env(config.env, seed=t.seed)
+        self.actor = build_actor(self.env, config.qnet)
+        self.egreedy = EGreedyModule(
+            self.env.action_spec,
+            t.eps_start,
+            t.eps_end,
+            annealing_num_steps=int(t.total_steps * t.eps_fraction),
+        )
+        self.policy = TensorDictSequential(self.actor, self.egreedy)
+        self.loss = DQNLoss(
+            self.actor,
+            loss_function=t.loss,
+            delay_value=True,
+            double_dqn=t.double_dqn,
+            action_space=self.env.action_spec,
+        )
+        self.loss.make_value_estimator(gamma=t.gamma)
+        self.target_updater = (
+            HardUpdate(self.loss, value_network_update_interval=t.target_update_interval)
+            if t.target_update == "hard"
+            else SoftUpdate(self.loss, tau=t.target_tau)
+        )
+        self.optimizer = torch.optim.Adam(self.loss.parameters(), lr=t.lr)
+        m = config.env.mental_map
+        self.replay = FrameStackReplay(t.replay_size, m.history, m.channels_per_frame, t.gamma, t.n_steps)
+        self.steps = 0
+        self.updates = 0
+        self.history: list[dict[str, float]] = []
+        self.logger = CSVLogger(exp_name="search", log_dir=str(self.run_dir))
+        self._update_debt = 0.0
+
+    @property
+    def checkpoint_path(self) -> Path:
+        return self.run_dir / "checkpoint.pt"
+
+    def save(self) -> None:
+        state = {
+            "actor": self.actor.state_dict(),
+            "loss": self.loss.state_dict(),
+            "egreedy": self.egreedy.state_dict(),
+            "optimizer": self.optimizer.state_dict(),
+            "steps": self.steps,
+            "updates": self.updates,
+            "history": self.history,
+            "config": to_dict(self.config),
+            "torch_rng": torch.get_rng_state(),
+        }
+        save_checkpoint(self.checkpoint_path, state)
+        save_checkpoint(
+            self.run_dir / "policy.pt",
+            {"actor": self.actor.state_dict(), "config": to_dict(self.config), "steps": self.steps},
+        )
+
+    def resume(self) -> None:
+        state = load_checkpoint(self.checkpoint_path)
+        self.actor.load_state_dict(state["actor"])
+        self.loss.load_state_dict(state["loss"])
+        self.egreedy.load_state_dict(state["egreedy"])
+        self.optimizer.load_state_dict(state["optimizer"])
+        self.steps, self.updates, self.history = state["steps"], state["updates"], state["history"]
+        torch.set_rng_state(state["torch_rng"])
+
+    def _collector(self, remaining: int):
+        t = self.config.train
+        if t.workers == 1:
+            return Collector(
+                self.env, self.policy, frames_per_batch=t.frames_per_batch, total_frames=remaining
+            )
+        factory = functools.partial(_env_from_dict, to_dict(self.config.env))
+        makers = [functools.partial(factory, t.seed * 1000 + self.steps + k) for k in range(t.workers)]
+        return MultiSyncCollector(
+            makers, self.policy, frames_per_batch=t.frames_per_batch, total_frames=remaining
+        )
+
+    def _learn(self, frames: int) -> float | None:
+        t = self.config.train
+        if len(self.replay) < max(t.learning_starts, t.batch_size):
+            return None
+        self._update_debt += frames * t.updates_per_step
+        losses = []
+        while self._update_debt >= 1.0:
+            self._update_debt -= 1.0
+            sample = self.replay.sample(t.batch_size)
+            if t.random_shift:
+                sample["mental_map"] = random_shift(sample["mental_map"], t.random_shift)
+                sample["next", "mental_map"] = random_shift(sample["next", "mental_map"], t.random_shift)
+            loss = self.loss(sample)["loss"]
+            self.optimizer.zero_grad()
+            loss.backward()
+            torch.nn.utils.clip_grad_norm_(self.loss.parameters(), t.grad_clip)
+            self.optimizer.step()
+            self.target_updater.step()
+            self.updates += 1
+            losses.append(float(loss))
+        return float(np.mean(losses)) if losses else None
+
+    def train(self, progress: bool = True) -> Path:
+        t = self.config.train
+        remaining = t.total_steps - self.steps
+        if remaining <= 0:
+            return self.run_dir / "policy.pt"
+        collector = self._collector(remaining)
+        tracker = EpisodeTracker()
+        start, next_checkpoint = time.time(), self.steps + t.checkpoint_every
+        bar = tqdm(
+            total=t.total_steps, initial=self.steps, disable=not progress, unit="step", desc="train-search"
+        )
+        try:
+            for batch in collector:
+                frames = batch.numel()
+                self.replay.extend(batch)
+                self.egreedy.step(frames)
+                self.steps += frames
+                tracker.update(batch)
+                loss = self._learn(frames)
+                if t.workers > 1:
+                    collector.update_policy_weights_()
+                record = {
+                    "step": self.steps,
+                    "epsilon": float(self.egreedy.eps),
+                    **tracker.summary(),
+                    "steps_per_s": frames / max(1e-9, time.time() - start),
+                }
+                start = time.time()
+                if loss is not None:
+                    record["loss"] = loss
+                self.history.append(record)
+                for key, value in record.items():
+                    if key != "step":
+                        self.logger.log_scalar(key, value, step=self.steps)
+                bar.update(frames)
+                bar.set_postfix(
+                    {k: round(v, 3) for k, v in record.items() if k in ("episode_success", "loss")}
+                )
+                if self.steps >= next_checkpoint:
+                    self.save()
+                    next_checkpoint += t.checkpoint_every
+        finally:
+            collector.shutdown()
+            bar.close()
+        self.save()
+        return self.run_dir / "policy.pt"

@@ -1,0 +1,83 @@
+"""The visual-search environment: specs, the paper's reward, seeded resets, episode ends."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch
+from torchrl.envs.utils import check_env_specs
+
+from vigil.config import from_dict, replace
+from vigil.envs.config import RewardConfig, SearchEnvConfig
+from vigil.envs.factory import make_search_env
+from vigil.envs.visual_search import SearchAction, search_reward
+from vigil.policies.baselines import OracleSearcher
+from vigil.policies.evaluate import eval_seed, run_episode
+
+SMALL = {"mental_map": {"history": 4, "size": 32}}
+
+
+@pytest.fixture(scope="module")
+def env():
+    made = make_search_env(from_dict(SearchEnvConfig, SMALL), seed=1)
+    yield made
+    made.robot.close()
+
+
+def _step(env, td, action: SearchAction):
+    td["action"] = torch.nn.functional.one_hot(torch.tensor(int(action)), len(SearchAction))
+    return env.step(td)["next"]
+
+
+def test_env_specs_hold(env):
+    check_env_specs(env)
+
+
+@pytest.mark.parametrize(
+    "score, expected", [(0.0, -0.1), (0.3, -0.1), (0.31, 50 * 0.31**5), (0.8, 50 * 0.8**5), (1.0, 50.0)]
+)
+def test_reward_follows_the_paper_at_its_edges(score, expected):
+    assert search_reward(score, RewardConfig()) == pytest.approx(expected)
+
+
+def test_reset_is_reproducible_by_seed_and_within_bounds(env):
+    first = env.reset(env.reset_input(4242))
+    pose_first, target_first = env.robot.pan_tilt.angles(), env.target
+    env.reset(env.reset_input(77))
+    second = env.reset(env.reset_input(4242))
+    assert env.target == target_first and env.target in env.targets
+    assert torch.equal(first["mental_map"], second["mental_map"])
+    assert env.robot.pan_tilt.angles() == pytest.approx(pose_first, abs=1e-3)
+    pans, tilts = [], []
+    for seed in range(8):
+        env.reset(env.reset_input(seed))
+        pan, tilt = env.robot.pan_tilt.angles()
+        pans.append(pan)
+        tilts.append(tilt)
+    low_pan, high_pan = env.robot.pan_tilt.pan_limits
+    low_tilt, high_tilt = env.robot.pan_tilt.tilt_limits
+    assert all(low_pan - 1e-3 <= p <= high_pan + 1e-3 for p in pans) and len(set(np.round(pans, 3))) > 4
+    assert all(low_tilt - 1e-3 <= t <= high_tilt + 1e-3 for t in tilts)
+
+
+def test_training_episodes_last_exactly_the_configured_steps(env):
+    td = env.reset(env.reset_input(10))
+    oracle = OracleSearcher()
+    for step in range(1, env.config.episode_steps + 1):
+        td = _step(env, td, oracle.act(env, td))
+        assert bool(td["done"]) == (step == env.config.episode_steps), step
+    assert bool(td["truncated"]) and not bool(td["terminated"])
+
+
+def test_evaluation_episodes_end_on_success():
+    config = replace(from_dict(SearchEnvConfig, SMALL), {"mode": "eval"})
+    env = make_search_env(config, seed=0)
+    results = [run_episode(env, OracleSearcher(), eval_seed(k)) for k in range(6)]
+    assert any(r.success and r.steps < config.episode_steps for r in results)
+    winner = next(r for r in results if r.success)
+    td = env.reset(env.reset_input(winner.seed))
+    oracle = OracleSearcher()
+    for _ in range(winner.steps):
+        td = _step(env, td, oracle.act(env, td))
+    assert bool(td["success"]) and bool(td["terminated"]) and bool(td["done"])
+    env.robot.close()

@@ -1,0 +1,68 @@
+"""The frame-stack replay rebuilds exactly the mental maps the environment produced."""
+
+from __future__ import annotations
+
+import pytest
+import torch
+from torchrl.collectors import Collector
+
+from vigil.config import from_dict
+from vigil.envs.config import SearchEnvConfig
+from vigil.envs.factory import make_search_env
+from vigil.policies.replay import FrameStackReplay
+
+
+@pytest.fixture(scope="module")
+def collected():
+    config = from_dict(SearchEnvConfig, {"episode_steps": 12, "mental_map": {"history": 5, "size": 32}})
+    env = make_search_env(config, seed=3)
+    collector = Collector(env, None, frames_per_batch=30, total_frames=90)
+    batches = [b.clone() for b in collector]
+    collector.shutdown()
+    return batches
+
+
+def test_stacks_rebuilt_from_single_frames_match_the_environment(collected):
+    replay = FrameStackReplay(capacity=1000, history=5, channels_per_frame=1, gamma=0.9, n_steps=1)
+    for batch in collected:
+        replay.extend(batch)
+    flat = torch.cat([b.reshape(-1) for b in collected])
+    for index in range(len(flat)):
+        obs = torch.cat(replay._walk(torch.tensor([index]), 5)[::-1], dim=-3)[0]
+        assert torch.equal(obs, flat[index]["mental_map"]), index
+
+
+def test_sampled_next_stacks_match_and_n_step_rewards_add_up(collected):
+    gamma = 0.9
+    replay = FrameStackReplay(capacity=1000, history=5, channels_per_frame=1, gamma=gamma, n_steps=3)
+    for batch in collected:
+        replay.extend(batch)
+    flat = torch.cat([b.reshape(-1) for b in collected])
+    sample = replay.sample(64)
+    stored = replay._stored
+    data = replay.buffer.sample(64)
+    for row in range(64):
+        i, b = int(data["index"][row]), int(data["boot"][row])
+        steps = int(data["steps_to_next_obs"][row])
+        assert b == i + steps - 1
+        expected = sum(gamma**k * float(flat[i + k]["next", "reward"]) for k in range(steps))
+        assert float(data["reward"][row]) == pytest.approx(expected, abs=1e-4)
+    assert stored["frame"].shape[1:] == (1, 32, 32)
+    assert sample["next", "mental_map"].shape == (64, 5, 32, 32)
+
+
+def test_overwritten_predecessors_read_as_empty_frames(collected):
+    replay = FrameStackReplay(capacity=40, history=5, channels_per_frame=1, gamma=0.9)
+    for batch in collected:
+        replay.extend(batch)
+    flat = torch.cat([b.reshape(-1) for b in collected])
+    for slot in range(40):
+        uid = int(replay._stored["uid"][slot])
+        obs = torch.cat(replay._walk(torch.tensor([slot]), 5)[::-1], dim=-3)[0]
+        expected = flat[uid]["mental_map"].clone()
+        step = int(flat[uid]["step_count"])
+        for k in range(5):
+            older = uid - (4 - k)
+            if older < 90 - 40 and k < 4 and step - (4 - k) >= 0:
+                expected[k] = 0
+        assert torch.equal(obs, expected), slot

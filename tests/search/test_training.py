@@ -1,0 +1,39 @@
+"""A short DQN run: finite loss, a checkpoint, and a resume that continues it."""
+
+from __future__ import annotations
+
+import math
+
+from vigil.policies.checkpoint import load_checkpoint
+from vigil.policies.config import load_search_config
+from vigil.policies.train import SearchTrainer
+
+SHORT = {
+    "env.mental_map.history": 4,
+    "env.mental_map.size": 48,
+    "train.total_steps": 200,
+    "train.learning_starts": 50,
+    "train.replay_size": 1000,
+    "train.frames_per_batch": 50,
+    "train.checkpoint_every": 100,
+    "train.updates_per_step": 0.25,
+}
+
+
+def test_short_run_learns_checkpoints_and_resumes(tmp_path):
+    config = load_search_config("search/fast", SHORT)
+    trainer = SearchTrainer(config, tmp_path)
+    trainer.train(progress=False)
+    state = load_checkpoint(tmp_path / "checkpoint.pt")
+    assert state["steps"] == 200 and trainer.updates > 0
+    losses = [h["loss"] for h in state["history"] if "loss" in h]
+    assert losses and all(math.isfinite(v) for v in losses)
+    epsilon = float(trainer.egreedy.eps)
+
+    longer = load_search_config("search/fast", {**SHORT, "train.total_steps": 300})
+    resumed = SearchTrainer(longer, tmp_path)
+    resumed.resume()
+    assert resumed.steps == 200 and float(resumed.egreedy.eps) == epsilon
+    resumed.train(progress=False)
+    assert resumed.steps == 300 and resumed.updates > trainer.updates
+    assert (tmp_path / "policy.pt").is_file()

@@ -1,0 +1,96 @@
+"""`vigil eval-search`: evaluate the visual-search policy as the paper does (a fixed budget
+of steps per searcher: random, scripted sweep, trained, privileged oracle) and write the
+table, JSON and charts under benchmarks/results/."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from .overrides import add_set_argument, parse_overrides
+
+DEFAULT_POLICY = Path("policies/weights/search.pt")
+
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser(
+        "eval-search", help="evaluate visual search against baselines", description=__doc__
+    )
+    parser.add_argument("--policy", type=Path, default=DEFAULT_POLICY, help="policy.pt from train-search")
+    parser.add_argument("--steps", type=int, default=100_000, help="step budget per searcher")
+    parser.add_argument(
+        "--searchers",
+        default="oracle,random,sweep,trained",
+        help="comma-separated subset of oracle,random,sweep,trained",
+    )
+    parser.add_argument("--out", type=Path, default=Path("benchmarks/results"), help="results folder")
+    parser.add_argument(
+        "--train-log",
+        type=Path,
+        default=None,
+        help="checkpoint.pt of the training run, for the learning curve",
+    )
+    add_set_argument(parser)
+    parser.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    import time
+
+    from vigil.bench import write_result
+    from vigil.config import from_dict, replace
+    from vigil.envs.factory import make_search_env
+    from vigil.policies.actor import build_actor
+    from vigil.policies.baselines import GreedyQSearcher, OracleSearcher, RandomSearcher, SweepSearcher
+    from vigil.policies.checkpoint import load_checkpoint
+    from vigil.policies.config import SearchConfig
+    from vigil.policies.evaluate import evaluate
+    from vigil.policies.report import plot_learning_curve, plot_success_curves, table
+
+    names = [n.strip() for n in args.searchers.split(",") if n.strip()]
+    known = {"oracle": OracleSearcher, "random": RandomSearcher, "sweep": SweepSearcher, "trained": None}
+    unknown = sorted(set(names) - set(known))
+    if unknown:
+        raise SystemExit(f"eval-search: unknown searcher(s) {', '.join(unknown)}; valid: {', '.join(known)}")
+    state = load_checkpoint(args.policy) if "trained" in names else None
+    config = from_dict(SearchConfig, state["config"]) if state else SearchConfig()
+    config = replace(config, {"env.mode": "eval", **parse_overrides(args.overrides)})
+    env = make_search_env(config.env, seed=0)
+    searchers = []
+    for name in names:
+        if name == "trained":
+            actor = build_actor(env, config.qnet)
+            actor.load_state_dict(state["actor"])
+            searchers.append(GreedyQSearcher(actor.eval()))
+        else:
+            searchers.append(known[name]())
+    start = time.time()
+    results = evaluate(env, searchers, args.steps)
+    wall = time.time() - start
+    summaries = {name: result.summary() for name, result in results.items()}
+    args.out.mkdir(parents=True, exist_ok=True)
+    markdown = table(summaries)
+    (args.out / "visual_search.md").write_text(markdown + "\n")
+    plot_success_curves(results, args.out / "visual_search_success.png")
+    train_state = load_checkpoint(args.train_log) if args.train_log else state
+    history = train_state.get("history", []) if train_state else []
+    if history:
+        plot_learning_curve(history, args.out / "visual_search_learning.png")
+    train_rates = [h["steps_per_s"] for h in history if "steps_per_s" in h]
+    total_eval_steps = sum(s["steps"] for s in summaries.values())
+    write_result(
+        "visual_search",
+        {
+            "policies": summaries,
+            "eval_steps": args.steps,
+            "train_env_steps": state["steps"] if state else 0,
+            "train_wall_h": (sum(1.0 / r * 100 for r in train_rates) / 3600.0) if train_rates else 0.0,
+            "env_steps_per_s": total_eval_steps / wall,
+            "config": config.env.robot_config,
+            "policy": str(args.policy),
+        },
+        args.out,
+    )
+    print(markdown)
+    print(f"wrote {args.out}/visual_search.json, .md and charts")
+    return 0
