@@ -94,7 +94,7 @@ def run_fault_case(transport: str, fault: Fault, directory: Path, udp_port: int)
     with base_pair(config) as (emulator, driver):
         try:
             driver.set_velocity(*CRUISE)
-            _wait(lambda: emulator.moving, 1.0)
+            _wait(lambda: emulator.body.moving, 1.0)
             time.sleep(0.3)
             if fault is Fault.NOMINAL:
                 started = time.monotonic()
@@ -102,8 +102,8 @@ def run_fault_case(transport: str, fault: Fault, directory: Path, udp_port: int)
             else:
                 emulator.inject(fault)
                 started = emulator.fault_at
-            if _wait(lambda: not emulator.moving, STOP_WAIT):
-                stop_s, stop_reason = emulator.stopped_at - started, emulator.stop_reason
+            if _wait(lambda: not emulator.body.moving, STOP_WAIT):
+                stop_s, stop_reason = emulator.body.stopped_at - started, emulator.body.stop_reason
             time.sleep(config.serial.base.link_timeout)
             try:
                 driver.set_velocity(*CRUISE)
@@ -113,7 +113,7 @@ def run_fault_case(transport: str, fault: Fault, directory: Path, udp_port: int)
             cleared = time.monotonic()
             if _wait(lambda: driver.link.healthy, RECOVER_WAIT):
                 driver.set_velocity(*CRUISE)
-                recovered = _wait(lambda: emulator.moving, 0.5)
+                recovered = _wait(lambda: emulator.body.moving, 0.5)
                 recover_s = time.monotonic() - cleared
             driver.stop()
         except HardwareError as exc:
@@ -133,7 +133,7 @@ def probe_signature_rejection(transport: str, directory: Path, udp_port: int, fr
     config = hil_config(directory, transport, udp_port)
     link = config.serial.base
     with base_pair(config) as (emulator, driver):
-        accepted_before = emulator.setpoints
+        accepted_before = emulator.body.commands
         driver.link.close()  # keep the genuine host quiet while the forger talks
         forger = MavEndpoint(common(), open_transport(link.port, link.baud), link.system_id,
                              link.component_id)
@@ -146,8 +146,8 @@ def probe_signature_rejection(transport: str, directory: Path, udp_port: int, fr
             time.sleep(0.2)
         finally:
             forger.transport.close()
-        accepted = emulator.setpoints - accepted_before
-        moved = emulator.moving or emulator.stopped_at is not None
+        accepted = emulator.body.commands - accepted_before
+        moved = emulator.body.moving or emulator.body.stopped_at is not None
     return 0.0 if moved else 1.0 - accepted / (2 * frames)
 
 
@@ -165,14 +165,14 @@ def command_round_trip(transport: str, directory: Path, udp_port: int, baud: int
                                      1e6 / config.serial.base.telemetry_hz)
             times.append((time.perf_counter() - started) * 1000)
         burst = 200
-        before = emulator.setpoints
+        before = emulator.body.commands
         started = time.perf_counter()
         sender = threading.Thread(target=lambda: [driver.link.send(driver.setpoint_message(0.0, 0.0))
                                                   for _ in range(burst)])
         sender.start()
-        _wait(lambda: emulator.setpoints - before >= burst, 10.0, period=0.001)
+        _wait(lambda: emulator.body.commands - before >= burst, 10.0, period=0.001)
         elapsed = time.perf_counter() - started
         sender.join()
-        received = emulator.setpoints - before
+        received = emulator.body.commands - before
     return {"round_trip_ms": statistics.median(times), "round_trip_max_ms": max(times),
             "setpoints_per_s": received / elapsed}

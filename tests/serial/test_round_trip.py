@@ -28,10 +28,10 @@ def robot(robot_config, emulators):
 def test_base_drives_and_reports_odometry(robot, emulators):
     end = robot.base.drive(0.4, 0.0, 0.5)
     assert end.x == pytest.approx(0.2, abs=0.03) and abs(end.y) < 1e-3
-    assert emulators.base.x == pytest.approx(0.2, abs=0.02)
+    assert emulators.base.body.x == pytest.approx(0.2, abs=0.02)
     turned = robot.base.drive(0.0, 1.0, 0.5)
     assert turned.yaw == pytest.approx(0.5, abs=0.06)
-    assert not emulators.base.moving
+    assert not emulators.base.body.moving
 
 
 def test_base_velocity_is_body_frame_with_counter_clockwise_yaw(robot, emulators):
@@ -47,11 +47,11 @@ def test_base_is_armed_by_command_long_and_disarmed_on_close(robot_config, emula
 
 
 def test_limits_are_checked_before_anything_is_sent(robot, emulators):
-    before = emulators.base.setpoints
+    before = emulators.base.body.commands
     with pytest.raises(LimitError, match=r"\[base\] v=2 m/s is outside the limit"):
         robot.base.set_velocity(2.0, 0.0)
     time.sleep(0.02)
-    assert emulators.base.setpoints - before <= 1  # at most a streamed zero setpoint
+    assert emulators.base.body.commands - before <= 1  # at most a streamed zero setpoint
 
 
 def test_pan_tilt_reaches_angles_over_gimbal_v2(robot, emulators):
@@ -90,34 +90,34 @@ def test_estop_stops_the_base_and_blocks_motion_until_reset(robot, emulators):
     robot.estop()
     assert robot.base.state is DeviceState.ESTOPPED
     time.sleep(0.05)
-    assert not emulators.base.moving
+    assert not emulators.base.body.moving
     with pytest.raises(EmergencyStopError, match=r"\[base\] e-stopped"):
         robot.base.set_velocity(0.1, 0.0)
     robot.base.reset_estop()
     robot.base.set_velocity(0.1, 0.0)
     time.sleep(0.05)
-    assert emulators.base.moving
+    assert emulators.base.body.moving
 
 
 def test_setpoints_are_streamed_so_a_long_drive_is_not_cut_by_the_watchdog(signed_config):
     with base_pair(signed_config) as (emulator, driver):
         driver.set_velocity(0.2, 0.0)
         time.sleep(1.2)  # longer than the 0.5 s command watchdog
-        assert emulator.moving
+        assert emulator.body.moving
         driver.stop()
 
 
-def test_host_crash_stops_the_base_by_the_device_watchdog(signed_config):
+def test_host_crash_stops_the_base_within_the_watchdog_time(signed_config):
     with base_pair(signed_config) as (emulator, driver):
         driver.set_velocity(0.2, 0.0)
         time.sleep(0.2)
         driver.link.close()  # the host process dies: nothing more is sent
         crashed_at = time.monotonic()
-        while emulator.moving and time.monotonic() - crashed_at < 2.0:
+        while emulator.body.moving and time.monotonic() - crashed_at < 2.0:
             time.sleep(0.01)
-        assert not emulator.moving
+        assert not emulator.body.moving
         watchdog = signed_config.serial.base.command_timeout
-        assert emulator.stopped_at - emulator.last_setpoint_at <= watchdog + 0.03
+        assert emulator.body.stopped_at - emulator.body.last_command_at <= watchdog + 0.01
 
 
 def test_a_missing_device_fails_connect_naming_device_and_port(unsigned_config):
