@@ -37,3 +37,10 @@ def test_short_run_learns_checkpoints_and_resumes(tmp_path):
     resumed.train(progress=False)
     assert resumed.steps == 300 and resumed.updates > trainer.updates
     assert (tmp_path / "policy.pt").is_file()
+
+
+def test_two_worker_processes_collect_for_training(tmp_path):
+    config = load_search_config("search/fast", {**SHORT, "train.workers": 2, "train.total_steps": 100})
+    trainer = SearchTrainer(config, tmp_path)
+    trainer.train(progress=False)
+    assert trainer.steps == 100 and len(trainer.replay) == 100 and trainer.updates > 0

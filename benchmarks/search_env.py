@@ -1,0 +1,81 @@
+"""Visual-search environment throughput with SimDetector at 84x84.
+
+Measured side by side in one run: the bare HAL loop (the same actions and camera reads,
+no detector, mental map or TorchRL), one environment, and a MultiSyncCollector over two
+worker processes. Run alone on the machine: `python benchmarks/search_env.py`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import functools
+import time
+
+import numpy as np
+from torchrl.collectors import MultiSyncCollector
+
+from vigil.bench import write_result
+from vigil.config import to_dict
+from vigil.envs.config import SearchEnvConfig
+from vigil.envs.factory import make_search_env
+from vigil.envs.visual_search import SearchAction
+from vigil.policies.train import _env_from_dict
+
+
+def hal_loop_rate(env, steps: int) -> float:
+    rng = np.random.default_rng(0)
+    env.reset()
+    start = time.perf_counter()
+    for _ in range(steps):
+        env.apply(SearchAction(int(rng.integers(len(SearchAction)))))
+        env.robot.camera.read()
+    return steps / (time.perf_counter() - start)
+
+
+def env_rate(env, steps: int) -> float:
+    td = env.reset()
+    env.rollout(50, break_when_any_done=False)  # warm up
+    start = time.perf_counter()
+    env.rollout(steps, break_when_any_done=False, tensordict=td)
+    return steps / (time.perf_counter() - start)
+
+
+def collector_rate(config: SearchEnvConfig, workers: int, steps: int) -> float:
+    makers = [functools.partial(_env_from_dict, to_dict(config), k) for k in range(workers)]
+    collector = MultiSyncCollector(makers, None, frames_per_batch=200, total_frames=steps + 400)
+    batches = iter(collector)
+    next(batches)  # workers start and compile shaders
+    next(batches)
+    start, collected = time.perf_counter(), 0
+    for batch in batches:
+        collected += batch.numel()
+    rate = collected / (time.perf_counter() - start)
+    collector.shutdown()
+    return rate
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--steps", type=int, default=2000)
+    parser.add_argument("--workers", type=int, default=2)
+    args = parser.parse_args()
+    config = SearchEnvConfig()
+    env = make_search_env(config, seed=0)
+    hal = hal_loop_rate(env, args.steps)
+    single = env_rate(env, args.steps)
+    env.robot.close()
+    multi = collector_rate(config, args.workers, args.steps)
+    result = {"hal_loop_steps_per_s": round(hal, 1), "env_steps_per_s": round(single, 1),
+              f"collector_{args.workers}_workers_steps_per_s": round(multi, 1),
+              "env_over_hal": round(single / hal, 3), "config": config.robot_config,
+              "mental_map": to_dict(config.mental_map), "steps": args.steps}
+    path = write_result("search_env", result)
+    print(f"{'loop':>28} {'steps/s':>9}")
+    print(f"{'bare HAL (baseline)':>28} {hal:>9.1f}")
+    print(f"{'VisualSearchEnv':>28} {single:>9.1f}")
+    print(f"{f'MultiSyncCollector x{args.workers}':>28} {multi:>9.1f}")
+    print(f"wrote {path}")
+
+
+if __name__ == "__main__":
+    main()
