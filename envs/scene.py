@@ -38,20 +38,27 @@ class StaticScene:
 class SimScene:
     """The SAPIEN lab of a simulated robot (`robot.world`)."""
 
+    LID_OPEN = 0.5  # rad; objects in a toolbox whose lid is open less than this cannot be seen
+
     def __init__(self, robot: Robot) -> None:
         if not hasattr(robot, "world"):
             raise ValueError("SimScene needs a simulated robot (backend: sim)")
         self.world = robot.world
 
+    def _findable(self) -> list[str]:
+        """Active objects, less those inside the closed toolbox."""
+        closed = self.world.lid_angle() < self.LID_OPEN
+        hidden = {p.name for p in self.world.layout.movables if p.region < 0 and closed}
+        return [n for n in self.world.layout.active_names if n not in hidden]
+
     def reset(self, seed: int) -> tuple[str, ...]:
-        layout = self.world.reset(seed)
-        return tuple(sorted({name.rsplit("_", 1)[0] for name in layout.active_names}))
+        """Lay out the lab; returns the classes that can be found by looking."""
+        self.world.reset(seed)
+        return tuple(sorted({n.rsplit("_", 1)[0] for n in self._findable()}))
 
     def position_of(self, label: str) -> np.ndarray | None:
         base = self.world.base_pose().position
-        matches = [
-            self.world.objects[n].pose for n in self.world.layout.active_names if n.rsplit("_", 1)[0] == label
-        ]
+        matches = [self.world.objects[n].pose for n in self._findable() if n.rsplit("_", 1)[0] == label]
         if not matches:
             return None
         nearest = min(matches, key=lambda p: float(np.linalg.norm(p.position[:2] - base[:2])))
