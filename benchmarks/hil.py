@@ -15,16 +15,20 @@ from .provenance import RESULTS, commit, machine
 
 BAUDS = (57600, 115200)
 TRANSPORTS = ("pty", "udp")
+PROTOCOL_FAULTS = {"mavlink": tuple(Fault),  # ARCOS has no signing: no bad-signature case
+                   "arcos": tuple(f for f in Fault if f is not Fault.BAD_SIGNATURE)}
 TARGET_STOP_S = 0.5  # issue 6: the base stops within 0.5 s of its last command
 
 
 def run(udp_port: int = 14650, samples: int = 30, out: Path = RESULTS / "hil.json") -> dict:
-    """Run every case one after another (about 30 s) and write the results to `out`."""
+    """Run every case one after another (about 40 s) and write the results to `out`."""
     ports = iter(range(udp_port, udp_port + 3 * 100, 3))
     with tempfile.TemporaryDirectory(prefix="vigil-hil-") as tmp:
         work = Path(tmp)
-        cases = [run_fault_case(transport, fault, work / f"{transport}-{fault}", next(ports))
-                 for transport in TRANSPORTS for fault in Fault]
+        cases = [run_fault_case(transport, fault, work / f"{protocol}-{transport}-{fault}", next(ports),
+                                protocol)
+                 for protocol, faults in PROTOCOL_FAULTS.items() for transport in TRANSPORTS
+                 for fault in faults]
         for case in cases:  # keep the temporary folder's name out of the committed results
             case.error = case.error.replace(str(work), "<work>")
         rejected = min(probe_signature_rejection(transport, work / f"probe-{transport}", next(ports))
@@ -39,7 +43,8 @@ def run(udp_port: int = 14650, samples: int = 30, out: Path = RESULTS / "hil.jso
         "target_stop_s": TARGET_STOP_S,
         "commit": commit(),
         "machine": machine(),
-        "config": {"base": "configs/backend/serial.yaml (base link), signed, loopback",
+        "config": {"base": "configs/backend/serial.yaml base link on loopback; MAVLink signed, "
+                           "ARCOS at its 10 Hz SIP cycle",
                    "latency_samples": samples},
     }
     write_json_atomic(out, result)
@@ -48,13 +53,13 @@ def run(udp_port: int = 14650, samples: int = 30, out: Path = RESULTS / "hil.jso
 
 def table(result: dict) -> str:
     """The results as a plain-text table."""
-    lines = [f"{'transport':9} {'fault':17} {'stop_s':>7} {'<=0.5':>5} {'crashed':>7} {'recovered':>9} "
+    lines = [f"{'protocol':8} {'transport':9} {'fault':17} {'stop_s':>7} {'<=0.5':>5} {'crashed':>7} {'recovered':>9} "
              f"{'damaged':>7} {'rejected':>8}  stopped by"]
     for case in result["cases"]:
         stop = case["stop_s"]
         stop_text = "None" if stop is None else f"{stop:.3f}"
         lines.append(
-            f"{case['transport']:9} {case['fault']:17} {stop_text:>7} "
+            f"{case['protocol']:8} {case['transport']:9} {case['fault']:17} {stop_text:>7} "
             f"{'yes' if stop is not None and stop <= TARGET_STOP_S else 'NO':>5} "
             f"{str(case['crashed']):>7} {str(case['recovered']):>9} {case['frames_damaged']:7d} "
             f"{case['frames_rejected']:8d}  {case['stop_reason']}")

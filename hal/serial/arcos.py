@@ -19,11 +19,12 @@ from .transport import Transport
 
 HEADER = b"\xfa\xfb"
 ARG_INT, ARG_NEGATIVE_INT = 0x3B, 0x1B
-COMMANDS = {"SYNC0": 0, "SYNC1": 1, "SYNC2": 2, "OPEN": 1, "CLOSE": 2, "ENABLE": 4, "VEL": 11,
-            "RVEL": 21, "STOP": 29, "E_STOP": 55}
-PULSE = 0  # same number as SYNC0: before OPEN it is SYNC0, after it the keep-alive
-COMMAND_NAMES = {0: "PULSE", 1: "OPEN", 2: "CLOSE", 4: "ENABLE", 11: "VEL", 21: "RVEL", 29: "STOP",
-                 55: "E_STOP"}
+# Client command numbers. 0-2 are SYNC0-SYNC2 during the handshake; once open, 0 is PULSE (the
+# keep-alive), 1 OPEN and 2 CLOSE.
+SYNC = (0, 1, 2)
+PULSE, OPEN, CLOSE, ENABLE, VEL, RVEL, STOP, E_STOP = 0, 1, 2, 4, 11, 21, 29, 55
+OPEN_COMMANDS = {PULSE: "PULSE", OPEN: "OPEN", CLOSE: "CLOSE", ENABLE: "ENABLE", VEL: "VEL",
+                 RVEL: "RVEL", STOP: "STOP", E_STOP: "E_STOP"}
 SIP_STOPPED, SIP_MOVING = 0x32, 0x33
 ANGLE_UNIT = 2 * math.pi / 4096  # rad per THPOS unit
 POSITION_WRAP = 1 << 15  # XPOS and YPOS are 15-bit millimetre counters
@@ -142,7 +143,7 @@ class ArcosCodec:
     def _kind(self, body: bytes) -> str:
         if self.client:
             return "SIP" if body[0] & 0xF0 == 0x30 else f"SYNC{body[0]}"
-        return COMMAND_NAMES.get(body[0], f"COMMAND_{body[0]}")
+        return "COMMAND"  # what a command number means depends on the server's state
 
 
 class ArcosLink(DeviceLink):
@@ -164,11 +165,13 @@ class ArcosLink(DeviceLink):
         return message.kind
 
     def _on_open(self) -> None:
-        for number in (COMMANDS["SYNC0"], COMMANDS["SYNC1"], COMMANDS["SYNC2"]):
+        """CLOSE first, in case the robot is still open from an earlier connection."""
+        self._codec.send(command(CLOSE))
+        for number in SYNC:
             self._codec.send(command(number))
             deadline = time.monotonic() + self.config.reply_timeout
             while not any(p.kind == f"SYNC{number}" for p in self._codec.receive(self.config.poll_period)):
                 if time.monotonic() > deadline:
                     raise OSError(f"no SYNC{number} echo within {self.config.reply_timeout:.2f} s")
-        self._codec.send(command(COMMANDS["OPEN"]))
-        self._codec.send(command(COMMANDS["ENABLE"], 1))
+        self._codec.send(command(OPEN))
+        self._codec.send(command(ENABLE, 1))

@@ -51,11 +51,13 @@ class LinkConfig:
 
 @dataclass(frozen=True)
 class BaseLinkConfig(LinkConfig):
-    """Base over MAVLink: body-frame velocity setpoints streamed while the link is healthy."""
+    """Base over MAVLink (an autopilot) or ARCOS (the Pioneer's own protocol, unsigned):
+    velocity commands streamed while the link is healthy. For ARCOS the ids are unused and
+    telemetry_hz should match the robot's SIP cycle (10 Hz)."""
 
     port: str = "/dev/ttyUSB0"
     target_component: int = 1  # MAV_COMP_ID_AUTOPILOT1
-    driver: Literal["mavlink"] = "mavlink"
+    driver: Literal["mavlink", "arcos"] = "mavlink"
     setpoint_hz: float = 20.0  # rate the current setpoint is re-sent at
     command_timeout: float = 0.5  # s: the device stops when no setpoint arrives for this long
 

@@ -18,11 +18,10 @@ from ..config import RobotConfig, load_robot_config
 from ..errors import HardwareError
 from ..interfaces import WallClock
 from .dialect import common
-from .emulators import loopback_config
-from .emulators.base import BaseEmulator
+from .emulators import loopback_config, make_base_emulator
 from .endpoint import MavEndpoint, read_signing_key
 from .faults import Fault
-from .mavlink_base import MavlinkBase
+from .robot import build_base
 from .transport import open_transport
 
 CRUISE = (0.3, 0.2)  # (v, omega) driven before each fault
@@ -34,6 +33,7 @@ RECOVER_WAIT = 3.0  # s: longest wait for the link to come back
 class FaultCaseResult:
     transport: str
     fault: str
+    protocol: str  # mavlink or arcos
     stop_s: float | None  # fault (or stop command) to standstill; None if it never stopped
     crashed: bool  # an exception other than a HardwareError, or a dead link worker
     recovered: bool  # after the fault cleared, the base moved again on a new command
@@ -48,13 +48,16 @@ class FaultCaseResult:
 
 
 def hil_config(directory: Path, transport: str, udp_port: int, baud: int | None = None,
-               line_rate: bool = False) -> RobotConfig:
-    """Serial config on loopback with a fresh signing key in `directory` (pty links there too)."""
+               line_rate: bool = False, protocol: str = "mavlink") -> RobotConfig:
+    """Serial config on loopback with a fresh signing key in `directory` (pty links there too);
+    `protocol` picks the base driver (ARCOS is unsigned and runs at its 10 Hz SIP cycle)."""
     directory.mkdir(parents=True, exist_ok=True)
     key_file = directory / "signing.key"
     key_file.write_text(secrets.token_hex(32))
-    overrides: dict = {"serial.signing_key_file": str(key_file),
+    overrides: dict = {"serial.signing_key_file": str(key_file), "serial.base.driver": protocol,
                        "serial.emulator.emulate_line_rate": line_rate}
+    if protocol == "arcos":
+        overrides["serial.base.telemetry_hz"] = 10.0
     if baud is not None:
         overrides["serial.base.baud"] = baud
     config = replace(load_robot_config("backend/serial"), overrides)
@@ -64,10 +67,9 @@ def hil_config(directory: Path, transport: str, udp_port: int, baud: int | None 
 @contextlib.contextmanager
 def base_pair(config: RobotConfig):
     """A started base emulator and a connected base driver on `config.serial.base`."""
-    serial = config.serial
-    key = read_signing_key(serial.signing_key_file)
-    emulator = BaseEmulator(serial.base, serial.emulator, key, serial.signing_link_id).start()
-    driver = MavlinkBase("base", WallClock(), config.base, serial.base, key, serial.signing_link_id)
+    key = read_signing_key(config.serial.signing_key_file)
+    emulator = make_base_emulator(config, key).start()
+    driver = build_base(config, key, WallClock())
     try:
         driver.connect()
         yield emulator, driver
@@ -86,9 +88,10 @@ def _wait(condition: Callable[[], bool], timeout: float, period: float = 0.005) 
     return True
 
 
-def run_fault_case(transport: str, fault: Fault, directory: Path, udp_port: int) -> FaultCaseResult:
+def run_fault_case(transport: str, fault: Fault, directory: Path, udp_port: int,
+                   protocol: str = "mavlink") -> FaultCaseResult:
     """Cruise, apply `fault` (NOMINAL: an ordinary stop()), time the stop, clear it, try again."""
-    config = hil_config(directory, transport, udp_port)
+    config = hil_config(directory, transport, udp_port, protocol=protocol)
     crashed, error, stop_s, recover_s, recovered = False, "", None, None, False
     stop_reason = "did not stop"
     with base_pair(config) as (emulator, driver):
@@ -123,7 +126,7 @@ def run_fault_case(transport: str, fault: Fault, directory: Path, udp_port: int)
         crashed = crashed or not driver.link.worker_alive
         device, host = emulator.frame_counters(), driver.link.frame_counters()
     rejected = sum(c.bad_crc + c.bad_frames + c.rejected_signature for c in (device, host))
-    return FaultCaseResult(transport, str(fault), stop_s, crashed, recovered, error,
+    return FaultCaseResult(transport, str(fault), protocol, stop_s, crashed, recovered, error,
                            stop_reason, emulator.frames_damaged(), rejected, recover_s)
 
 
@@ -141,7 +144,7 @@ def probe_signature_rejection(transport: str, directory: Path, udp_port: int, fr
             for key in (None, secrets.token_bytes(32)):
                 forger.set_key(key)
                 for _ in range(frames):
-                    forger.send(driver.setpoint_message(*CRUISE))
+                    forger.send(driver.setpoint_frames(*CRUISE)[0])
                     time.sleep(0.005)
             time.sleep(0.2)
         finally:
@@ -167,7 +170,7 @@ def command_round_trip(transport: str, directory: Path, udp_port: int, baud: int
         burst = 200
         before = emulator.body.commands
         started = time.perf_counter()
-        sender = threading.Thread(target=lambda: [driver.link.send(driver.setpoint_message(0.0, 0.0))
+        sender = threading.Thread(target=lambda: [driver.link.send(driver.setpoint_frames(0.0, 0.0)[0])
                                                   for _ in range(burst)])
         sender.start()
         _wait(lambda: emulator.body.commands - before >= burst, 10.0, period=0.001)

@@ -6,13 +6,24 @@ import numpy as np
 
 from ..config import RobotConfig
 from ..geometry import Pose
-from ..interfaces import Robot, WallClock
+from ..interfaces import Clock, Robot, WallClock
 from ..kinematics import OPTICAL_FROM_CAMERA, KinematicChain, robot_urdf
+from .arcos_base import ArcosBase
 from .endpoint import read_signing_key
 from .mavlink_arm import MavlinkArm
 from .mavlink_base import MavlinkBase
 from .mavlink_pan_tilt import MavlinkPanTilt
 from .opencv_camera import OpenCVCamera
+from .streaming_base import StreamingBase
+
+
+def build_base(config: RobotConfig, key: bytes | None, clock: Clock) -> StreamingBase:
+    """The base driver `config.serial.base.driver` names."""
+    link = config.serial.base
+    if link.driver == "arcos":
+        return ArcosBase("base", clock, config.base, link, config.poll_period)
+    return MavlinkBase("base", clock, config.base, link, key, config.serial.signing_link_id,
+                       config.poll_period)
 
 
 def build_serial_robot(config: RobotConfig) -> Robot:
@@ -20,7 +31,7 @@ def build_serial_robot(config: RobotConfig) -> Robot:
     serial = config.serial
     key = read_signing_key(serial.signing_key_file) if serial.signing_key_file else None
     link_id, clock, poll = serial.signing_link_id, WallClock(), config.poll_period
-    base = MavlinkBase("base", clock, config.base, serial.base, key, link_id, poll)
+    base = build_base(config, key, clock)
     arm = MavlinkArm("arm", clock, config.arm, config.gripper, serial.arm, key, link_id, poll)
     pan_tilt = MavlinkPanTilt("pan_tilt", clock, config.pan_tilt, serial.pan_tilt, key, link_id, poll)
     head = KinematicChain.from_urdf(robot_urdf(), "base_link", "camera_link")

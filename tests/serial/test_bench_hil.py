@@ -12,7 +12,7 @@ def test_bench_hil_is_a_sub_command_of_bench():
 
 
 def test_table_flags_cases_over_the_stop_target():
-    case = {"transport": "udp", "fault": "silent_device", "crashed": False, "recovered": True,
+    case = {"protocol": "mavlink", "transport": "udp", "fault": "silent_device", "crashed": False, "recovered": True,
             "frames_damaged": 3, "frames_rejected": 0, "stop_reason": "watchdog"}
     result = {"cases": [dict(case, stop_s=0.3), dict(case, stop_s=0.7), dict(case, stop_s=None)],
               "bad_signature_rejected": 1.0,

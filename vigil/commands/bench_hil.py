@@ -1,5 +1,5 @@
 """`vigil bench hil`: fault-to-stop times, recovery, forged-frame rejection, round-trip latency
-and throughput of the serial backend against its emulators (loopback only, about 30 s)."""
+and throughput of the serial backend against its emulators (loopback only, about 40 s)."""
 
 from __future__ import annotations
 

@@ -20,6 +20,7 @@ from ...config import RobotConfig
 from ..endpoint import read_signing_key
 from ..faults import Fault
 from ..recording import synthetic_frames, write_sequence
+from .arcos import ArcosEmulator
 from .arm import ArmEmulator
 from .base import BaseEmulator
 from .device import DeviceEmulator
@@ -31,9 +32,9 @@ Transport = Literal["pty", "udp"]
 
 @dataclass
 class Emulators:
-    """The emulated far side of every MAVLink device of one robot."""
+    """The emulated far side of every serial device of one robot."""
 
-    base: BaseEmulator
+    base: BaseEmulator | ArcosEmulator
     pan_tilt: PanTiltEmulator
     arm: ArmEmulator
 
@@ -61,13 +62,21 @@ class Emulators:
         self.stop()
 
 
+def make_base_emulator(config: RobotConfig, key: bytes | None) -> BaseEmulator | ArcosEmulator:
+    """The base emulator for the protocol `config.serial.base.driver` names."""
+    serial = config.serial
+    if serial.base.driver == "arcos":
+        return ArcosEmulator(serial.base, serial.emulator)
+    return BaseEmulator(serial.base, serial.emulator, key, serial.signing_link_id)
+
+
 def make_emulators(config: RobotConfig) -> Emulators:
     """Kinematic emulators for the links of `config.serial` (the ports the drivers will open)."""
     serial = config.serial
     key = read_signing_key(serial.signing_key_file) if serial.signing_key_file else None
     link_id, emulator = serial.signing_link_id, serial.emulator
     return Emulators(
-        BaseEmulator(serial.base, emulator, key, link_id),
+        make_base_emulator(config, key),
         PanTiltEmulator(serial.pan_tilt, emulator, key, link_id),
         ArmEmulator(serial.arm, emulator, config.arm.home, key, link_id))
 
