@@ -53,8 +53,8 @@ def run(udp_port: int = 14650, samples: int = 30, out: Path = RESULTS / "hil.jso
 
 def table(result: dict) -> str:
     """The results as a plain-text table."""
-    lines = [f"{'protocol':8} {'transport':9} {'fault':17} {'stop_s':>7} {'<=0.5':>5} {'crashed':>7} {'recovered':>9} "
-             f"{'damaged':>7} {'rejected':>8}  stopped by"]
+    lines = [f"{'protocol':8} {'transport':9} {'fault':17} {'stop_s':>7} {'<=0.5':>5} {'crashed':>7} "
+             f"{'recovered':>9} {'damaged':>7} {'rejected':>8}  stopped by"]
     for case in result["cases"]:
         stop = case["stop_s"]
         stop_text = "None" if stop is None else f"{stop:.3f}"

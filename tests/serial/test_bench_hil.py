@@ -12,8 +12,8 @@ def test_bench_hil_is_a_sub_command_of_bench():
 
 
 def test_table_flags_cases_over_the_stop_target():
-    case = {"protocol": "mavlink", "transport": "udp", "fault": "silent_device", "crashed": False, "recovered": True,
-            "frames_damaged": 3, "frames_rejected": 0, "stop_reason": "watchdog"}
+    case = {"protocol": "mavlink", "transport": "udp", "fault": "silent_device", "crashed": False,
+            "recovered": True, "frames_damaged": 3, "frames_rejected": 0, "stop_reason": "watchdog"}
     result = {"cases": [dict(case, stop_s=0.3), dict(case, stop_s=0.7), dict(case, stop_s=None)],
               "bad_signature_rejected": 1.0,
               "links": {"57600": {"round_trip_ms": 30.0, "round_trip_max_ms": 60.0, "setpoints_per_s": 70.0}}}
