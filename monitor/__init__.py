@@ -1,0 +1,1 @@
+"""Execution monitor: PDDL domain, planning, plan selection, skills and the monitor loop."""

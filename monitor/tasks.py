@@ -1,0 +1,69 @@
+"""Tasks in words become ordered sub-goals G1..Gm, each the goal of one plan holding at most
+one transformation action."""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+
+from .planner import Atom
+
+ROBOT, PERSON, TOOLBOX = "robot_0", "person_0", "toolbox_0"
+COLLECTABLE = ("spray_bottle", "screwdriver", "hammer", "cup", "brush", "spanner")
+PUTAWAY = ("screwdriver", "hammer", "spanner", "brush")
+SOURCES = ("table", "shelf")
+PATTERNS = {
+    "collect": re.compile(
+        r"^collect (?:the )?(?P<object>[a-z_ ]+?) from (?:the )?(?P<source>[a-z_]+) "
+        r"and hand it to (?:the )?person$"
+    ),
+    "put_away": re.compile(r"^put away (?:the )?(?P<object>[a-z_ ]+?) in (?:the )?toolbox$"),
+}
+TEMPLATES = (
+    "collect <object> from <table|shelf> and hand it to the person",
+    "put away <object> in the toolbox",
+)
+
+
+class TaskError(ValueError):
+    """The task is not one the monitor knows, or names an object it cannot handle."""
+
+
+@dataclass(frozen=True)
+class Task:
+    kind: str
+    item: str  # the instance handled, e.g. "cup_0"
+    source: str | None
+    subgoals: tuple[frozenset[Atom], ...]
+
+
+def _label(words: str) -> str:
+    return words.strip().replace(" ", "_")
+
+
+def parse_task(text: str) -> Task:
+    """'collect the cup from the table and hand it to the person' -> sub-goals."""
+    sentence = " ".join(text.lower().split()).rstrip(".")
+    for kind, pattern in PATTERNS.items():
+        match = pattern.match(sentence)
+        if match:
+            return _build(kind, _label(match["object"]), match.groupdict().get("source"))
+    raise TaskError(f"unknown task {text!r}; known tasks: {'; '.join(TEMPLATES)}")
+
+
+def _build(kind: str, label: str, source: str | None) -> Task:
+    valid = COLLECTABLE if kind == "collect" else PUTAWAY
+    if label not in valid:
+        raise TaskError(f"cannot {kind.replace('_', ' ')} {label!r}; valid objects: {', '.join(valid)}")
+    item = f"{label}_0"
+    if kind == "collect":
+        if source not in SOURCES:
+            raise TaskError(f"unknown place {source!r}; valid: {', '.join(SOURCES)}")
+        goals = (frozenset({("holding", ROBOT, item)}), frozenset({("holding", PERSON, item)}))
+        return Task(kind, item, f"{source}_0", goals)
+    goals = (
+        frozenset({("lid_open", TOOLBOX)}),
+        frozenset({("holding", ROBOT, item)}),
+        frozenset({("inside", item, TOOLBOX)}),
+    )
+    return Task(kind, item, None, goals)
