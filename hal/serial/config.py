@@ -69,11 +69,17 @@ class BaseLinkConfig(LinkConfig):
 
 @dataclass(frozen=True)
 class PanTiltLinkConfig(LinkConfig):
-    """Pan-tilt over the MAVLink gimbal protocol v2."""
+    """Pan-tilt over the MAVLink gimbal protocol v2, or the PTU-46's own ASCII commands (unsigned;
+    the ids are unused, and the unit is polled for its angles every heartbeat period)."""
 
     port: str = "/dev/ttyUSB1"
     target_component: int = 154  # MAV_COMP_ID_GIMBAL
-    driver: Literal["mavlink"] = "mavlink"
+    driver: Literal["mavlink", "ptu46"] = "mavlink"
+    speed_deg_s: float = 60.0  # PTU-46 slew speed of both axes, set on connect
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        check(self.speed_deg_s > 0, "speed_deg_s must be > 0")
 
 
 @dataclass(frozen=True)

@@ -14,6 +14,7 @@ from .mavlink_arm import MavlinkArm
 from .mavlink_base import MavlinkBase
 from .mavlink_pan_tilt import MavlinkPanTilt
 from .opencv_camera import OpenCVCamera
+from .ptu46_pan_tilt import Ptu46PanTilt
 from .streaming_base import StreamingBase
 
 
@@ -33,7 +34,10 @@ def build_serial_robot(config: RobotConfig) -> Robot:
     link_id, clock, poll = serial.signing_link_id, WallClock(), config.poll_period
     base = build_base(config, key, clock)
     arm = MavlinkArm("arm", clock, config.arm, config.gripper, serial.arm, key, link_id, poll)
-    pan_tilt = MavlinkPanTilt("pan_tilt", clock, config.pan_tilt, serial.pan_tilt, key, link_id, poll)
+    if serial.pan_tilt.driver == "ptu46":
+        pan_tilt = Ptu46PanTilt("pan_tilt", clock, config.pan_tilt, serial.pan_tilt, poll)
+    else:
+        pan_tilt = MavlinkPanTilt("pan_tilt", clock, config.pan_tilt, serial.pan_tilt, key, link_id, poll)
     head = KinematicChain.from_urdf(robot_urdf(), "base_link", "camera_link")
     optical = np.eye(4)
     optical[:3, :3] = OPTICAL_FROM_CAMERA

@@ -158,3 +158,18 @@ def test_arm_and_pan_tilt_hold_still_when_their_link_fails_and_resume_after(robo
     robot.pan_tilt.set_angles(0.0, 0.0)
     assert robot.pan_tilt.angles() == pytest.approx((0.0, 0.0), abs=np.deg2rad(0.2))
     assert np.abs(held_axes).max() > 0.1
+
+
+def test_native_drivers_make_the_same_robot_with_only_the_config_changed(tmp_path, transport, udp_port):
+    from vigil.config import replace
+    from vigil.hal.serial.emulators import loopback_config, make_emulators
+    from vigil.hal.serial.hil import hil_config
+
+    config = replace(hil_config(tmp_path, transport, udp_port, protocol="arcos"),
+                     {"serial.pan_tilt.driver": "ptu46"})
+    config = loopback_config(config, transport, tmp_path, udp_port, camera_frames=2)
+    with make_emulators(config), make_robot(config) as robot:
+        assert robot.base.drive(0.25, 0.0, 0.8).x == pytest.approx(0.2, abs=0.02)
+        robot.pan_tilt.set_angles(0.5, -0.3)
+        assert robot.pan_tilt.angles() == pytest.approx((0.5, -0.3), abs=np.deg2rad(0.2))
+        assert robot.camera.read().pose.position[2] > 1.0

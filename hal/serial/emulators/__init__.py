@@ -25,6 +25,7 @@ from .arm import ArmEmulator
 from .base import BaseEmulator
 from .device import DeviceEmulator
 from .pan_tilt import PanTiltEmulator
+from .ptu46 import Ptu46Emulator
 
 DEVICES = ("base", "pan_tilt", "arm")
 Transport = Literal["pty", "udp"]
@@ -35,7 +36,7 @@ class Emulators:
     """The emulated far side of every serial device of one robot."""
 
     base: BaseEmulator | ArcosEmulator
-    pan_tilt: PanTiltEmulator
+    pan_tilt: PanTiltEmulator | Ptu46Emulator
     arm: ArmEmulator
 
     @property
@@ -77,7 +78,8 @@ def make_emulators(config: RobotConfig) -> Emulators:
     link_id, emulator = serial.signing_link_id, serial.emulator
     return Emulators(
         make_base_emulator(config, key),
-        PanTiltEmulator(serial.pan_tilt, emulator, key, link_id),
+        (Ptu46Emulator(serial.pan_tilt, emulator) if serial.pan_tilt.driver == "ptu46"
+         else PanTiltEmulator(serial.pan_tilt, emulator, key, link_id)),
         ArmEmulator(serial.arm, emulator, config.arm.home, key, link_id))
 
 

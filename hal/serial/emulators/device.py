@@ -33,6 +33,7 @@ class DeviceEmulator(ABC):
 
     framing: Framing = MAVLINK2
     keepalive_kind = "HEARTBEAT"  # host messages that only show it is alive
+    halts_on_host_loss = True  # False for devices that, like the PTU-46, have no such failsafe
 
     def __init__(self, name: str, link: LinkConfig, emulator: EmulatorConfig) -> None:
         self.name, self.link = name, link
@@ -188,7 +189,8 @@ class DeviceEmulator(ABC):
                         self.handle(kind, message, now)
                 if not self.host_lost and now - self.host_seen > self.link.link_timeout:
                     self.host_lost = True
-                    self.halt("host link lost", now)
+                    if self.halts_on_host_loss:
+                        self.halt("host link lost", now)
                 self.step(now - last, now)
                 last = now
                 if now >= next_keepalive:
