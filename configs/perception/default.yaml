@@ -1,0 +1,20 @@
+# Perception pipeline: segmentation inside the box, the batch-of-10 rule, 3D localisation and
+# the thresholds of the predicates of L. Every value has a default in perception/pipeline.py.
+segmentation:
+  mode: full          # full | bb | gt_masks | no_depth
+  clusters: 8
+  depth_margin: 0.08  # m beyond the depth range of the mask still kept
+temporal:
+  batch: 10
+  match_iou: 0.3
+localisation:
+  trim: 0.03
+relations:
+  close_distance: 0.25
+  free_clearance: 0.05
+  on_tolerance: 0.05
+  inside_height: 0.15
+  front_margin: 0.15
+  side_margin: 0.1
+  holding_distance: 0.12
+  found_confidence: 0.3

@@ -1,0 +1,64 @@
+"""3D localisation: masked depth -> world point cloud -> centre of mass and extent."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from vigil.config import check
+from vigil.hal.types import Frame
+
+
+@dataclass(frozen=True)
+class LocalisationConfig:
+    min_points: int = 5  # fewer valid points give no estimate
+    trim: float = 0.03  # fraction of points cut at each end of every axis against outliers
+    max_points: int = 4000  # larger clouds are subsampled evenly
+
+    def __post_init__(self) -> None:
+        check(self.min_points >= 1, f"min_points: {self.min_points} must be >= 1")
+        check(0.0 <= self.trim < 0.5, f"trim: {self.trim} is outside [0, 0.5)")
+        check(self.max_points >= self.min_points, "max_points must be >= min_points")
+
+
+@dataclass(frozen=True)
+class ObjectGeometry:
+    """An object in the world frame: centre of mass and axis-aligned extent (low, high)."""
+
+    centre: np.ndarray
+    low: np.ndarray
+    high: np.ndarray
+
+    @property
+    def size(self) -> np.ndarray:
+        return self.high - self.low
+
+    @classmethod
+    def from_points(cls, points: np.ndarray) -> ObjectGeometry:
+        return cls(points.mean(axis=0), points.min(axis=0), points.max(axis=0))
+
+
+def require_depth(frame: Frame) -> None:
+    """Raise a clear error for a frame that cannot be localised."""
+    depth = frame.depth
+    if depth is None or depth.shape != frame.rgb.shape[:2]:
+        raise ValueError("3D localisation needs a depth image of the RGB image's size")
+    if not np.any(depth > 0):
+        raise ValueError("this frame has no valid depth (all zero): 3D localisation needs an RGB-D frame")
+
+
+def localise(frame: Frame, mask: np.ndarray, config: LocalisationConfig) -> ObjectGeometry | None:
+    """Centre and extent of the world points under `mask`, with the outer `trim` cut per axis;
+    None when too few pixels have depth."""
+    points = frame.points_world(mask)
+    if len(points) < config.min_points:
+        return None
+    if len(points) > config.max_points:
+        points = points[:: int(np.ceil(len(points) / config.max_points))]
+    if config.trim > 0:
+        low, high = np.quantile(points, [config.trim, 1.0 - config.trim], axis=0)
+        kept = np.all((points >= low) & (points <= high), axis=1)
+        if kept.sum() >= config.min_points:
+            points = points[kept]
+    return ObjectGeometry.from_points(points)

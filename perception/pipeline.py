@@ -1,0 +1,112 @@
+"""The perception pipeline: a batch of RGB-D frames in, located objects and the perceived state
+out (detect every frame, vote over the batch, segment inside the box, localise, relate)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from vigil.config import from_dict, load_yaml, resolve_config_path
+from vigil.hal.types import Frame
+
+from .detection import Detection, Detector
+from .features import ColorFeatures, FeatureSource
+from .localisation import LocalisationConfig, ObjectGeometry, localise, require_depth
+from .relations import RelationConfig, Relations, RelationScene, SceneObject, Viewpoint
+from .segmentation import BoxSegmenter, SegmentationConfig
+from .state import PerceivedState, perceived_state
+from .temporal import TemporalConfig, track, vote
+
+
+@dataclass(frozen=True)
+class PerceptionConfig:
+    segmentation: SegmentationConfig = field(default_factory=SegmentationConfig)
+    temporal: TemporalConfig = field(default_factory=TemporalConfig)
+    localisation: LocalisationConfig = field(default_factory=LocalisationConfig)
+    relations: RelationConfig = field(default_factory=RelationConfig)
+    color_blur: int = 3  # pixels; blur of the colour features when the detector has no backbone
+
+
+def load_perception_config(name_or_path: str = "perception/default") -> PerceptionConfig:
+    return from_dict(PerceptionConfig, load_yaml(resolve_config_path(name_or_path)), "perception")
+
+
+@dataclass(frozen=True)
+class PerceivedObject:
+    """An object seen over a batch: voted label and confidence, the detection and mask of its
+    best frame, and where it is."""
+
+    name: str
+    label: str
+    confidence: float
+    detection: Detection
+    frame_index: int
+    mask: np.ndarray
+    geometry: ObjectGeometry
+
+
+@dataclass(frozen=True)
+class PerceivedScene:
+    objects: list[PerceivedObject]
+    scene: RelationScene
+    state: PerceivedState
+
+
+class Perception:
+    """Runs the pipeline with `detector`; segmentation uses the detector's backbone features
+    when it has them (`features(frame)`), colour otherwise."""
+
+    def __init__(self, detector: Detector, config: PerceptionConfig | None = None,
+                 features: FeatureSource | None = None) -> None:
+        self.config = config or PerceptionConfig()
+        self.detector = detector
+        if features is None:
+            features = detector if hasattr(detector, "features") else ColorFeatures(self.config.color_blur)
+        self.segmenter = BoxSegmenter(self.config.segmentation, features)
+        self.relations = Relations(self.config.relations)
+
+    def detect(self, frames: list[Frame]) -> list[list[Detection]]:
+        for frame in frames:
+            require_depth(frame)
+        return [self.detector.detect(frame) for frame in frames]
+
+    def locate(self, frames: list[Frame], detections: list[list[Detection]]) -> list[PerceivedObject]:
+        """Vote over the batch, then segment and localise each object in its best frame."""
+        chosen: list[tuple[str, float, int, Detection]] = []
+        for t in track(detections, self.config.temporal):
+            label, confidence = vote([d for _, d in t.observations], len(frames))
+            if confidence < self.config.temporal.min_confidence:
+                continue
+            index, best = max(((i, d) for i, d in t.observations if d.label == label),
+                              key=lambda p: p[1].score)
+            chosen.append((label, confidence, index, best))
+        masks: dict[int, np.ndarray] = {}
+        for index in sorted({c[2] for c in chosen}):
+            members = [k for k, c in enumerate(chosen) if c[2] == index]
+            segmented = self.segmenter.segment(frames[index], [chosen[k][3] for k in members])
+            masks.update(zip(members, segmented, strict=True))
+        located: list[PerceivedObject] = []
+        counts: dict[str, int] = {}
+        for k, (label, confidence, index, best) in sorted(enumerate(chosen), key=lambda p: -p[1][1]):
+            geometry = localise(frames[index], masks[k], self.config.localisation)
+            if geometry is None:
+                continue
+            name = f"{label}_{counts.get(label, 0)}"
+            counts[label] = counts.get(label, 0) + 1
+            located.append(PerceivedObject(name, label, confidence, best, index, masks[k], geometry))
+        return located
+
+    def relate(self, objects: list[PerceivedObject], camera: Frame,
+               gripper: np.ndarray | None) -> PerceivedScene:
+        """Relations between located objects, seen from `camera`'s pose."""
+        named = {o.name: SceneObject(o.name, o.label, o.geometry, o.confidence) for o in objects}
+        scene = RelationScene(named, Viewpoint.from_camera(camera.pose), gripper)
+        return PerceivedScene(objects, scene, perceived_state(scene, self.relations))
+
+    def perceive(self, frames: list[Frame], gripper: np.ndarray | None = None) -> PerceivedScene:
+        """The perceived scene of a batch of frames from one viewpoint; `gripper` is the grasp
+        point in the world frame (from the arm's forward kinematics), or None."""
+        if not frames:
+            raise ValueError("perceive needs at least one frame")
+        return self.relate(self.locate(frames, self.detect(frames)), frames[-1], gripper)

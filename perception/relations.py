@@ -1,0 +1,221 @@
+"""The 13 predicates of the paper's language L as 3D qualitative relations between objects,
+from their centres of mass and axis-aligned extents in the world frame.
+
+InFront, Behind, Left and Right are taken from the robot's point of view: depth along the
+camera's heading on the floor plane, left across it. Holding needs the gripper's position.
+Found takes a class label; Clear, Empty and Free one object; the rest two objects.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from vigil.config import check
+from vigil.hal.geometry import Pose
+from vigil.hal.sim.language import LANGUAGE_OBJECTS
+
+from .localisation import ObjectGeometry
+
+PREDICATES: tuple[str, ...] = ("CloseTo", "Found", "Free", "Holding", "Inside", "On", "InFront", "Left",
+                               "Right", "Under", "Behind", "Clear", "Empty")
+BINARY: tuple[str, ...] = ("CloseTo", "Inside", "On", "InFront", "Behind", "Left", "Right", "Under")
+FLOOR = "floor"
+
+
+@dataclass(frozen=True)
+class RelationConfig:
+    close_distance: float = 0.25  # m between extents for CloseTo
+    free_clearance: float = 0.05  # m around a movable object that no other movable may enter
+    support_margin: float = 0.03  # m by which a centre may lie outside a support's footprint
+    on_tolerance: float = 0.05  # m by which a bottom may lie above a support's top
+    floor_height: float = 0.04  # m; bottoms lower than this rest on the floor
+    inside_height: float = 0.15  # m above a container's bottom that a centre may lie, inside it
+    under_tolerance: float = 0.05  # m by which the lower object's top may pass the upper's bottom
+    overlap_fraction: float = 0.3  # footprint overlap (of the smaller footprint) for Under/InFront
+    front_margin: float = 0.15  # m of depth between objects for InFront/Behind
+    side_margin: float = 0.1  # m across the view between centres for Left/Right
+    holding_distance: float = 0.12  # m between an object's centre and the gripper for Holding
+    found_confidence: float = 0.3  # batch confidence for Found
+    movables: tuple[str, ...] = ("cup", "spray_bottle", "hammer", "screwdriver", "spanner", "brush")
+    surfaces: tuple[str, ...] = ("table", "shelf", "chair")
+    containers: tuple[str, ...] = ("toolbox",)
+
+    def __post_init__(self) -> None:
+        for name in ("close_distance", "free_clearance", "support_margin", "on_tolerance", "floor_height",
+                     "inside_height", "under_tolerance", "front_margin", "side_margin", "holding_distance"):
+            value = getattr(self, name)
+            check(0.0 <= value <= 5.0, f"{name}: {value} m is outside [0, 5]")
+        check(0.0 < self.overlap_fraction <= 1.0, f"overlap_fraction: {self.overlap_fraction} not in (0, 1]")
+        check(0.0 <= self.found_confidence <= 1.0, f"found_confidence: {self.found_confidence} not in [0, 1]")
+
+
+@dataclass(frozen=True)
+class SceneObject:
+    name: str
+    label: str
+    geometry: ObjectGeometry
+    confidence: float = 1.0
+
+
+@dataclass(frozen=True)
+class Viewpoint:
+    """The robot's point of view: camera position, heading and left on the floor plane."""
+
+    origin: np.ndarray
+    forward: np.ndarray
+    left: np.ndarray
+
+    @classmethod
+    def from_camera(cls, camera: Pose) -> Viewpoint:
+        axis = camera.rotation[:, 2].copy()  # optical z
+        axis[2] = 0.0
+        norm = np.linalg.norm(axis)
+        if norm < 1e-6:
+            raise ValueError("the camera looks straight up or down: no heading for Left/Right/InFront")
+        forward = axis / norm
+        return cls(camera.position.copy(), forward, np.array([-forward[1], forward[0], 0.0]))
+
+    def depth(self, point: np.ndarray) -> float:
+        return float(np.dot(point - self.origin, self.forward))
+
+    def lateral(self, point: np.ndarray) -> float:
+        return float(np.dot(point - self.origin, self.left))
+
+    def lateral_interval(self, geometry: ObjectGeometry) -> tuple[float, float]:
+        corners = np.array([[x, y] for x in (geometry.low[0], geometry.high[0])
+                            for y in (geometry.low[1], geometry.high[1])])
+        lateral = (corners - self.origin[:2]) @ self.left[:2]
+        return float(lateral.min()), float(lateral.max())
+
+
+@dataclass(frozen=True)
+class RelationScene:
+    """What relations are evaluated on: objects by name, the viewpoint, the gripper (or None)."""
+
+    objects: dict[str, SceneObject]
+    viewpoint: Viewpoint
+    gripper: np.ndarray | None = None
+
+    def get(self, name: str) -> SceneObject | None:
+        return self.objects.get(name)
+
+
+# -- geometry helpers -----------------------------------------------------------------------------
+def gap(a: ObjectGeometry, b: ObjectGeometry) -> float:
+    """Euclidean distance between two axis-aligned extents (0 when they touch or overlap)."""
+    separation = np.maximum(0.0, np.maximum(a.low - b.high, b.low - a.high))
+    return float(np.linalg.norm(separation))
+
+
+def _footprint_overlap(a: ObjectGeometry, b: ObjectGeometry) -> float:
+    """Overlap of the floor-plane footprints as a fraction of the smaller one."""
+    overlap = np.maximum(0.0, np.minimum(a.high[:2], b.high[:2]) - np.maximum(a.low[:2], b.low[:2]))
+    smaller = min(np.prod(np.maximum(a.size[:2], 1e-3)), np.prod(np.maximum(b.size[:2], 1e-3)))
+    return float(np.prod(overlap) / smaller)
+
+
+def _over(x: ObjectGeometry, y: ObjectGeometry, margin: float) -> bool:
+    """x's centre lies within y's footprint, grown by `margin`."""
+    return bool(np.all(x.centre[:2] >= y.low[:2] - margin) and np.all(x.centre[:2] <= y.high[:2] + margin))
+
+
+# -- the predicates ---------------------------------------------------------------------------------
+class Relations:
+    """Evaluates ground atoms of L on a `RelationScene`."""
+
+    def __init__(self, config: RelationConfig | None = None) -> None:
+        self.config = config or RelationConfig()
+        self._binary: dict[str, Callable[[SceneObject, SceneObject, RelationScene], bool]] = {
+            "CloseTo": lambda x, y, s: gap(x.geometry, y.geometry) <= self.config.close_distance,
+            "Inside": lambda x, y, s: self._inside(x, y),
+            "On": lambda x, y, s: self._on(x, y),
+            "InFront": lambda x, y, s: self._in_front(x, y, s.viewpoint),
+            "Behind": lambda x, y, s: self._in_front(y, x, s.viewpoint),
+            "Left": lambda x, y, s: self._left(x, y, s.viewpoint),
+            "Right": lambda x, y, s: self._left(y, x, s.viewpoint),
+            "Under": lambda x, y, s: self._under(x, y),
+        }
+        self._unary: dict[str, Callable[[SceneObject, RelationScene], bool]] = {
+            "Holding": self._holding,
+            "Free": self._free,
+            "Clear": self._clear,
+            "Empty": self._empty,
+        }
+        assert {*self._binary, *self._unary, "Found"} == set(PREDICATES)
+
+    @staticmethod
+    def arity(predicate: str) -> int:
+        if predicate not in PREDICATES:
+            raise ValueError(f"unknown predicate {predicate!r}; the predicates of L: {', '.join(PREDICATES)}")
+        return 2 if predicate in BINARY else 1
+
+    def holds(self, predicate: str, args: tuple[str, ...], scene: RelationScene) -> bool:
+        """Truth of predicate(args) in `scene`; an atom about an object not in it is false."""
+        if len(args) != self.arity(predicate):
+            raise ValueError(f"{predicate} takes {self.arity(predicate)} argument(s), got {args}")
+        if predicate == "Found":
+            if args[0] not in LANGUAGE_OBJECTS:
+                known = ", ".join(LANGUAGE_OBJECTS)
+                raise ValueError(f"unknown class {args[0]!r}; the objects of L: {known}")
+            return any(o.label == args[0] and o.confidence >= self.config.found_confidence
+                       for o in scene.objects.values())
+        if predicate == "On" and args[1] == FLOOR:
+            x = scene.get(args[0])
+            return bool(x is not None and x.geometry.low[2] <= self.config.floor_height
+                        and not self._holding(x, scene))
+        objects = [scene.get(a) for a in args]
+        if any(o is None for o in objects):
+            return False
+        if predicate in self._unary:
+            return bool(self._unary[predicate](objects[0], scene))
+        x, y = objects
+        return bool(x.name != y.name and self._binary[predicate](x, y, scene))
+
+    def _inside(self, x: SceneObject, y: SceneObject) -> bool:
+        c = self.config
+        return (y.label in c.containers and _over(x.geometry, y.geometry, c.support_margin)
+                and y.geometry.low[2] - c.on_tolerance <= x.geometry.centre[2]
+                <= y.geometry.low[2] + c.inside_height)
+
+    def _on(self, x: SceneObject, y: SceneObject) -> bool:
+        c = self.config
+        gx, gy = x.geometry, y.geometry
+        return (_over(gx, gy, c.support_margin) and not self._inside(x, y)
+                and gy.low[2] + c.floor_height < gx.low[2] <= gy.high[2] + c.on_tolerance)
+
+    def _in_front(self, x: SceneObject, y: SceneObject, view: Viewpoint) -> bool:
+        c = self.config
+        if view.depth(x.geometry.centre) > view.depth(y.geometry.centre) - c.front_margin:
+            return False
+        (xl, xh), (yl, yh) = view.lateral_interval(x.geometry), view.lateral_interval(y.geometry)
+        overlap = min(xh, yh) - max(xl, yl)
+        return overlap >= c.overlap_fraction * max(1e-3, min(xh - xl, yh - yl))
+
+    def _left(self, x: SceneObject, y: SceneObject, view: Viewpoint) -> bool:
+        return view.lateral(x.geometry.centre) > view.lateral(y.geometry.centre) + self.config.side_margin
+
+    def _under(self, x: SceneObject, y: SceneObject) -> bool:
+        c = self.config
+        return (x.geometry.high[2] <= y.geometry.low[2] + c.under_tolerance
+                and _footprint_overlap(x.geometry, y.geometry) >= c.overlap_fraction)
+
+    def _holding(self, x: SceneObject, scene: RelationScene) -> bool:
+        return (scene.gripper is not None and x.label in self.config.movables
+                and float(np.linalg.norm(x.geometry.centre - scene.gripper)) <= self.config.holding_distance)
+
+    def _free(self, x: SceneObject, scene: RelationScene) -> bool:
+        c = self.config
+        return (x.label in c.movables and not self._holding(x, scene)
+                and all(gap(x.geometry, o.geometry) >= c.free_clearance for o in scene.objects.values()
+                        if o.name != x.name and o.label in c.movables))
+
+    def _clear(self, y: SceneObject, scene: RelationScene) -> bool:
+        movables = [x for x in scene.objects.values() if x.name != y.name and x.label in self.config.movables]
+        return y.label in self.config.surfaces and not any(self._on(x, y) for x in movables)
+
+    def _empty(self, y: SceneObject, scene: RelationScene) -> bool:
+        return y.label in self.config.containers and not any(
+            self._inside(x, y) for x in scene.objects.values() if x.name != y.name)

@@ -1,0 +1,209 @@
+"""Segmentation inside a detection box, as the paper does it.
+
+Statistics of the appearance features inside the box against those in a ring around it give
+each pixel a foreground probability: features that are frequent inside the box but rare around
+it belong to the object. Uncertain pixels then take the vote of their nearest confident
+neighbours (in feature and image space), and depth removes the floor plane and keeps only the
+pixels at the object's distance. Ablations: "bb" (the box itself), "gt_masks" (the
+simulator's instance masks) and "no_depth" (appearance alone, no depth refinement).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+
+from vigil.config import check
+from vigil.hal.types import Frame
+
+from .detection import Detection
+from .features import FeatureSource
+
+SegmentationMode = Literal["full", "bb", "gt_masks", "no_depth"]
+SEGMENTATION_MODES: tuple[str, ...] = ("full", "bb", "gt_masks", "no_depth")
+
+
+@dataclass(frozen=True)
+class SegmentationConfig:
+    mode: SegmentationMode = "full"
+    ring_fraction: float = 0.25  # width of the background ring, as a fraction of the box's larger side
+    ring_min_pixels: int = 4
+    clusters: int = 8  # feature clusters whose in-box and ring frequencies are compared
+    kmeans_iterations: int = 8
+    kmeans_samples: int = 800
+    max_pixels: int = 5000  # box + ring are subsampled to about this many pixels
+    uncertain: tuple[float, float] = (0.25, 0.75)  # probabilities settled by nearest neighbours
+    neighbours: int = 7
+    neighbour_seeds: int = 400  # confident pixels the neighbours are drawn from
+    spatial_weight: float = 0.5  # weight of image position (per box size) in the neighbour distance
+    depth_quantiles: tuple[float, float] = (0.1, 0.9)  # the object's depth range, from its mask
+    depth_margin: float = 0.08  # m beyond that range still kept
+    largest_part: bool = True  # keep only the largest connected part after the depth gate
+    floor_height: float = 0.015  # m; pixels whose world point lies lower are floor, not object
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        check(self.mode in SEGMENTATION_MODES, f"mode: {self.mode!r} is not one of {SEGMENTATION_MODES}")
+        check(0.0 < self.ring_fraction <= 1.0, f"ring_fraction: {self.ring_fraction} is outside (0, 1]")
+        check(2 <= self.clusters <= 64, f"clusters: {self.clusters} is outside [2, 64]")
+        check(0.0 <= self.uncertain[0] < 0.5 < self.uncertain[1] <= 1.0,
+              f"uncertain: {self.uncertain} must satisfy 0 <= low < 0.5 < high <= 1")
+        check(self.neighbours >= 1 and self.neighbour_seeds >= self.neighbours,
+              "need neighbours >= 1 and neighbour_seeds >= neighbours")
+        check(0.0 <= self.depth_quantiles[0] < self.depth_quantiles[1] <= 1.0,
+              f"depth_quantiles: {self.depth_quantiles} is not a range in [0, 1]")
+        check(self.depth_margin >= 0.0, f"depth_margin: {self.depth_margin} must be >= 0")
+        check(self.max_pixels >= 100, f"max_pixels: {self.max_pixels} must be >= 100")
+
+
+def box_mask(box: tuple[int, int, int, int], shape: tuple[int, int]) -> np.ndarray:
+    mask = np.zeros(shape, dtype=bool)
+    x0, y0, x1, y1 = box
+    mask[max(0, y0):y1, max(0, x0):x1] = True
+    return mask
+
+
+def ground_truth_mask(frame: Frame, detection: Detection) -> np.ndarray:
+    """The simulator instance that fills most of the box, preferring the detection's class."""
+    if frame.segmentation is None:
+        raise ValueError("the gt_masks ablation needs frames with ground-truth segmentation")
+    x0, y0, x1, y1 = detection.box
+    ids, counts = np.unique(frame.segmentation[y0:y1, x0:x1], return_counts=True)
+    same = [(c, i) for i, c in zip(ids, counts, strict=True) if frame.labels.get(int(i)) == detection.label]
+    if not same:
+        return np.zeros(frame.depth.shape, dtype=bool)
+    return (frame.segmentation == max(same)[1]) & box_mask(detection.box, frame.depth.shape)
+
+
+class BoxSegmenter:
+    """Masks for the detections of a frame, by the configured mode."""
+
+    def __init__(self, config: SegmentationConfig, features: FeatureSource) -> None:
+        self.config = config
+        self.source = features
+        self._rng = np.random.default_rng(config.seed)
+
+    def segment(self, frame: Frame, detections: list[Detection]) -> list[np.ndarray]:
+        mode = self.config.mode
+        shape = frame.depth.shape
+        if mode == "bb":
+            return [box_mask(d.box, shape) for d in detections]
+        if mode == "gt_masks":
+            return [ground_truth_mask(frame, d) for d in detections]
+        if not detections:
+            return []
+        features = self.source.features(frame)
+        return [self._segment_box(frame, features, d.box) for d in detections]
+
+    # -- the paper's segmentation ----------------------------------------------------------
+    def _segment_box(self, frame: Frame, features: np.ndarray, box: tuple[int, int, int, int]) -> np.ndarray:
+        c = self.config
+        height, width = frame.depth.shape
+        x0, y0, x1, y1 = box
+        margin = max(c.ring_min_pixels, int(round(c.ring_fraction * max(x1 - x0, y1 - y0))))
+        ex0, ey0 = max(0, x0 - margin), max(0, y0 - margin)
+        ex1, ey1 = min(width, x1 + margin), min(height, y1 + margin)
+        stride = max(1, int(np.ceil(np.sqrt((ex1 - ex0) * (ey1 - ey0) / c.max_pixels))))
+        rows = np.arange(ey0, ey1, stride)
+        cols = np.arange(ex0, ex1, stride)
+        grid_v, grid_u = np.meshgrid(rows, cols, indexing="ij")
+        inside = (grid_u >= x0) & (grid_u < x1) & (grid_v >= y0) & (grid_v < y1)
+        if inside.all() or not inside.any():  # no ring (box fills the image) or an empty box
+            whole = box_mask(box, (height, width))
+            return self._depth_gate(frame, whole) if c.mode == "full" else whole
+        sample = features[grid_v, grid_u]
+        flat = sample.reshape(-1, sample.shape[-1]).astype(np.float32)
+        probability = self._cluster_probability(flat, inside.reshape(-1))
+        scale = np.array([1.0 / max(1, x1 - x0), 1.0 / max(1, y1 - y0)]) * c.spatial_weight
+        position = np.stack([grid_u.reshape(-1), grid_v.reshape(-1)], axis=-1) * scale
+        probability = self._nearest_neighbours(np.concatenate([flat, position], axis=-1), probability)
+        coarse = (probability.reshape(inside.shape) >= 0.5) & inside
+        mask = np.zeros((height, width), dtype=bool)
+        # each sampled pixel stands for the stride x stride block it starts
+        block = np.kron(coarse, np.ones((stride, stride), dtype=bool))
+        mask[ey0:ey1, ex0:ex1] = block[:ey1 - ey0, :ex1 - ex0]
+        mask &= box_mask(box, (height, width))
+        return self._depth_gate(frame, mask) if c.mode == "full" else mask
+
+    def _cluster_probability(self, flat: np.ndarray, inside: np.ndarray) -> np.ndarray:
+        """P(foreground) per pixel from how much more often its cluster occurs in the box than
+        in the ring: p_box = pi f + (1 - pi) p_ring, so P(fg | k) = 1 - (1 - pi) p_ring / p_box,
+        with 1 - pi estimated by the overlap of the two histograms."""
+        c = self.config
+        labels = self._kmeans(flat)
+        in_box = np.bincount(labels[inside], minlength=c.clusters) / max(1, inside.sum())
+        in_ring = np.bincount(labels[~inside], minlength=c.clusters) / max(1, (~inside).sum())
+        share = float(np.minimum(in_box, in_ring).sum())  # box mass the ring's features explain
+        per_cluster = np.clip(1.0 - share * in_ring / np.maximum(in_box, 1e-6), 0.0, 1.0)
+        probability = per_cluster[labels]
+        probability[~inside] = 0.0
+        return probability
+
+    def _kmeans(self, flat: np.ndarray) -> np.ndarray:
+        c = self.config
+        count = min(c.kmeans_samples, len(flat))
+        sample = flat[self._rng.choice(len(flat), size=count, replace=False)]
+        centres = sample[self._rng.choice(count, size=min(c.clusters, count), replace=False)]
+        for _ in range(c.kmeans_iterations):
+            nearest = _nearest(sample, centres)
+            for k in range(len(centres)):
+                members = sample[nearest == k]
+                if len(members):
+                    centres[k] = members.mean(axis=0)
+        return _nearest(flat, centres)
+
+    def _nearest_neighbours(self, points: np.ndarray, probability: np.ndarray) -> np.ndarray:
+        """Uncertain pixels take the mean label of their nearest confident neighbours."""
+        c = self.config
+        low, high = c.uncertain
+        unsure = (probability > low) & (probability < high)
+        confident = np.flatnonzero(~unsure)
+        if not unsure.any() or len(confident) < c.neighbours:
+            return probability
+        seeds = confident[self._rng.choice(len(confident), size=min(c.neighbour_seeds, len(confident)),
+                                           replace=False)]
+        votes = (probability[seeds] >= high).astype(np.float32)
+        distances = _squared_distances(points[unsure], points[seeds])
+        k = min(c.neighbours, len(seeds))
+        nearest = np.argpartition(distances, k - 1, axis=1)[:, :k]
+        refined = probability.copy()
+        refined[unsure] = votes[nearest].mean(axis=1)
+        return refined
+
+    def _depth_gate(self, frame: Frame, mask: np.ndarray) -> np.ndarray:
+        """Drop pixels on the floor plane, keep those with depth within the object's depth range
+        (quantiles of its mask, widened by a margin), then, if configured, its largest part."""
+        import cv2
+
+        c = self.config
+        depth = frame.depth
+        valid = mask & (depth > 0)
+        rows, cols = np.nonzero(valid)
+        low = _heights(frame, rows, cols) < c.floor_height
+        valid[rows[low], cols[low]] = False
+        if not valid.any():
+            return valid
+        near, far = np.quantile(depth[valid], c.depth_quantiles)
+        gated = valid & (depth >= near - c.depth_margin) & (depth <= far + c.depth_margin)
+        if not c.largest_part:
+            return gated
+        count, parts, stats, _ = cv2.connectedComponentsWithStats(gated.astype(np.uint8), connectivity=8)
+        if count <= 2:
+            return gated
+        return parts == 1 + int(np.argmax(stats[1:, cv2.CC_STAT_AREA]))
+
+
+def _heights(frame: Frame, rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
+    """Height above the floor (world z) of the given pixels."""
+    points = frame.pose.apply(frame.intrinsics.unproject(cols + 0.5, rows + 0.5, frame.depth[rows, cols]))
+    return points[..., 2]
+
+
+def _squared_distances(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    return (a * a).sum(1)[:, None] - 2.0 * a @ b.T + (b * b).sum(1)[None, :]
+
+
+def _nearest(points: np.ndarray, centres: np.ndarray) -> np.ndarray:
+    return np.argmin(_squared_distances(points, centres), axis=1)

@@ -1,0 +1,59 @@
+"""The pipeline on frames rendered from the SAPIEN world, with the simulator's detector."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from vigil.hal import load_robot_config, make_robot
+from vigil.hal.sim.ground_truth import ground_truth
+from vigil.hal.sim.robot_model import HEAD_JOINTS
+from vigil.hal.sim.staging import approach_pose, look_at
+from vigil.perception.pipeline import Perception, load_perception_config
+from vigil.perception.sim_detector import SimDetector
+
+
+@pytest.fixture(scope="module")
+def frames():
+    config = load_robot_config("backend/sim", {"sim.seed": 3, "sim.layout.require": ["cup"]})
+    robot = make_robot(config).connect()
+    world = robot.world
+    world.reset(100)
+    x, y, yaw = approach_pose(world, "cup_0")
+    world.set_base_pose(x - 0.9 * np.cos(yaw), y - 0.9 * np.sin(yaw), yaw)
+    world.robot.teleport(HEAD_JOINTS, look_at(world, world.objects["cup_0"].pose.position))
+    world.step(1)
+    batch = [robot.camera.read() for _ in range(10)]
+    support = ground_truth(world).support_of("cup_0")
+    robot.close()
+    return batch, support
+
+
+def test_detector_interface_on_a_rendered_frame(frames):
+    batch, _ = frames
+    detector = SimDetector()
+    per_frame = [detector.detect(frame) for frame in batch]
+    assert "cup" in {d.label for detections in per_frame for d in detections}
+    for d in per_frame[0]:
+        x0, y0, x1, y1 = d.box
+        assert 0 <= x0 < x1 <= 320 and 0 <= y0 < y1 <= 240 and 0.0 <= d.score <= 1.0
+
+
+def test_cup_is_found_on_its_support(frames):
+    batch, support = frames
+    perceived = Perception(SimDetector(), load_perception_config()).perceive(batch)
+    cup = next(o for o in perceived.objects if o.label == "cup")
+    assert perceived.state.holds("Found", "cup")
+    furniture = support.rsplit("_", 1)[0]
+    holder = next(o for o in perceived.objects if o.label == furniture)
+    assert perceived.state.holds("On", cup.name, holder.name)
+    assert 0.3 < perceived.state.confidence("Found", "cup") <= 1.0
+
+
+def test_a_frame_without_depth_is_refused(frames):
+    import dataclasses
+
+    batch, _ = frames
+    flat = dataclasses.replace(batch[0], depth=np.zeros_like(batch[0].depth))
+    with pytest.raises(ValueError, match="no valid depth"):
+        Perception(SimDetector()).perceive([flat])

@@ -1,0 +1,56 @@
+"""Segmentation inside the box and its ablations on a frame with a known object mask."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from vigil.config import ConfigError
+from vigil.perception.detection import Detection
+from vigil.perception.features import ColorFeatures
+from vigil.perception.segmentation import BoxSegmenter, SegmentationConfig
+
+from .conftest import square_frame
+
+
+def iou(a: np.ndarray, b: np.ndarray) -> float:
+    return float((a & b).sum() / (a | b).sum())
+
+
+LOOSE = Detection("cup", 0.9, (52, 32, 108, 88))  # 8 pixels wider than the object on every side
+
+
+def segment(mode: str, frame) -> np.ndarray:
+    segmenter = BoxSegmenter(SegmentationConfig(mode=mode), ColorFeatures())
+    return segmenter.segment(frame, [LOOSE])[0]
+
+
+def test_full_segmentation_recovers_the_object_inside_a_loose_box():
+    frame = square_frame()
+    truth = frame.segmentation == 2
+    assert iou(segment("full", frame), truth) > 0.9
+    assert iou(segment("bb", frame), truth) < 0.55
+
+
+def test_depth_removes_floor_the_colour_of_the_object():
+    frame = square_frame()
+    rgb = frame.rgb.copy()
+    rgb[34:86, 54:60] = (200, 30, 30)  # a red rug on the floor beside the block, inside the box
+    frame = dataclasses.replace(frame, rgb=rgb)
+    truth = frame.segmentation == 2
+    assert iou(segment("full", frame), truth) > 0.9
+    assert iou(segment("no_depth", frame), truth) < 0.85
+
+
+def test_ground_truth_masks_come_from_the_simulator():
+    frame = square_frame()
+    assert np.array_equal(segment("gt_masks", frame), frame.segmentation == 2)
+    with pytest.raises(ValueError, match="ground-truth segmentation"):
+        segment("gt_masks", dataclasses.replace(frame, segmentation=None))
+
+
+def test_unknown_mode_is_a_clear_error():
+    with pytest.raises(ConfigError, match="mode: 'crf' is not one of"):
+        SegmentationConfig(mode="crf")
