@@ -7,11 +7,9 @@ from __future__ import annotations
 import tempfile
 from pathlib import Path
 
+from vigil.bench import RESULTS_DIR, write_result
 from vigil.hal.serial.faults import Fault
 from vigil.hal.serial.hil import command_round_trip, probe_signature_rejection, run_fault_case
-from vigil.io import write_json_atomic
-
-from .provenance import RESULTS, commit, machine
 
 BAUDS = (57600, 115200)
 TRANSPORTS = ("pty", "udp")
@@ -20,8 +18,9 @@ PROTOCOL_FAULTS = {"mavlink": tuple(Fault),  # ARCOS has no signing: no bad-sign
 TARGET_STOP_S = 0.5  # issue 6: the base stops within 0.5 s of its last command
 
 
-def run(udp_port: int = 14650, samples: int = 30, out: Path = RESULTS / "hil.json") -> dict:
-    """Run every case one after another (about 40 s) and write the results to `out`."""
+def run(udp_port: int = 14650, samples: int = 30, out: Path = RESULTS_DIR / "hil.json") -> dict:
+    """Run every case one after another (about 40 s) and write the results, with the commit and
+    the machine, to `out`."""
     ports = iter(range(udp_port, udp_port + 3 * 100, 3))
     with tempfile.TemporaryDirectory(prefix="vigil-hil-") as tmp:
         work = Path(tmp)
@@ -41,13 +40,11 @@ def run(udp_port: int = 14650, samples: int = 30, out: Path = RESULTS / "hil.jso
         "latency_ms": {baud: round(link["round_trip_ms"], 2) for baud, link in links.items()},
         "links": links,
         "target_stop_s": TARGET_STOP_S,
-        "commit": commit(),
-        "machine": machine(),
         "config": {"base": "configs/backend/serial.yaml base link on loopback; MAVLink signed, "
                            "ARCOS at its 10 Hz SIP cycle",
                    "latency_samples": samples},
     }
-    write_json_atomic(out, result)
+    write_result(out.stem, result, out.parent)
     return result
 
 
