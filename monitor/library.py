@@ -47,6 +47,8 @@ class PlanTemplate:
         for atom in state:
             if atom[0] in ("on", "inside") and atom[1] in primary:
                 names.add(atom[2])
+            if atom[0] == "close_to" and atom[1] == ROBOT:  # where the robot stands now
+                names.add(atom[2])
         return {n: type_of(n) for n in sorted(names)}
 
     def problem(self, goal: frozenset[Atom], state: frozenset[Atom]):

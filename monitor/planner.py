@@ -19,11 +19,30 @@ class PlanningError(RuntimeError):
 
 
 @dataclass(frozen=True)
+class Step:
+    """A ground action with its grounded preconditions and effects."""
+
+    action: GroundAction
+    requires: frozenset[Atom]
+    forbids: frozenset[Atom]
+    adds: frozenset[Atom]
+    deletes: frozenset[Atom]
+
+    @property
+    def name(self) -> str:
+        return self.action[0]
+
+
+@dataclass(frozen=True)
 class Plan:
     initial_state: frozenset[Atom]
-    actions: tuple[GroundAction, ...]
-    states: tuple[frozenset[Atom], ...]  # states[0] is the initial state, states[i] after action i
+    steps: tuple[Step, ...]
+    states: tuple[frozenset[Atom], ...]  # states[0] is the initial state, states[i] after step i
     planning_ms: float
+
+    @property
+    def actions(self) -> tuple[GroundAction, ...]:
+        return tuple(step.action for step in self.steps)
 
     @property
     def final_state(self) -> frozenset[Atom]:
@@ -83,13 +102,14 @@ class Planner:
         _check_objects(objects, goal, "goal")
         start = time.perf_counter()
         actions = _cached_solve(self.domain_text, self.engine, problem_text(objects, init, goal))
-        states = progress(self.parse(problem_text(objects, init, goal)), frozenset(init), actions)
+        steps = ground(self.parse(problem_text(objects, init, goal)), actions)
+        states = progress(frozenset(init), steps)
         missing = sorted(goal - states[-1])
         if missing:
             raise PlanningError(
                 f"the plan does not reach the goal: missing {', '.join(map(_atom_text, missing))}"
             )
-        return Plan(frozenset(init), actions, states, 1000.0 * (time.perf_counter() - start))
+        return Plan(frozenset(init), steps, states, 1000.0 * (time.perf_counter() - start))
 
 
 @lru_cache(maxsize=256)
@@ -125,24 +145,42 @@ def _literals(node, bindings: dict[str, str]) -> list[tuple[bool, Atom]]:
     raise PlanningError(f"unsupported precondition {node}: the domain must be STRIPS with negations")
 
 
-def progress(
-    problem, init: frozenset[Atom], actions: tuple[GroundAction, ...]
-) -> tuple[frozenset[Atom], ...]:
-    """The state after every action, checking each precondition on the way."""
-    states = [init]
-    state = set(init)
+def ground(problem, actions: tuple[GroundAction, ...]) -> tuple[Step, ...]:
+    """Preconditions and effects of each plan action, with its parameters bound."""
+    steps = []
     for name, *args in actions:
         action = problem.action(name)
         bindings = {p.name: a for p, a in zip(action.parameters, args, strict=True)}
-        for precondition in action.preconditions:
-            for positive, atom in _literals(precondition, bindings):
-                if (atom in state) != positive:
-                    raise PlanningError(
-                        f"{name}({', '.join(args)}): precondition "
-                        f"{'' if positive else 'not '}{_atom_text(atom)} does not hold"
-                    )
+        literals = [lit for pre in action.preconditions for lit in _literals(pre, bindings)]
         effects = [(bool(e.value.is_true()), _literals(e.fluent, bindings)[0][1]) for e in action.effects]
-        state -= {atom for positive, atom in effects if not positive}
-        state |= {atom for positive, atom in effects if positive}
-        states.append(frozenset(state))
+        steps.append(
+            Step(
+                (name, *args),
+                frozenset(a for p, a in literals if p),
+                frozenset(a for p, a in literals if not p),
+                frozenset(a for p, a in effects if p),
+                frozenset(a for p, a in effects if not p),
+            )
+        )
+    return tuple(steps)
+
+
+def apply(state: frozenset[Atom], step: Step) -> frozenset[Atom]:
+    """The state after `step`, checking its preconditions."""
+    for atom in sorted(step.requires - state):
+        raise PlanningError(
+            f"{step.name}({', '.join(step.action[1:])}): precondition {_atom_text(atom)} does not hold"
+        )
+    for atom in sorted(step.forbids & state):
+        raise PlanningError(
+            f"{step.name}({', '.join(step.action[1:])}): precondition not {_atom_text(atom)} does not hold"
+        )
+    return frozenset((state - step.deletes) | step.adds)
+
+
+def progress(init: frozenset[Atom], steps: tuple[Step, ...]) -> tuple[frozenset[Atom], ...]:
+    """The state after every step: the intermediate states S_P of the plan."""
+    states = [init]
+    for step in steps:
+        states.append(apply(states[-1], step))
     return tuple(states)

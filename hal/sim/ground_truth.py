@@ -11,7 +11,7 @@ from .objects import Region, SimObject
 from .world import SimWorld
 
 RESTING_TOLERANCE = 0.03  # m between an object's bottom and a surface for it to rest there
-FLOOR = "floor"
+FLOOR = "floor_0"
 
 
 @dataclass(frozen=True)

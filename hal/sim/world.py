@@ -79,7 +79,7 @@ class SimWorld:
         floor_material = sapien.render.RenderMaterial(base_color=[0.55, 0.55, 0.52, 1.0])
         ground = self.scene.add_ground(0.0, render_material=floor_material,
                                        render_half_size=[half + 0.5, half + 0.5])
-        self._register(ground.per_scene_id, "floor", "floor")
+        self._register(ground.per_scene_id, "floor", "floor_0")
         wall_material = sapien.render.RenderMaterial(base_color=[0.82, 0.82, 0.78, 1.0])
         for wall in range(4):
             angle = wall * np.pi / 2

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from vigil.monitor.planner import Planner, PlanningError, problem_text, progress
+from vigil.monitor.planner import Planner, PlanningError, ground, problem_text, progress
 from vigil.monitor.tasks import TaskError, parse_task
 
 OBJECTS = {
@@ -56,8 +56,8 @@ def test_hand_over_plan_from_a_holding_state(planner):
 
 def test_progression_rejects_an_action_whose_precondition_fails(planner):
     problem = planner.parse(problem_text(OBJECTS, START, {("holding", "robot_0", "cup_0")}))
-    with pytest.raises(PlanningError, match=r"grasp_end\(robot_0, cup_0, table_0\): precondition \(grasping"):
-        progress(problem, frozenset(START), (("grasp_end", "robot_0", "cup_0", "table_0"),))
+    with pytest.raises(PlanningError, match=r"grasp_end\(robot_0, cup_0, table_0\): precondition \(close_to"):
+        progress(frozenset(START), ground(problem, (("grasp_end", "robot_0", "cup_0", "table_0"),)))
 
 
 def test_unreachable_goal_unknown_object_and_malformed_pddl_are_clear(planner):

@@ -1,0 +1,215 @@
+"""The execution monitor (the paper): for each sub-goal select a plan, plan from the
+perceived state, and for every action check its preconditions with perception, search for
+objects that are not found, execute the skill and verify its postconditions. On a mismatch
+record the failure, search for the action's primary objects and re-plan from what is now
+perceived; give up after a bounded number of retries and leave the robot stopped."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Protocol
+
+from vigil.config import check
+
+from .belief import belief, source_of
+from .events import EventLog
+from .library import kind_of
+from .planner import Atom, Planner, PlanningError, Step
+from .selection import PlanSelector
+from .tasks import ROBOT, Task
+
+
+class Perception(Protocol):
+    def perceive(self) -> frozenset[Atom]:
+        """Atoms of L that hold, from a batch of frames."""
+
+
+class Searcher(Protocol):
+    def search(self, name: str) -> bool:
+        """Run the visual search for object `name`; True when it is found."""
+
+
+class SkillError(RuntimeError):
+    """A skill could not be carried out (unreachable pose, lost object, device fault)."""
+
+
+class Skills(Protocol):
+    def execute(self, step: Step) -> None:
+        """Carry out one plan action on the robot; raises SkillError."""
+
+    def robot_state(self) -> frozenset[Atom]:
+        """The robot's own atoms (hand_free, hand_open, arm_raised) read from its devices."""
+
+    def stop(self) -> None:
+        """Bring the robot to a safe stop."""
+
+
+@dataclass(frozen=True)
+class MonitorConfig:
+    max_replans: int = 3  # per sub-goal
+    search_on_failure: bool = True
+
+    def __post_init__(self) -> None:
+        check(self.max_replans >= 0, "max_replans must be >= 0")
+
+
+@dataclass
+class Failure:
+    action: tuple[str, ...]
+    item: str | None
+    phase: str  # "precondition", "skill" or "postcondition"
+    expected: frozenset[Atom]
+    perceived: frozenset[Atom]
+    recovered: bool = False
+
+
+@dataclass
+class MonitorResult:
+    success: bool
+    failures: list[Failure] = field(default_factory=list)
+    plans: list[tuple[str, tuple]] = field(default_factory=list)
+    reason: str = ""
+
+
+def _primary_objects(step: Step) -> list[str]:
+    return [a for a in step.action[1:] if kind_of(a) != "robot"]
+
+
+class ExecutionMonitor:
+    def __init__(
+        self,
+        planner: Planner,
+        selector: PlanSelector,
+        perception: Perception,
+        searcher: Searcher,
+        skills: Skills,
+        log: EventLog | None = None,
+        config: MonitorConfig | None = None,
+    ) -> None:
+        self.planner, self.selector, self.perception = planner, selector, perception
+        self.searcher, self.skills = searcher, skills
+        self.log = log or EventLog()
+        self.config = config or MonitorConfig()
+        self.in_progress: frozenset[Atom] = frozenset()  # durable actions started, not ended
+
+    def belief(self) -> frozenset[Atom]:
+        return belief(self.perception.perceive(), self.skills.robot_state(), self.in_progress, ROBOT)
+
+    def run(self, task: Task) -> MonitorResult:
+        result = MonitorResult(success=False)
+        self.log.emit("task", kind=task.kind, item=task.item, subgoals=[sorted(g) for g in task.subgoals])
+        try:
+            for index, goal in enumerate(task.subgoals):
+                if not self._achieve(index, goal, result):
+                    self.skills.stop()
+                    self.log.emit("give_up", subgoal=index, reason=result.reason)
+                    return result
+        except PlanningError as exc:
+            self.skills.stop()
+            result.reason = str(exc)
+            self.log.emit("give_up", reason=result.reason)
+            return result
+        result.success = True
+        self.log.emit("done", failures=len(result.failures))
+        return result
+
+    def _achieve(self, index: int, goal: frozenset[Atom], result: MonitorResult) -> bool:
+        for attempt in range(self.config.max_replans + 1):
+            state = self.belief()
+            if goal <= state:
+                self.log.emit("subgoal_reached", subgoal=index, attempt=attempt)
+                return True
+            template = self.selector.select(goal, state)
+            plan = self.planner.solve(*template.problem(goal, state))
+            result.plans.append((template.name, plan.actions))
+            self.log.emit(
+                "plan",
+                subgoal=index,
+                attempt=attempt,
+                template=template.name,
+                actions=[list(a) for a in plan.actions],
+                planning_ms=round(plan.planning_ms, 2),
+            )
+            failure = self._execute(plan.steps)
+            if failure is None:
+                self.log.emit("subgoal_reached", subgoal=index, attempt=attempt)
+                self._mark_recovered(result)
+                return True
+            result.failures.append(failure)
+            self._recover(failure)
+        result.reason = f"sub-goal {index} not reached after {self.config.max_replans} re-plans"
+        return False
+
+    def _execute(self, steps: tuple[Step, ...]) -> Failure | None:
+        for step in steps:
+            failure = self._check(step, step.requires, "precondition", search=True)
+            if failure:
+                return failure
+            self.log.emit("action", action=list(step.action))
+            try:
+                self.skills.execute(step)
+            except SkillError as exc:
+                self.log.emit("skill_error", action=list(step.action), error=str(exc))
+                return Failure(
+                    step.action,
+                    next(iter(_primary_objects(step)), None),
+                    "skill",
+                    step.adds,
+                    self.perception.perceive(),
+                )
+            planned = {a for a in step.adds if source_of(a) == "plan"}
+            self.in_progress = frozenset((self.in_progress - step.deletes) | planned)
+            failure = self._check(step, step.adds, "postcondition", search=False, absent=step.deletes)
+            if failure:
+                return failure
+        return None
+
+    def _check(
+        self,
+        step: Step,
+        expected: frozenset[Atom],
+        phase: str,
+        search: bool,
+        absent: frozenset[Atom] = frozenset(),
+    ) -> Failure | None:
+        checked = ("perception", "robot")
+        wanted = {a for a in expected if source_of(a) in checked}
+        gone = {a for a in absent if source_of(a) in checked}
+        perceived = self.perception.perceive() | self.skills.robot_state()
+        if search:
+            for atom in sorted(a for a in wanted - perceived if a[0] == "found"):
+                self.log.emit("search", object=atom[2], reason=phase)
+                self.searcher.search(atom[2])
+                perceived = self.perception.perceive() | self.skills.robot_state()
+        missing, lingering = wanted - perceived, gone & perceived
+        self.log.emit(
+            f"{phase}_check",
+            action=list(step.action),
+            expected=sorted(wanted),
+            missing=sorted(missing),
+            lingering=sorted(lingering),
+        )
+        if not missing and not lingering:
+            return None
+        item = next((a for a in _primary_objects(step) if kind_of(a) == "item"), None)
+        self.log.emit(
+            "failure",
+            action=list(step.action),
+            phase=phase,
+            item=item,
+            expected=sorted(wanted),
+            perceived=sorted(perceived),
+        )
+        return Failure(step.action, item, phase, frozenset(wanted), perceived)
+
+    def _recover(self, failure: Failure) -> None:
+        """Forget the interrupted action, then look for the objects it involved."""
+        self.in_progress = frozenset()
+        if self.config.search_on_failure:
+            for name in (a for a in failure.action[1:] if kind_of(a) != "robot"):
+                found = self.searcher.search(name)
+                self.log.emit("search", object=name, reason="recovery", found=found)
+
+    def _mark_recovered(self, result: MonitorResult) -> None:
+        for failure in result.failures:
+            failure.recovered = True

@@ -1,0 +1,94 @@
+"""The monitor loop against a scripted world: a drop during transport is detected, searched
+for and re-planned around; an impossible task leaves the robot stopped."""
+
+from __future__ import annotations
+
+from vigil.monitor.belief import ROBOT_STATE, source_of
+from vigil.monitor.events import EventLog
+from vigil.monitor.loop import ExecutionMonitor, MonitorConfig
+from vigil.monitor.planner import Planner
+from vigil.monitor.selection import trained_selector
+from vigil.monitor.tasks import PERSON, ROBOT, parse_task
+
+CUP = "cup_0"
+
+
+class ScriptedWorld:
+    """The true state; perception sees its relations, the robot's devices its own state."""
+
+    def __init__(self, atoms, drop_on_approach_to=None):
+        self.atoms = set(atoms)
+        self.drop_on_approach_to = drop_on_approach_to
+        self.searched: list[str] = []
+        self.stopped = False
+
+    # Perception
+    def perceive(self):
+        return frozenset(a for a in self.atoms if source_of(a) == "perception")
+
+    # Searcher
+    def search(self, name):
+        self.searched.append(name)
+        self.atoms.add(("found", ROBOT, name))
+        return True
+
+    # Skills
+    def execute(self, step):
+        if step.name == "localize":
+            self.atoms.add(("found", ROBOT, step.action[2]))
+            return
+        self.atoms -= step.deletes
+        self.atoms |= {a for a in step.adds if source_of(a) != "plan" and a[0] != "away"}
+        if step.name == "leave":
+            self.atoms.discard(("close_to", ROBOT, step.action[2]))
+        if (
+            step.name == "approach"
+            and step.action[2] == self.drop_on_approach_to
+            and ("holding", ROBOT, CUP) in self.atoms
+        ):
+            self.drop_on_approach_to = None
+            self.atoms -= {("holding", ROBOT, CUP), ("found", ROBOT, CUP)}
+            self.atoms |= {
+                ("on", CUP, "floor_0"),
+                ("hand_free", ROBOT),
+                ("hand_open", ROBOT),
+                ("free", ROBOT, CUP),
+            }
+
+    def robot_state(self):
+        return frozenset(a for a in self.atoms if a[0] in ROBOT_STATE)
+
+    def stop(self):
+        self.stopped = True
+
+
+START = {("hand_free", ROBOT), ("hand_open", ROBOT), ("on", CUP, "table_0"), ("free", ROBOT, CUP)}
+
+
+def _monitor(world, tmp_path):
+    selector, _ = trained_selector()
+    log = EventLog(tmp_path / "events.jsonl")
+    return ExecutionMonitor(Planner(), selector, world, world, world, log, MonitorConfig(max_replans=2)), log
+
+
+def test_drop_in_transport_is_detected_searched_and_replanned(tmp_path):
+    world = ScriptedWorld(START, drop_on_approach_to=PERSON)
+    monitor, log = _monitor(world, tmp_path)
+    result = monitor.run(parse_task("collect the cup from the table and hand it to the person"))
+    assert result.success, result.reason
+    assert ("holding", PERSON, CUP) in world.atoms
+    [failure] = result.failures
+    assert failure.item == CUP and ("holding", ROBOT, CUP) in failure.expected
+    assert ("holding", ROBOT, CUP) not in failure.perceived and failure.recovered
+    assert CUP in world.searched
+    assert len(result.plans) == 3  # fetch, hand over, hand over again from the floor
+    recovery = [e for e in log.of("search") if e.get("reason") == "recovery"]
+    assert recovery and (tmp_path / "events.jsonl").read_text().count("\n") == len(log.events)
+
+
+def test_unreachable_subgoal_gives_up_and_stops_the_robot(tmp_path):
+    world = ScriptedWorld({("hand_free", ROBOT), ("hand_open", ROBOT)})  # the cup is nowhere
+    monitor, log = _monitor(world, tmp_path)
+    result = monitor.run(parse_task("collect the cup from the table and hand it to the person"))
+    assert not result.success and world.stopped
+    assert "no plan reaches the goal" in result.reason and log.of("give_up")
