@@ -34,6 +34,13 @@ def kind_of(token: str) -> str:
     return f"{letters}=" if value is not None and letters in ("PP", "TP", "PS", "TS") else letters
 
 
+def is_query(token: str) -> bool:
+    """Queries (`PP`, `PR`, ...) are answered with a value; set commands and `H` with `*` alone."""
+    match = TOKEN.match(token.upper())
+    no_value = ("H", "ED", "EE", "FT", "FV")
+    return match is not None and match.group(2) is None and match.group(1) not in no_value
+
+
 @dataclass(frozen=True)
 class PtuReply:
     command: str
@@ -67,8 +74,9 @@ class Ptu46Codec:
 
     def forget(self) -> None:
         """Drop unanswered tokens and buffered bytes (after the echo and feedback modes change)."""
-        self._pending.clear()
-        self._buffer.clear()
+        with self._lock:
+            self._pending.clear()
+            self._buffer.clear()
 
     def receive(self, timeout: float) -> list[PtuReply]:
         data = self.transport.read(timeout)
@@ -85,9 +93,14 @@ class Ptu46Codec:
                 if line:
                     self.counters.bad_frames += 1
                 continue
+            reply = PtuReply(self._pending.popleft(), line[0] == "*", line[1:].strip(), time.monotonic())
+            if reply.ok and is_query(reply.command) != bool(reply.text):
+                # Out of step (a reply was lost): drop what is queued; the next poll realigns.
+                self.counters.bad_frames += 1
+                self._pending.clear()
+                continue
             self.counters.received += 1
-            replies.append(PtuReply(self._pending.popleft(), line[0] == "*", line[1:].strip(),
-                                    time.monotonic()))
+            replies.append(reply)
         return replies
 
 
@@ -104,6 +117,8 @@ class Ptu46Link(DeviceLink):
         return Ptu46Codec(transport, self.config.queue_size)
 
     def _keepalive(self) -> str:
+        if not self.healthy:
+            self._codec.forget()  # while the unit is silent, only the newest poll can be answered
         return POLL
 
     def _classify(self, message: PtuReply) -> str:

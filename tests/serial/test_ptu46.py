@@ -48,6 +48,15 @@ def test_replies_pair_with_tokens_in_order_and_echo_is_ignored():
     assert (tilt.command, tilt.ok) == ("TP1000", False) and "604" in tilt.text
 
 
+def test_replies_out_of_step_are_dropped_and_the_next_poll_realigns():
+    codec = Ptu46Codec(Replies(b"*\r\n* 250\r\n"))
+    codec.send("PP TP")  # the reply to PP was lost: "*" belongs to an earlier set command
+    assert codec.receive(0) == [] and codec.counters.bad_frames == 2  # both lines unpaired
+    codec.transport.data = b"* 10\r\n* 20\r\n"
+    codec.send("PP TP")
+    assert [(r.command, r.value) for r in codec.receive(0)] == [("PP", 10.0), ("TP", 20.0)]
+
+
 @pytest.fixture
 def ptu(tmp_path, transport, udp_port):
     config = hil_config(tmp_path, transport, udp_port)

@@ -28,7 +28,7 @@ from .pan_tilt import PanTiltEmulator
 from .ptu46 import Ptu46Emulator
 
 DEVICES = ("base", "pan_tilt", "arm")
-Transport = Literal["pty", "udp"]
+LinkKind = Literal["pty", "udp"]
 
 
 @dataclass
@@ -83,7 +83,7 @@ def make_emulators(config: RobotConfig) -> Emulators:
         ArmEmulator(serial.arm, emulator, config.arm.home, key, link_id))
 
 
-def loopback_config(config: RobotConfig, transport: Transport, directory: Path,
+def loopback_config(config: RobotConfig, transport: LinkKind, directory: Path,
                     udp_port: int = 14600, camera_frames: int = 30) -> RobotConfig:
     """`config` with every link on loopback, as `make_emulators` then serves it: pty links named
     after the devices in `directory`, or UDP ports `udp_port`, `udp_port` + 1, ...; and the

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 
+from ...errors import HardwareError
 from ..arcos import (
     ANGLE_UNIT,
     ARCOS_FRAMING,
@@ -54,7 +55,7 @@ class ArcosEmulator(DeviceEmulator):
 
     def _set_wrong_key(self, wrong: bool) -> None:
         if wrong:
-            raise ValueError(f"{self.name}: ARCOS has no signing, so no bad-signature fault")
+            raise HardwareError(self.name, "ARCOS has no signing, so no bad-signature fault")
 
     def handle(self, kind: str, message: ArcosPacket, now: float) -> None:
         if kind.startswith("SYNC"):

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from ...errors import HardwareError
 from ..config import EmulatorConfig, PanTiltLinkConfig
 from ..ptu46 import TOKEN, Ptu46DeviceCodec
 from ..transport import Transport
@@ -33,7 +34,7 @@ class Ptu46Emulator(DeviceEmulator):
 
     def _set_wrong_key(self, wrong: bool) -> None:
         if wrong:
-            raise ValueError(f"{self.name}: the PTU-46 has no signing, so no bad-signature fault")
+            raise HardwareError(self.name, "the PTU-46 has no signing, so no bad-signature fault")
 
     def handle(self, kind: str, message: str, now: float) -> None:
         if self.echo:
