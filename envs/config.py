@@ -7,23 +7,9 @@ from typing import Literal
 
 from vigil.config import check
 from vigil.perception.mental_map import MentalMapConfig
-from vigil.perception.sim_detector import SimDetectorConfig
+from vigil.perception.sim_detector import DETECTABLE_CLASSES, SimDetectorConfig
 
-SEARCH_TARGETS = (
-    "brush",
-    "chair",
-    "cup",
-    "hammer",
-    "person",
-    "spray_bottle",
-    "screwdriver",
-    "spanner",
-    "shelf",
-    "toolbox",
-    "tv_monitor",
-    "table",
-    "door",
-)
+SEARCH_TARGETS = DETECTABLE_CLASSES
 
 
 @dataclass(frozen=True)

@@ -17,25 +17,15 @@ from vigil.hal.types import Frame
 from .detection import Detection
 
 REFERENCE_PIXELS = 320 * 240  # pixel counts are scaled to this image size
+# The objects of L a detector reports (all but the floor). The order is part of trained
+# models: it fixes the mental maps' grey levels and the search policy's target encoding.
+DETECTABLE_CLASSES = ("brush", "chair", "cup", "hammer", "person", "spray_bottle", "screwdriver", "spanner",
+                      "shelf", "toolbox", "tv_monitor", "table", "door")
 
 
 @dataclass(frozen=True)
 class SimDetectorConfig:
-    classes: tuple[str, ...] = (
-        "brush",
-        "chair",
-        "cup",
-        "hammer",
-        "person",
-        "spray_bottle",
-        "screwdriver",
-        "spanner",
-        "shelf",
-        "toolbox",
-        "tv_monitor",
-        "table",
-        "door",
-    )
+    classes: tuple[str, ...] = DETECTABLE_CLASSES
     pixel_scale: float = 150.0  # visible pixels (at 320x240) giving a size term of 1 - 1/e
     near_distance: float = 1.5  # m; no distance penalty closer than this
     distance_scale: float = 3.0  # m; the distance term decays by 1/e over this beyond `near`
