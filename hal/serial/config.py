@@ -95,8 +95,9 @@ class ArmLinkConfig(LinkConfig):
 class CameraSourceConfig:
     """RGB-D source read through OpenCV.
 
-    `source` is a device index ("0"), a stream URL or a video file for RGB only; `sequence` is
-    a recorded RGB-D directory (rgb/NNNNNN.png and depth/NNNNNN.png, 16-bit depth) and wins
+    `source` is "openni2" (an OpenNI2 RGB-D device, where the OpenCV build supports it), or a
+    device index ("0"), a stream URL or a video file for RGB only; `sequence` is a recorded
+    RGB-D directory (rgb/NNNNNN.png and depth/NNNNNN.png, 16-bit depth) and wins
     when both are set. A frame's pose comes from the base odometry and the pan-tilt angles
     through the robot URDF.
     """

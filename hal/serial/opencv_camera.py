@@ -1,5 +1,6 @@
-"""RGB-D camera read through OpenCV: a device index, a stream URL, a video file, or a recorded
-RGB-D sequence (the only one of these that gives depth)."""
+"""RGB-D camera read through OpenCV: an OpenNI2 device (colour and depth, where the OpenCV
+build has OpenNI2), a device index, a stream URL or a video file (colour only), or a recorded
+RGB-D sequence."""
 
 from __future__ import annotations
 
@@ -16,6 +17,9 @@ from ..interfaces import Clock, RGBDCamera
 from ..types import Frame, Intrinsics
 from .config import CameraSourceConfig
 from .recording import frame_paths, read_frame
+
+OPENNI2 = "openni2"  # the `source` that opens an OpenNI2 device (Xtion, Kinect)
+OPENNI_DEPTH_SCALE = 0.001  # m per unit of an OpenNI depth map (mm)
 
 
 class OpenCVCamera(RGBDCamera):
@@ -45,9 +49,16 @@ class OpenCVCamera(RGBDCamera):
             self._next = 0
             return
         spec = self.source.source
-        device = cv2.VideoCapture(int(spec) if spec.isdigit() else spec)
-        if not device.isOpened():
-            raise CommunicationError(self.name, f"cannot open camera source {spec!r} through OpenCV")
+        if spec == OPENNI2:
+            device = cv2.VideoCapture(cv2.CAP_OPENNI2)
+            if not device.isOpened():
+                raise CommunicationError(self.name, "cannot open an OpenNI2 device (is one plugged in, "
+                                         "and does this OpenCV build have OpenNI2? see "
+                                         "cv2.getBuildInformation())")
+        else:
+            device = cv2.VideoCapture(int(spec) if spec.isdigit() else spec)
+            if not device.isOpened():
+                raise CommunicationError(self.name, f"cannot open camera source {spec!r} through OpenCV")
         self._capture_device = device
 
     def _disconnect(self) -> None:
@@ -78,12 +89,21 @@ class OpenCVCamera(RGBDCamera):
 
     def _read_stream(self, timeout: float | None) -> tuple[np.ndarray, np.ndarray]:
         deadline = time.monotonic() + (timeout or self.source.read_timeout)
+        device = self._capture_device
         while time.monotonic() < deadline:
-            ok, bgr = self._capture_device.read()
+            if self.source.source == OPENNI2:
+                if device.grab():
+                    ok_rgb, bgr = device.retrieve(None, cv2.CAP_OPENNI_BGR_IMAGE)
+                    ok_depth, raw = device.retrieve(None, cv2.CAP_OPENNI_DEPTH_MAP)  # uint16 mm
+                    if ok_rgb and ok_depth:
+                        depth = raw.astype(np.float32) * OPENNI_DEPTH_SCALE
+                        return cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB), depth
+                continue
+            ok, bgr = device.read()
             if ok:
                 rgb = cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB)
                 return rgb, np.zeros(rgb.shape[:2], dtype=np.float32)  # no depth from an RGB source
             if self.source.loop:
-                self._capture_device.set(cv2.CAP_PROP_POS_FRAMES, 0)
+                device.set(cv2.CAP_PROP_POS_FRAMES, 0)
         raise DeviceTimeoutError(self.name, f"no frame from {self.source.source!r} within "
                                  f"{timeout or self.source.read_timeout:.2f} s")
