@@ -7,6 +7,8 @@ from pathlib import Path
 import cv2
 import numpy as np
 
+from vigil.io import write_bytes_atomic
+
 
 def frame_paths(directory: Path) -> list[tuple[Path, Path]]:
     """(rgb, depth) file pairs of a sequence, in order; raises ValueError naming what is missing."""
@@ -30,17 +32,24 @@ def read_frame(rgb_path: Path, depth_path: Path, depth_scale: float) -> tuple[np
     return cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB), raw.astype(np.float32) * depth_scale
 
 
+def write_frame(directory: Path, index: int, rgb: np.ndarray, depth: np.ndarray,
+                depth_scale: float = 0.001) -> None:
+    """Write frame `index` of a sequence; each file is replaced atomically, so a reader never
+    sees half a frame."""
+    name = f"{index:06d}.png"
+    units = np.clip(np.nan_to_num(depth / depth_scale), 0, np.iinfo(np.uint16).max).astype(np.uint16)
+    for folder, image in (("rgb", cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR)), ("depth", units)):
+        ok, encoded = cv2.imencode(".png", image)
+        if not ok:
+            raise ValueError(f"could not encode frame {name} for {directory}")
+        write_bytes_atomic(Path(directory) / folder / name, encoded.tobytes())
+
+
 def write_sequence(directory: Path, frames, depth_scale: float = 0.001) -> Path:
     """Write (rgb, depth in m) pairs as a sequence `read_frame` reads back."""
-    directory = Path(directory)
-    (directory / "rgb").mkdir(parents=True, exist_ok=True)
-    (directory / "depth").mkdir(parents=True, exist_ok=True)
     for index, (rgb, depth) in enumerate(frames):
-        name = f"{index:06d}.png"
-        cv2.imwrite(str(directory / "rgb" / name), cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR))
-        units = np.clip(np.nan_to_num(depth / depth_scale), 0, np.iinfo(np.uint16).max)
-        cv2.imwrite(str(directory / "depth" / name), units.astype(np.uint16))
-    return directory
+        write_frame(directory, index, rgb, depth, depth_scale)
+    return Path(directory)
 
 
 def synthetic_frames(width: int, height: int, count: int, fovy: float):

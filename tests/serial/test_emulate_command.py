@@ -30,9 +30,12 @@ def test_emulate_serves_the_robot_described_by_the_config_it_writes(tmp_path, ud
         runner.join(timeout=5.0)
 
 
-def test_emulate_refuses_the_missing_sapien_mode_clearly(tmp_path, capsys):
-    assert main(["emulate", "--dir", str(tmp_path), "--duration", "0.1", "--mode", "sapien"]) == 2
-    assert "SAPIEN-backed emulator mode is not built yet" in capsys.readouterr().err
+def test_the_sapien_mode_emulates_the_mavlink_gimbal_only(tmp_path, capsys):
+    config = tmp_path / "ptu.yaml"
+    config.write_text("backend: serial\nserial:\n  pan_tilt:\n    driver: ptu46\n")
+    argv = ["emulate", "--dir", str(tmp_path), "--duration", "0.1", "--mode", "sapien"]
+    assert main([*argv, "--config", str(config)]) == 2
+    assert "the SAPIEN-backed mode emulates the MAVLink gimbal only" in capsys.readouterr().err
 
 
 def test_emulate_lists_the_faults_it_can_inject(capsys):

@@ -1,11 +1,14 @@
 """`vigil emulate`: run the far side of every serial device (base, pan-tilt, arm) on pseudo-
 terminals or loopback UDP ports, speaking the drivers' protocols, and write the driver config
-that talks to them. The camera is served as a recorded RGB-D sequence written beside it."""
+that talks to them. The camera is served as an RGB-D sequence beside it: synthetic frames in
+the kinematic mode, or, with `--mode sapien`, the simulated robot's camera rendered live while
+the emulators drive the simulated robot (hardware-in-the-loop with simulated physics)."""
 
 from __future__ import annotations
 
 import argparse
 import json
+import shutil
 import time
 from pathlib import Path
 
@@ -33,21 +36,26 @@ def register(subparsers) -> None:
 def run(args: argparse.Namespace) -> int:
     import yaml
 
-    from vigil.config import to_dict
-    from vigil.hal import BackendUnavailableError, load_robot_config
+    from vigil.config import replace, to_dict
+    from vigil.hal import load_robot_config
     from vigil.hal.serial.emulators import loopback_config, make_emulators
 
-    if args.mode == "sapien":
-        raise BackendUnavailableError("emulate", "the SAPIEN-backed emulator mode is not built yet; "
-                                      "use --mode kinematic")
     fault = Fault(args.fault) if args.fault else None
-    args.dir.mkdir(parents=True, exist_ok=True)
-    config = loopback_config(load_robot_config(args.config), args.transport, args.dir.resolve(),
-                             args.udp_port)
-    driver_config = args.dir / "robot.yaml"
+    folder = args.dir.resolve()
+    folder.mkdir(parents=True, exist_ok=True)
+    camera_dir = folder / "camera"
+    shutil.rmtree(camera_dir, ignore_errors=True)
+    sapien = args.mode == "sapien"
+    config = loopback_config(load_robot_config(args.config), args.transport, folder, args.udp_port,
+                             camera_frames=0 if sapien else 30)
+    if sapien:
+        config = replace(config, {"serial.camera.sequence": str(camera_dir)})
+    driver_config = folder / "robot.yaml"
     driver_config.write_text(yaml.safe_dump(json.loads(json.dumps(to_dict(config), default=str)),
                                             sort_keys=False))
-    emulators = make_emulators(config)
+    if sapien:
+        print("starting the simulated world (the first render compiles shaders)...")
+    emulators = make_emulators(config, camera_dir if sapien else None)
     with emulators:
         for device in emulators.devices:
             print(f"{device.name}: emulated on {device.link.port}")

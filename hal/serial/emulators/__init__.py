@@ -1,9 +1,9 @@
 """Device emulators: each device's far side on a pseudo-terminal or a loopback UDP port.
 
-Only the light kinematic mode exists so far. A SAPIEN-backed mode (emulators that drive the
-simulated world's joints and serve its rendered frames, making `backend: serial` against them
-hardware-in-the-loop with physics) is the next step; the `DeviceEmulator` hooks `handle`,
-`step`, `telemetry` and `halt` are where it plugs in.
+Two modes: kinematic (each emulator integrates its own motion model, for fast tests) and
+SAPIEN-backed (`SimPlant`: the same emulators drive a simulated robot stepped in real time,
+and the camera serves its rendered frames), which makes `backend: serial` against them
+hardware-in-the-loop with simulated physics.
 """
 
 from __future__ import annotations
@@ -17,6 +17,7 @@ import numpy as np
 from vigil.config import replace
 
 from ...config import RobotConfig
+from ...errors import HardwareError
 from ..endpoint import read_signing_key
 from ..faults import Fault
 from ..recording import synthetic_frames, write_sequence
@@ -26,6 +27,7 @@ from .base import BaseEmulator
 from .device import DeviceEmulator
 from .pan_tilt import PanTiltEmulator
 from .ptu46 import Ptu46Emulator
+from .sim_plant import SimFingers, SimJoints, SimPlant, SimUnicycle
 
 DEVICES = ("base", "pan_tilt", "arm")
 LinkKind = Literal["pty", "udp"]
@@ -38,19 +40,26 @@ class Emulators:
     base: BaseEmulator | ArcosEmulator
     pan_tilt: PanTiltEmulator | Ptu46Emulator
     arm: ArmEmulator
+    plant: SimPlant | None = None  # the simulated robot behind them, in the SAPIEN-backed mode
 
     @property
     def devices(self) -> tuple[DeviceEmulator, ...]:
         return (self.base, self.pan_tilt, self.arm)
 
     def start(self) -> Emulators:
-        for device in self.devices:
-            device.start()
+        try:
+            for device in self.devices:
+                device.start()
+        except BaseException:
+            self.stop()
+            raise
         return self
 
     def stop(self) -> None:
         for device in self.devices:
             device.stop()
+        if self.plant is not None:
+            self.plant.close()
 
     def inject(self, fault: Fault) -> None:
         for device in self.devices:
@@ -71,16 +80,26 @@ def make_base_emulator(config: RobotConfig, key: bytes | None) -> BaseEmulator |
     return BaseEmulator(serial.base, serial.emulator, key, serial.signing_link_id)
 
 
-def make_emulators(config: RobotConfig) -> Emulators:
-    """Kinematic emulators for the links of `config.serial` (the ports the drivers will open)."""
+def make_emulators(config: RobotConfig, sapien_camera_dir: Path | None = None) -> Emulators:
+    """Emulators for the links of `config.serial` (the ports the drivers will open): kinematic,
+    or, with `sapien_camera_dir`, driving a simulated robot whose camera renders there."""
     serial = config.serial
+    if sapien_camera_dir is not None and serial.pan_tilt.driver == "ptu46":
+        raise HardwareError("emulate", "the SAPIEN-backed mode emulates the MAVLink gimbal only")
     key = read_signing_key(serial.signing_key_file) if serial.signing_key_file else None
     link_id, emulator = serial.signing_link_id, serial.emulator
-    return Emulators(
+    made = Emulators(
         make_base_emulator(config, key),
         (Ptu46Emulator(serial.pan_tilt, emulator) if serial.pan_tilt.driver == "ptu46"
          else PanTiltEmulator(serial.pan_tilt, emulator, key, link_id)),
         ArmEmulator(serial.arm, emulator, config.arm.home, key, link_id))
+    if sapien_camera_dir is not None:
+        plant = made.plant = SimPlant(config, sapien_camera_dir)
+        made.base.body = SimUnicycle(plant, serial.base.command_timeout)
+        made.pan_tilt.axes = SimJoints(plant, "pan_tilt", np.deg2rad(config.pan_tilt.tolerance_deg))
+        made.arm.joints = SimJoints(plant, "arm", config.arm.joint_tolerance)
+        made.arm.fingers = SimFingers(plant, serial.emulator.max_opening)
+    return made
 
 
 def loopback_config(config: RobotConfig, transport: LinkKind, directory: Path,

@@ -11,8 +11,7 @@ from .motion import Slew
 class ArmEmulator(MavlinkDeviceEmulator):
     """ARM_JOINT_TARGET, ARM_HALT and GRIPPER_COMMAND in; ARM_JOINT_STATE and GRIPPER_STATE out.
 
-    Nothing is ever held in this mode (there are no objects); the SAPIEN-backed mode would
-    report real grasps.
+    Kinematic fingers never hold anything; the SAPIEN-backed models report real grasps.
     """
 
     mav_type = 0  # MAV_TYPE_GENERIC
@@ -50,4 +49,5 @@ class ArmEmulator(MavlinkDeviceEmulator):
         return [mav.MAVLink_arm_joint_state_message(stamp, list(self.joints.position),
                                                     list(self.joints.velocity)),
                 mav.MAVLink_gripper_state_message(stamp, float(self.fingers.position[0]),
-                                                  int(self.closed), 0, int(self.fingers.moving))]
+                                                  int(self.closed), int(self.fingers.holding),
+                                                  int(self.fingers.moving))]

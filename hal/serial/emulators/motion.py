@@ -6,7 +6,10 @@ import numpy as np
 
 
 class Slew:
-    """Positions that move towards `target` at no more than `speed` per second on every axis."""
+    """Positions that move towards `target` at no more than `speed` per second on every axis.
+    `holding` says whether a gripper modelled this way holds something (never, here)."""
+
+    holding = False
 
     def __init__(self, position, speed: float) -> None:
         self.position = np.array(position, dtype=np.float64)
@@ -65,6 +68,10 @@ class Unicycle:
     def step(self, dt: float, now: float) -> None:
         if self.moving and now >= self.deadline():
             self.set_motion(0.0, 0.0, now, f"no command for {self.command_timeout:.2f} s (watchdog)")
+        self.advance(dt)
+
+    def advance(self, dt: float) -> None:
+        """Integrate the pose over `dt` at the current (v, omega)."""
         self.x += self.v * np.cos(self.yaw) * dt
         self.y += self.v * np.sin(self.yaw) * dt
         self.yaw = float((self.yaw + self.omega * dt + np.pi) % (2 * np.pi) - np.pi)
