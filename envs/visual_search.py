@@ -8,8 +8,6 @@ number of steps and go on after a detection; evaluation episodes end on success.
 
 from __future__ import annotations
 
-from enum import IntEnum
-
 import numpy as np
 import torch
 from tensordict import TensorDict, TensorDictBase
@@ -20,19 +18,9 @@ from vigil.hal import Robot
 from vigil.perception.detection import Detection, Detector
 from vigil.perception.mental_map import MentalMap
 
+from .actions import SearchAction, apply_search_action
 from .config import RewardConfig, SearchEnvConfig
 from .scene import Scene
-
-
-class SearchAction(IntEnum):
-    LOOK_UP = 0
-    LOOK_DOWN = 1
-    LOOK_LEFT = 2
-    LOOK_RIGHT = 3
-    MOVE_FORWARD = 4
-    MOVE_BACKWARD = 5
-    TURN_LEFT = 6
-    TURN_RIGHT = 7
 
 
 def search_reward(score: float, config: RewardConfig) -> float:
@@ -130,22 +118,7 @@ class VisualSearchEnv(EnvBase):
         )
 
     def apply(self, action: SearchAction) -> None:
-        """Execute one action. Head moves that would pass a limit stop at the limit."""
-        s = self.config.steps
-        if action in (SearchAction.MOVE_FORWARD, SearchAction.MOVE_BACKWARD):
-            sign = 1.0 if action is SearchAction.MOVE_FORWARD else -1.0
-            self.robot.base.drive(sign * s.speed, 0.0, s.move / s.speed)
-            return
-        if action in (SearchAction.TURN_LEFT, SearchAction.TURN_RIGHT):
-            sign = 1.0 if action is SearchAction.TURN_LEFT else -1.0
-            self.robot.base.drive(0.0, sign * s.turn_rate, np.deg2rad(s.turn_deg) / s.turn_rate)
-            return
-        pan, tilt = self.robot.pan_tilt.angles()
-        d_pan = {SearchAction.LOOK_LEFT: 1.0, SearchAction.LOOK_RIGHT: -1.0}.get(action, 0.0)
-        d_tilt = {SearchAction.LOOK_UP: 1.0, SearchAction.LOOK_DOWN: -1.0}.get(action, 0.0)
-        pan = float(np.clip(pan + d_pan * np.deg2rad(s.pan_deg), *self.robot.pan_tilt.pan_limits))
-        tilt = float(np.clip(tilt + d_tilt * np.deg2rad(s.tilt_deg), *self.robot.pan_tilt.tilt_limits))
-        self.robot.pan_tilt.set_angles(pan, tilt)
+        apply_search_action(self.robot, action, self.config.steps)
 
     def _observe(self) -> float:
         frame = self.robot.camera.read()

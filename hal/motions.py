@@ -9,6 +9,18 @@ from .interfaces import Robot
 from .types import GripperState
 
 
+def top_down_grasp_pose(centre: np.ndarray, bottom: float, top: float, closing: np.ndarray) -> Pose:
+    """World pose of the grasp centre for a vertical grasp of an object standing between
+    `bottom` and `top` (m), the fingers closing along the horizontal direction `closing`."""
+    closing = np.array([closing[0], closing[1], 0.0], dtype=np.float64)
+    closing /= np.linalg.norm(closing)
+    down = np.array([0.0, 0.0, -1.0])
+    height = top - bottom
+    position = np.array([centre[0], centre[1], bottom + max(height - 0.04, height / 2)])
+    rotation = np.column_stack([np.cross(closing, down), closing, down])
+    return Pose.from_matrix(np.block([[rotation, position[:, None]], [np.zeros((1, 3)), np.ones((1, 1))]]))
+
+
 def offset_along_world_z(pose: Pose, dz: float, base_pose: Pose) -> Pose:
     """`pose` (base frame) shifted `dz` metres along the world's vertical."""
     up_in_base = base_pose.rotation.T @ np.array([0.0, 0.0, 1.0])

@@ -146,6 +146,12 @@ class ExecutionMonitor:
             if failure:
                 return failure
             self.log.emit("action", action=list(step.action))
+            if step.name == "localize":  # finding an object is the visual search's job
+                self.searcher.search(step.action[2])
+                failure = self._check(step, step.adds, "postcondition", search=False)
+                if failure:
+                    return failure
+                continue
             try:
                 self.skills.execute(step)
             except SkillError as exc:

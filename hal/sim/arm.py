@@ -15,8 +15,9 @@ FINGER_SETTLED = 0.002  # m/s; finger speed below which the gripper counts as se
 
 
 class SimArm(Arm):
-    def __init__(self, world: SimWorld, clock: Clock, config: ArmConfig, gripper: GripperConfig,
-                 poll_period: float) -> None:
+    def __init__(
+        self, world: SimWorld, clock: Clock, config: ArmConfig, gripper: GripperConfig, poll_period: float
+    ) -> None:
         super().__init__("arm", clock, config, gripper, poll_period)
         self.world = world
         self._closed = False
@@ -43,7 +44,7 @@ class SimArm(Arm):
         self._closed = close
         half_opening = self.gripper_config.max_opening / 2
         if not close:
-            self.world.grasp.release()
+            self.world.release_grasp()
             self.world.robot.set_targets(FINGER_JOINTS, (half_opening, half_opening))
             return
         if self.world.grasp.held is not None:

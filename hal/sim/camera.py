@@ -17,8 +17,14 @@ class SimCamera(RGBDCamera):
         self.config = config
         self.segmentation = segmentation
         camera = world.camera
-        self._intrinsics = Intrinsics(config.width, config.height, float(camera.fx), float(camera.fy),
-                                      float(camera.cx), float(camera.cy))
+        self._intrinsics = Intrinsics(
+            config.width,
+            config.height,
+            float(camera.fx),
+            float(camera.fy),
+            float(camera.cx),
+            float(camera.cy),
+        )
 
     @property
     def intrinsics(self) -> Intrinsics:
@@ -33,10 +39,17 @@ class SimCamera(RGBDCamera):
     def _capture(self, timeout: float | None) -> Frame:
         images = self.world.render()
         if not self.segmentation:
-            return Frame(images.rgb, images.depth, self._intrinsics, self.clock.now(),
-                         self.world.camera_pose())
+            return Frame(
+                images.rgb, images.depth, self._intrinsics, self.clock.now(), self.world.camera_pose()
+            )
         ids = np.unique(images.segmentation)
-        return Frame(images.rgb, images.depth, self._intrinsics, self.clock.now(), self.world.camera_pose(),
-                     segmentation=images.segmentation,
-                     labels={int(i): self.world.labels[int(i)] for i in ids if int(i) in self.world.labels},
-                     names={int(i): self.world.names[int(i)] for i in ids if int(i) in self.world.names})
+        return Frame(
+            images.rgb,
+            images.depth,
+            self._intrinsics,
+            self.clock.now(),
+            self.world.camera_pose(),
+            segmentation=images.segmentation,
+            labels={int(i): self.world.labels[int(i)] for i in ids if int(i) in self.world.labels},
+            names={int(i): self.world.names[int(i)] for i in ids if int(i) in self.world.names},
+        )

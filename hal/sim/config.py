@@ -22,15 +22,16 @@ class LayoutConfig:
     toolbox_lid_open: bool = False
     require: tuple[str, ...] = ()  # movable classes every layout must contain
 
-
     def __post_init__(self) -> None:
         check(3.0 <= self.room_size <= 20.0, f"room_size: {self.room_size} is outside [3, 20]")
         check(0 <= self.movable_min <= self.movable_max, "need 0 <= movable_min <= movable_max")
         check(self.movable_max <= 6, "movable_max: at most 6 (one per movable class)")
         check(self.distractors_max >= 0, "distractors_max must be >= 0")
         unknown = sorted(set(self.require) - set(MOVABLE_CLASSES))
-        check(not unknown, f"require: unknown object class(es) {', '.join(unknown)}; "
-              f"valid: {', '.join(MOVABLE_CLASSES)}")
+        check(
+            not unknown,
+            f"require: unknown object class(es) {', '.join(unknown)}; valid: {', '.join(MOVABLE_CLASSES)}",
+        )
         check(len(set(self.require)) <= self.movable_max, "require: more classes than movable_max")
 
 
@@ -44,6 +45,7 @@ class SimConfig:
     segmentation: bool = True  # attach ground-truth instance segmentation to frames
     ambient_light: float = 0.35
     grasp_tolerance: float = 0.02  # m of slack around an object between the finger pads
+    person_reach: float = 0.5  # m; the person reaches for an object released this close to the hand
 
     def __post_init__(self) -> None:
         check(30.0 <= self.physics_hz <= 2000.0, f"physics_hz: {self.physics_hz} is outside [30, 2000]")

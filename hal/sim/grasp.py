@@ -19,8 +19,9 @@ FINGER_HALF_LENGTH = 0.05  # m, pad extent along the approach axis (grasp frame 
 
 def _bounds_in(frame: Pose, obj: SimObject) -> tuple[np.ndarray, np.ndarray]:
     low, high = obj.spec.bounds()
-    corners = np.array([[x, y, z] for x in (low[0], high[0]) for y in (low[1], high[1])
-                        for z in (low[2], high[2])])
+    corners = np.array(
+        [[x, y, z] for x in (low[0], high[0]) for y in (low[1], high[1]) for z in (low[2], high[2])]
+    )
     local = frame.inverse().apply((obj.pose).apply(corners))
     return local.min(axis=0), local.max(axis=0)
 
@@ -31,8 +32,9 @@ class GraspConstraint:
         self.held: SimObject | None = None
         self._offset: Pose | None = None
 
-    def candidate(self, grasp_frame: Pose, objects: Iterable[SimObject], max_opening: float
-                  ) -> tuple[SimObject, float] | None:
+    def candidate(
+        self, grasp_frame: Pose, objects: Iterable[SimObject], max_opening: float
+    ) -> tuple[SimObject, float] | None:
         """The object between the open pads nearest the grasp centre, and its width there."""
         best = None
         for obj in objects:

@@ -35,13 +35,21 @@ def _inside(region: Region, local: np.ndarray) -> bool:
 def _relation(obj: SimObject, furniture: list[SimObject]) -> tuple[str, str] | None:
     low, high = obj.spec.bounds()
     centre = obj.pose.apply((low + high) / 2)
-    bottom = float(obj.pose.apply(np.array([[x, y, z] for x in (low[0], high[0]) for y in (low[1], high[1])
-                                            for z in (low[2], high[2])]))[:, 2].min())
+    bottom = float(
+        obj.pose.apply(
+            np.array(
+                [[x, y, z] for x in (low[0], high[0]) for y in (low[1], high[1]) for z in (low[2], high[2])]
+            )
+        )[:, 2].min()
+    )
     for support in furniture:
         local = support.pose.inverse().apply(centre)
         container = support.spec.container
-        if (container is not None and _inside(container, local)
-                and container.bottom - 0.01 <= local[2] <= container.top):
+        if (
+            container is not None
+            and _inside(container, local)
+            and container.bottom - 0.01 <= local[2] <= container.top
+        ):
             return "inside", support.name
         local_bottom = bottom - support.pose.position[2]
         for surface in support.spec.surfaces:
@@ -59,6 +67,9 @@ def ground_truth(world: SimWorld) -> GroundTruth:
     for obj in world.active_movables():
         if obj.name == held:
             relations.add(("holding", "robot", obj.name))
+            continue
+        if world.person_holds is obj:
+            relations.add(("holding", "person_0", obj.name))
             continue
         found = _relation(obj, furniture)
         if found is not None:

@@ -101,8 +101,9 @@ def _region(support: str, index: int) -> Region:
     return region
 
 
-def _place_movable(rng: np.random.Generator, name: str, label: str, furniture: dict[str, Pose],
-                   placed: list[Placement]) -> Placement | None:
+def _place_movable(
+    rng: np.random.Generator, name: str, label: str, furniture: dict[str, Pose], placed: list[Placement]
+) -> Placement | None:
     spec = SPECS[label]
     radius = spec.footprint_radius()
     supports = _supports_for(label)
@@ -122,7 +123,9 @@ def _place_movable(rng: np.random.Generator, name: str, label: str, furniture: d
         clear = all(
             np.linalg.norm(pose.position[:2] - p.pose.position[:2])
             > radius + SPECS[p.label].footprint_radius() + 0.02
-            for p in placed if p.support == support and p.region == index)
+            for p in placed
+            if p.support == support and p.region == index
+        )
         if clear:
             return Placement(name, label, support, index, pose)
     return None
@@ -132,8 +135,11 @@ def _robot_start(rng: np.random.Generator, config: LayoutConfig, furniture: dict
     free = config.room_size / 2 - 2.0
     for _ in range(PLACEMENT_TRIES):
         x, y = rng.uniform(-free, free, size=2)
-        if all(np.hypot(x - p.position[0], y - p.position[1]) > SPECS[n.rsplit("_", 1)[0]].footprint_radius()
-               + ROBOT_RADIUS for n, p in furniture.items()):
+        if all(
+            np.hypot(x - p.position[0], y - p.position[1])
+            > SPECS[n.rsplit("_", 1)[0]].footprint_radius() + ROBOT_RADIUS
+            for n, p in furniture.items()
+        ):
             return float(x), float(y), float(rng.uniform(-np.pi, np.pi))
     return 0.0, 0.0, float(rng.uniform(-np.pi, np.pi))
 

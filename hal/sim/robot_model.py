@@ -72,11 +72,16 @@ class RobotModel:
         opening = config.gripper.max_opening / 2
         for name in FINGER_JOINTS:
             self.joints[name].set_limits([[0.0, opening]])
-        for names, gains in ((BASE_JOINTS, BASE_GAINS), (ARM_JOINTS, ARM_GAINS),
-                             (FINGER_JOINTS, FINGER_GAINS), (HEAD_JOINTS, HEAD_GAINS)):
+        for names, gains in (
+            (BASE_JOINTS, BASE_GAINS),
+            (ARM_JOINTS, ARM_GAINS),
+            (FINGER_JOINTS, FINGER_GAINS),
+            (HEAD_JOINTS, HEAD_GAINS),
+        ):
             for name in names:
                 self.joints[name].set_drive_properties(
-                    gains.stiffness, gains.damping, gains.force_limit, "acceleration")
+                    gains.stiffness, gains.damping, gains.force_limit, "acceleration"
+                )
 
     def indices(self, names: tuple[str, ...]) -> np.ndarray:
         return np.array([self._index[n] for n in names])
@@ -114,16 +119,22 @@ class RobotModel:
         self._pinocchio.compute_forward_kinematics(self._arm_qpos(q_arm))
         return from_sapien(self._pinocchio.get_link_pose(self._grasp_link_index))
 
-    def inverse_kinematics(self, target: Pose, seed: np.ndarray, limits: np.ndarray,
-                           tolerance: float) -> np.ndarray:
+    def inverse_kinematics(
+        self, target: Pose, seed: np.ndarray, limits: np.ndarray, tolerance: float
+    ) -> np.ndarray:
         """Damped least squares from `seed`, then from a few restarts; base frame targets."""
         rng = np.random.default_rng(0)
         seeds = [seed] + [rng.uniform(limits[:, 0], limits[:, 1]) for _ in range(6)]
         best_error = np.inf
         for start in seeds:
             qpos, _, _ = self._pinocchio.compute_inverse_kinematics(
-                self._grasp_link_index, to_sapien(target), initial_qpos=self._arm_qpos(start),
-                active_qmask=self._arm_mask, eps=1e-5, max_iterations=300)
+                self._grasp_link_index,
+                to_sapien(target),
+                initial_qpos=self._arm_qpos(start),
+                active_qmask=self._arm_mask,
+                eps=1e-5,
+                max_iterations=300,
+            )
             q_arm = np.asarray(qpos, dtype=np.float64)[self.indices(ARM_JOINTS)]
             q_arm = (q_arm + np.pi) % (2 * np.pi) - np.pi
             if np.any(q_arm < limits[:, 0]) or np.any(q_arm > limits[:, 1]):
@@ -135,5 +146,7 @@ class RobotModel:
                 return q_arm
             best_error = min(best_error, error)
         raise UnreachablePoseError(
-            "arm", f"no joint solution within limits reaches position {np.round(target.position, 3)} "
-            f"(best residual {best_error:.3f})")
+            "arm",
+            f"no joint solution within limits reaches position {np.round(target.position, 3)} "
+            f"(best residual {best_error:.3f})",
+        )

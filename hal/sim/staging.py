@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..geometry import Pose
+from ..motions import top_down_grasp_pose
 from .world import SimWorld
 
 BASE_HALF_LENGTH = 0.225  # m, Pioneer 3-DX footprint
@@ -31,16 +32,9 @@ def top_down_grasp(world: SimWorld, name: str) -> Pose:
     obj = world.get(name)
     low, high = obj.spec.bounds()
     size = high - low
-    narrow = 1 if size[1] <= size[0] else 0
-    closing = obj.pose.rotation[:, narrow].copy()
-    closing[2] = 0.0
-    closing /= np.linalg.norm(closing)
-    down = np.array([0.0, 0.0, -1.0])
-    rotation = np.column_stack([np.cross(closing, down), closing, down])
-    centre = obj.pose.apply((low + high) / 2)
+    closing = obj.pose.rotation[:, 1 if size[1] <= size[0] else 0]
     bottom = obj.pose.position[2] + low[2]
-    centre[2] = bottom + max(size[2] - 0.04, size[2] / 2)
-    return Pose.from_matrix(np.block([[rotation, centre[:, None]], [np.zeros((1, 3)), np.ones((1, 1))]]))
+    return top_down_grasp_pose(obj.pose.apply((low + high) / 2), bottom, bottom + size[2], closing)
 
 
 def look_at(world: SimWorld, point: np.ndarray) -> tuple[float, float]:

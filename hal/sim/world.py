@@ -17,7 +17,7 @@ from ..errors import BackendUnavailableError
 from ..geometry import Pose
 from .grasp import GraspConstraint
 from .layout import Layout, furniture_inventory, movable_inventory, sample_layout
-from .objects import SPECS, TOOLBOX_LID_OPEN, SimObject, build_object
+from .objects import PERSON_HAND, SPECS, TOOLBOX_LID_OPEN, SimObject, build_object
 from .robot_model import ARM_JOINTS, BASE_JOINTS, FINGER_JOINTS, HEAD_JOINTS, RobotModel, from_sapien
 
 PARKING_X = 100.0  # m; unused objects wait here, out of every view
@@ -42,8 +42,10 @@ class SimWorld:
             self.scene = sapien.Scene()
         except RuntimeError as exc:
             raise BackendUnavailableError(
-                "sim", f"SAPIEN could not start ({exc}); run scripts/bootstrap.sh, which "
-                "installs a Vulkan driver SAPIEN can render with") from None
+                "sim",
+                f"SAPIEN could not start ({exc}); run scripts/bootstrap.sh, which "
+                "installs a Vulkan driver SAPIEN can render with",
+            ) from None
         self.dt = 1.0 / config.sim.physics_hz
         self.scene.set_timestep(self.dt)
         self.time = 0.0
@@ -62,6 +64,7 @@ class SimWorld:
             for entity_id in obj.entity_ids:
                 self._register(entity_id, obj.label, name)
         self.grasp = GraspConstraint(config.sim.grasp_tolerance)
+        self.person_holds: SimObject | None = None
         self.layout: Layout | None = None
         self.reset(config.sim.seed)
 
@@ -77,8 +80,9 @@ class SimWorld:
         self.scene.add_directional_light([0.3, 0.4, -1.0], [0.9, 0.9, 0.85])
         self.scene.add_point_light([0.0, 0.0, 2.4], [2.0, 2.0, 2.0])
         floor_material = sapien.render.RenderMaterial(base_color=[0.55, 0.55, 0.52, 1.0])
-        ground = self.scene.add_ground(0.0, render_material=floor_material,
-                                       render_half_size=[half + 0.5, half + 0.5])
+        ground = self.scene.add_ground(
+            0.0, render_material=floor_material, render_half_size=[half + 0.5, half + 0.5]
+        )
         self._register(ground.per_scene_id, "floor", "floor_0")
         wall_material = sapien.render.RenderMaterial(base_color=[0.82, 0.82, 0.78, 1.0])
         for wall in range(4):
@@ -88,21 +92,24 @@ class SimWorld:
             builder = self.scene.create_actor_builder()
             builder.add_box_visual(half_size=size, material=wall_material)
             builder.add_box_collision(half_size=size)
-            builder.set_initial_pose(sapien.Pose([*center, WALL_HEIGHT / 2],
-                                                 [np.cos(angle / 2), 0, 0, np.sin(angle / 2)]))
+            builder.set_initial_pose(
+                sapien.Pose([*center, WALL_HEIGHT / 2], [np.cos(angle / 2), 0, 0, np.sin(angle / 2)])
+            )
             entity = builder.build_static(name=f"wall_{wall}")
             self._register(entity.per_scene_id, "wall", entity.name)
 
     def _mount_camera(self):
         cam = self.config.camera
         mount = self.robot.links["camera_link"].entity
-        return self.scene.add_mounted_camera("rgbd", mount, sapien.Pose(), cam.width, cam.height,
-                                             np.deg2rad(cam.fovy_deg), cam.near, cam.far)
+        return self.scene.add_mounted_camera(
+            "rgbd", mount, sapien.Pose(), cam.width, cam.height, np.deg2rad(cam.fovy_deg), cam.near, cam.far
+        )
 
     # -- layout -----------------------------------------------------------------------------
     def reset(self, seed: int) -> Layout:
         """Lay the world out for `seed` and put the robot at its start, arm home, gripper open."""
         self.grasp.release()
+        self.person_holds = None
         layout = sample_layout(seed, self.config.sim.layout)
         active = set(layout.active_names)
         for index, (name, obj) in enumerate(self.objects.items()):
@@ -124,6 +131,18 @@ class SimWorld:
         self.layout = layout
         self.step(int(0.25 / self.dt))  # let objects settle on their supports
         return layout
+
+    def person_hand(self) -> Pose:
+        return self.objects["person_0"].pose @ Pose(PERSON_HAND)
+
+    def release_grasp(self) -> SimObject | None:
+        """Open the grasp: the object falls, unless the person's hand is near enough to take it."""
+        obj = self.grasp.release()
+        if obj is not None and obj.pose.distance_to(self.person_hand())[0] < self.config.sim.person_reach:
+            obj.body.kinematic = True
+            obj.set_pose(Pose(self.person_hand().position + [0.0, 0.0, 0.05], obj.pose.quaternion))
+            self.person_holds = obj
+        return obj
 
     def set_base_pose(self, x: float, y: float, yaw: float) -> None:
         """Teleport the base (simulation set-up only; a real robot drives there)."""
@@ -175,8 +194,14 @@ class SimWorld:
     def camera_pose(self) -> Pose:
         """Optical frame (x right, y down, z forward) in the world frame."""
         mount = from_sapien(self.camera.entity_pose)
-        return Pose.from_matrix(np.block([[mount.rotation @ OPTICAL_FROM_CAMERA, mount.position[:, None]],
-                                          [np.zeros((1, 3)), np.ones((1, 1))]]))
+        return Pose.from_matrix(
+            np.block(
+                [
+                    [mount.rotation @ OPTICAL_FROM_CAMERA, mount.position[:, None]],
+                    [np.zeros((1, 3)), np.ones((1, 1))],
+                ]
+            )
+        )
 
     def render(self) -> RenderedImages:
         """Render the camera; reading the pictures back also waits for the GPU work to finish."""

@@ -1,0 +1,196 @@
+"""Skills: every plan action carried out over `hal.Robot` alone, so they run on either
+backend. Object positions come from the monitor's world model (what perception last saw)."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Protocol
+
+import numpy as np
+
+from vigil.config import check
+from vigil.envs.actions import SearchAction, apply_search_action
+from vigil.envs.config import ActionSteps
+from vigil.hal import HardwareError, Pose, Robot
+from vigil.hal.motions import top_down_grasp_pose
+from vigil.perception.localisation import ObjectGeometry
+
+from .loop import SkillError
+from .navigation import NavigationConfig, Navigator
+from .planner import Atom, Step
+from .tasks import ROBOT
+
+SEARCH_ACTIONS = {a.name.lower(): a for a in SearchAction}
+
+
+class WorldModel(Protocol):
+    def geometry(self, name: str) -> ObjectGeometry | None:
+        """Where `name` was last perceived (world frame), or None."""
+
+
+@dataclass(frozen=True)
+class SkillConfig:
+    carry_joints: tuple[float, ...] = (0.0, -0.2, 1.6, 0.0, 1.2, 0.0)  # arm raised, object up front
+    approach_height: float = 0.10  # m above a grasp or release point before moving onto it
+    lift: float = 0.10  # m
+    release_clearance: float = 0.02  # m between an object's bottom and its support when released
+    handover_height: float = 1.05  # m, the person's hand
+    handover_reach: float = 0.15  # m in front of the person's extent, towards the robot
+    leave_distance: float = 0.4  # m backed off when leaving an object
+    open_fraction: float = 0.8  # of the gripper's opening above which the hand counts as open
+    navigation: NavigationConfig = field(default_factory=NavigationConfig)
+    search_steps: ActionSteps = field(default_factory=ActionSteps)
+
+    def __post_init__(self) -> None:
+        check(len(self.carry_joints) == 6, "carry_joints: need 6 values")
+
+
+class HalSkills:
+    def __init__(self, robot: Robot, world: WorldModel, config: SkillConfig | None = None) -> None:
+        self.robot, self.world = robot, world
+        self.config = config or SkillConfig()
+        self.navigator = Navigator(robot, self.config.navigation)
+        self.focus: str | None = None  # the task's item, set by whoever runs the task
+        self._handlers: dict[str, Callable[..., None]] = {
+            "approach": self._approach,
+            "leave": self._leave,
+            "rise_arm": self._rise_arm,
+            "lower_arm": self._lower_arm,
+            "open_hand": self._open_hand,
+            "close_hand": self._close_hand,
+            "grasp_start": self._reach_and_close,
+            "grasp_from_inside_start": self._reach_and_close,
+            "grasp_end": self._lift,
+            "grasp_from_inside_end": self._lift,
+            "lift_start": self._lift,
+            "place_start": self._hover_over,
+            "put_inside_start": self._hover_over,
+            "dispose_start": self._hover_over,
+            "place_end": self._lower_and_release,
+            "put_inside_end": self._lower_and_release,
+            "dispose_end": self._lower_and_release,
+            "hand_over_start": self._offer,
+            "hand_over_end": self._release,
+        }
+
+    # -- the Skills protocol -------------------------------------------------------------
+    def execute(self, step: Step) -> None:
+        name, args = step.name, step.action[1:]
+        try:
+            if name in SEARCH_ACTIONS:
+                apply_search_action(self.robot, SEARCH_ACTIONS[name], self.config.search_steps)
+            elif name in self._handlers:
+                self._handlers[name](*args[1:])
+            elif name.endswith("_end"):
+                return  # the end of a durable action with no motion of its own
+            else:
+                raise SkillError(f"no skill carries out {name!r} in this version")
+        except HardwareError as exc:
+            raise SkillError(f"{name}({', '.join(args)}): {exc}") from exc
+
+    def robot_state(self) -> frozenset[Atom]:
+        gripper = self.robot.arm.gripper_state()
+        atoms: set[Atom] = set()
+        if not gripper.holding:
+            atoms.add(("hand_free", ROBOT))
+        wide = gripper.opening >= self.config.open_fraction * self.robot.arm.gripper_config.max_opening
+        if wide and not gripper.holding:
+            atoms.add(("hand_open", ROBOT))
+        carry = np.asarray(self.config.carry_joints)
+        if np.max(np.abs(self.robot.arm.joint_positions() - carry)) < 0.05:
+            atoms.add(("arm_raised", ROBOT))
+        return frozenset(atoms)
+
+    def stop(self) -> None:
+        self.robot.estop()
+
+    # -- helpers ---------------------------------------------------------------------------
+    def _geometry(self, name: str) -> ObjectGeometry:
+        geometry = self.world.geometry(name)
+        if geometry is None:
+            raise SkillError(f"{name} has not been located: search for it first")
+        return geometry
+
+    def _base_pose(self) -> Pose:
+        return self.robot.base.odometry().pose()
+
+    def _move_grasp_to(self, world_pose: Pose) -> None:
+        base = self._base_pose()
+        self.robot.arm.move_to_pose(base.inverse() @ world_pose)
+
+    @staticmethod
+    def _above(world_pose: Pose, height: float) -> Pose:
+        return Pose(world_pose.position + [0.0, 0.0, height], world_pose.quaternion)
+
+    def _current_grasp(self) -> Pose:
+        return self._base_pose() @ self.robot.arm.end_effector_pose()
+
+    # -- skills ------------------------------------------------------------------------------
+    def _approach(self, name: str) -> None:
+        """Stand off `name`, level with the object of the task resting on it if there is one."""
+        g = self._geometry(name)
+        focus = self.world.geometry(self.focus) if self.focus else None
+        on_it = focus is not None and bool(
+            np.all(focus.centre[:2] >= g.low[:2]) and np.all(focus.centre[:2] <= g.high[:2])
+        )
+        self.navigator.stand_off(g.low, g.high, focus.centre if on_it else None)
+
+    def _leave(self, name: str) -> None:
+        self.navigator.back_off(self.config.leave_distance)
+
+    def _rise_arm(self) -> None:
+        self.robot.arm.move_joints(self.config.carry_joints)
+
+    def _lower_arm(self) -> None:
+        self.robot.arm.move_joints(self.robot.arm.config.home)
+
+    def _open_hand(self) -> None:
+        self.robot.arm.open_gripper()
+
+    def _close_hand(self) -> None:
+        self.robot.arm.close_gripper()
+
+    def _reach_and_close(self, item: str, support: str) -> None:
+        g = self._geometry(item)
+        closing = np.array([1.0, 0.0]) if g.size[0] <= g.size[1] else np.array([0.0, 1.0])
+        grasp = top_down_grasp_pose(g.centre, float(g.low[2]), float(g.high[2]), closing)
+        self.robot.arm.open_gripper()
+        self._rise_arm()  # reach from above the workspace, elbow up, not sweeping through it
+        self._move_grasp_to(self._above(grasp, self.config.approach_height))
+        self._move_grasp_to(grasp)
+        if not self.robot.arm.close_gripper().holding:
+            raise SkillError(f"the gripper closed on nothing at {item}")
+
+    def _lift(self, item: str, *rest: str) -> None:
+        self._move_grasp_to(self._above(self._current_grasp(), self.config.lift))
+
+    def _release_pose(self, item: str, support: str) -> Pose:
+        target = self._geometry(support)
+        carried = self._geometry(item)
+        base = self._base_pose().position[:2]
+        nearest = np.clip(base, target.low[:2] + 0.08, target.high[:2] - 0.08)  # a point well on it
+        top = float(target.low[2] if support.startswith("toolbox") else target.high[2])
+        grasp = self._current_grasp()
+        drop = float(grasp.position[2] - carried.low[2])  # grasp centre above the object's bottom
+        return Pose([nearest[0], nearest[1], top + drop + self.config.release_clearance], grasp.quaternion)
+
+    def _hover_over(self, item: str, support: str) -> None:
+        self._move_grasp_to(self._above(self._release_pose(item, support), self.config.approach_height))
+
+    def _lower_and_release(self, item: str, support: str) -> None:
+        self._move_grasp_to(self._release_pose(item, support))
+        self._release()
+        self._move_grasp_to(self._above(self._current_grasp(), self.config.approach_height))
+
+    def _offer(self, item: str, person: str) -> None:
+        g = self._geometry(person)
+        toward = self._base_pose().position[:2] - g.centre[:2]
+        toward /= max(1e-6, float(np.linalg.norm(toward)))
+        reach = float(np.abs(toward) @ ((g.high[:2] - g.low[:2]) / 2)) + self.config.handover_reach
+        point = g.centre[:2] + toward * reach
+        grasp = self._current_grasp()
+        self._move_grasp_to(Pose([point[0], point[1], self.config.handover_height], grasp.quaternion))
+
+    def _release(self, *args: str) -> None:
+        self.robot.arm.open_gripper()

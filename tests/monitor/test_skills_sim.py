@@ -1,0 +1,78 @@
+"""The HAL skills carry out a collect task's actions in simulation, given where things are."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from vigil.hal import load_robot_config, make_robot
+from vigil.hal.sim.ground_truth import ground_truth
+from vigil.monitor.loop import SkillError
+from vigil.monitor.planner import Step
+from vigil.monitor.skills import HalSkills
+from vigil.monitor.tasks import ROBOT
+from vigil.perception.localisation import ObjectGeometry
+
+
+class GroundTruthGeometry:
+    """A world model that knows every object's extent exactly (stands in for perception)."""
+
+    def __init__(self, world) -> None:
+        self.world = world
+
+    def geometry(self, name: str) -> ObjectGeometry | None:
+        obj = self.world.get(name)
+        low, high = obj.spec.bounds()
+        corners = np.array(
+            [[x, y, z] for x in (low[0], high[0]) for y in (low[1], high[1]) for z in (low[2], high[2])]
+        )
+        points = obj.pose.apply(corners)
+        return ObjectGeometry(points.mean(axis=0), points.min(axis=0), points.max(axis=0))
+
+
+def _step(name: str, *args: str) -> Step:
+    return Step((name, ROBOT, *args), frozenset(), frozenset(), frozenset(), frozenset())
+
+
+@pytest.fixture(scope="module")
+def setup():
+    robot = make_robot(
+        load_robot_config("backend/sim", {"sim.seed": 11, "sim.layout.require": ["cup"]})
+    ).connect()
+    skills = HalSkills(robot, GroundTruthGeometry(robot.world))
+    skills.focus = "cup_0"
+    yield robot, skills
+    robot.close()
+
+
+def test_collect_actions_hand_the_cup_to_the_person(setup):
+    robot, skills = setup
+    support = next(p.support for p in robot.world.layout.movables if p.name == "cup_0")
+    for name, *args in [
+        ("approach", support),
+        ("open_hand",),
+        ("grasp_start", "cup_0", support),
+        ("grasp_end", "cup_0", support),
+    ]:
+        skills.execute(_step(name, *args))
+    assert ("holding", "robot", "cup_0") in ground_truth(robot.world).relations
+    assert ("hand_free", ROBOT) not in skills.robot_state()
+    for name, *args in [
+        ("rise_arm",),
+        ("leave", support),
+        ("approach", "person_0"),
+        ("hand_over_start", "cup_0", "person_0"),
+        ("hand_over_end", "cup_0", "person_0"),
+    ]:
+        skills.execute(_step(name, *args))
+    assert ("holding", "person_0", "cup_0") in ground_truth(robot.world).relations
+    assert ("hand_free", ROBOT) in skills.robot_state()
+
+
+def test_actions_without_a_skill_or_a_location_fail_clearly(setup):
+    robot, skills = setup
+    with pytest.raises(SkillError, match="no skill carries out 'open_start'"):
+        skills.execute(_step("open_start", "toolbox_0"))
+    skills.world = type("Blind", (), {"geometry": staticmethod(lambda name: None)})()
+    with pytest.raises(SkillError, match="brush_0 has not been located"):
+        skills.execute(_step("approach", "brush_0"))
