@@ -1,6 +1,7 @@
-"""Contract-suite harness for the serial backend: the drivers against the kinematic emulators
-over pseudo-terminals. Scenes with objects need the SAPIEN-backed emulator mode, not built yet,
-so the tests that stage them skip here."""
+"""Contract-suite harness for the serial backend: the drivers over pseudo-terminals against the
+SAPIEN-backed emulators, so motions happen in the same simulated world as on `sim`. Serial
+frames carry no ground-truth segmentation (no real camera has it), so the test that needs one
+skips here."""
 
 from __future__ import annotations
 
@@ -10,10 +11,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from vigil.config import replace
 from vigil.hal import Pose, Robot, load_robot_config, make_robot
 from vigil.hal.serial.emulators import loopback_config, make_emulators
 
-NO_WORLD = "needs the SAPIEN-backed emulator mode (kinematic emulators have no objects)"
+from .harness_sim import CONTRACT_SEED
 
 
 class SerialHarness:
@@ -23,8 +25,13 @@ class SerialHarness:
 
     def __init__(self) -> None:
         self._folder = tempfile.TemporaryDirectory(prefix="vigil-contract-")
-        config = loopback_config(load_robot_config("backend/serial"), "pty", Path(self._folder.name))
-        self.emulators = make_emulators(config).start()
+        folder = Path(self._folder.name)
+        config = replace(load_robot_config("backend/serial"),
+                         {"sim.seed": CONTRACT_SEED, "sim.layout.require": ["cup"]})
+        config = loopback_config(config, "pty", folder, camera_frames=0)
+        config = replace(config, {"serial.camera.sequence": str(folder / "camera")})
+        self.emulators = make_emulators(config, folder / "camera").start()
+        self.plant = self.emulators.plant
         self.robot: Robot = make_robot(config).connect()
 
     def close(self) -> None:
@@ -35,10 +42,22 @@ class SerialHarness:
             self._folder.cleanup()
 
     def place_marker(self, point: np.ndarray) -> int:
-        pytest.skip(NO_WORLD)
+        pytest.skip("serial frames carry no ground-truth segmentation")
 
     def stage_grasp(self, label: str) -> tuple[Pose, Pose]:
-        pytest.skip(NO_WORLD)
+        """Park in front of an object of class `label`, look at it; (grasp in base frame, base pose)."""
+        from vigil.hal.sim.staging import approach_pose, look_at, top_down_grasp
+
+        name, world = f"{label}_0", self.plant.world
+        with self.plant.lock:
+            world.set_base_pose(*approach_pose(world, name))
+            target = world.get(name).pose.position
+        self.robot.pan_tilt.set_angles(*look_at(world, target))
+        self.robot.sleep(0.3)  # odometry after the teleport
+        base_pose = self.robot.base.odometry().pose()
+        with self.plant.lock:
+            return base_pose.inverse() @ top_down_grasp(world, name), base_pose
 
     def object_height(self, label: str) -> float:
-        pytest.skip(NO_WORLD)
+        with self.plant.lock:
+            return float(self.plant.world.get(f"{label}_0").pose.position[2])
