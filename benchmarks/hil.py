@@ -4,6 +4,7 @@ round-trip latency and setpoint throughput over a pty paced at 57600 and 115200 
 
 from __future__ import annotations
 
+import os
 import tempfile
 from pathlib import Path
 
@@ -40,6 +41,7 @@ def run(udp_port: int = 14650, samples: int = 30, out: Path = RESULTS_DIR / "hil
         "latency_ms": {baud: round(link["round_trip_ms"], 2) for baud, link in links.items()},
         "links": links,
         "target_stop_s": TARGET_STOP_S,
+        "load_average_1m": round(os.getloadavg()[0], 2),  # other work on the machine skews timings
         "config": {"base": "configs/backend/serial.yaml base link on loopback; MAVLink signed, "
                            "ARCOS at its 10 Hz SIP cycle",
                    "latency_samples": samples},
