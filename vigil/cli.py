@@ -15,6 +15,8 @@ COMMAND_MODULES = (
     "vigil.commands.bench_hil",
     "vigil.commands.train_search",
     "vigil.commands.eval_search",
+    "vigil.commands.train_detector",
+    "vigil.commands.bench_perception",
 )
 
 

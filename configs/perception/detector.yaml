@@ -1,0 +1,21 @@
+# Learned detector (Faster R-CNN, MobileNetV3-Large FPN, no pretrained weights) trained on
+# domain-randomised renders of the lab. Defaults in perception/detector_training.py.
+backend: backend/sim
+model:
+  score_threshold: 0.3
+renders:            # training layouts; 20% of them (whole layouts) are the validation split
+  first_seed: 1000
+  layouts: 250
+  views_per_layout: 8
+  held_fraction: 0.1
+holdout:            # unseen seeds, for the reported mAP@0.5
+  first_seed: 50000
+  layouts: 30
+  views_per_layout: 8
+train:
+  iterations: 5000
+  time_budget_s: 1800
+  batch_size: 4
+  learning_rate: 0.001
+  warmup: 200
+  checkpoint_every: 200

@@ -1,0 +1,110 @@
+"""The learned detector: a torchvision Faster R-CNN with a MobileNetV3-Large FPN backbone, built
+without any pretrained weights (nothing is downloaded) and trained on renders of the lab.
+
+The box head is slimmer than torchvision's (a 256-wide MLP instead of 1024) so that the
+checkpoint stays small and a 320x240 frame runs fast on a CPU; anchors start at 16 pixels for
+the small tools of L.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from vigil.config import check
+from vigil.hal.sim.language import LANGUAGE_OBJECTS
+from vigil.hal.types import Frame
+
+from .detection import Detection
+
+DEFAULT_WEIGHTS = Path(__file__).resolve().parent / "weights" / "detector.pt"
+
+
+@dataclass(frozen=True)
+class DetectorModelConfig:
+    classes: tuple[str, ...] = ("brush", "chair", "cup", "hammer", "person", "spray_bottle", "screwdriver",
+                                "spanner", "shelf", "toolbox", "tv_monitor", "table", "door")
+    min_size: int = 240  # images are not rescaled at 320x240
+    max_size: int = 320
+    anchor_sizes: tuple[int, ...] = (16, 32, 64, 128, 256)
+    representation: int = 256  # width of the box head
+    proposals_train: int = 300  # region proposals kept per image after NMS while training
+    sampled_rois: int = 128  # proposals per image the box head learns from
+    score_threshold: float = 0.3  # weaker detections are not reported
+    threads: int = 2
+
+    def __post_init__(self) -> None:
+        unknown = sorted(set(self.classes) - set(LANGUAGE_OBJECTS))
+        check(not unknown, f"classes: unknown class(es) {', '.join(unknown)}; the objects of L: "
+              f"{', '.join(LANGUAGE_OBJECTS)}")
+        check(len(self.classes) == len(set(self.classes)) > 0, "classes: need distinct class names")
+        check(len(self.anchor_sizes) == 5, "anchor_sizes: need 5 sizes (one per anchor of the FPN head)")
+        check(0.0 <= self.score_threshold <= 1.0, f"score_threshold: {self.score_threshold} not in [0, 1]")
+
+
+def build_model(config: DetectorModelConfig) -> torch.nn.Module:
+    """Faster R-CNN, MobileNetV3-Large FPN backbone, random initial weights."""
+    from torchvision.models.detection import fasterrcnn_mobilenet_v3_large_320_fpn
+    from torchvision.models.detection.anchor_utils import AnchorGenerator
+    from torchvision.models.detection.faster_rcnn import FastRCNNPredictor, TwoMLPHead
+
+    model = fasterrcnn_mobilenet_v3_large_320_fpn(
+        weights=None, weights_backbone=None, num_classes=len(config.classes) + 1,
+        min_size=config.min_size, max_size=config.max_size,
+        rpn_pre_nms_top_n_train=2 * config.proposals_train, rpn_post_nms_top_n_train=config.proposals_train,
+        box_batch_size_per_image=config.sampled_rois)
+    levels = len(model.rpn.anchor_generator.sizes)
+    sizes = (tuple(config.anchor_sizes),) * levels
+    model.rpn.anchor_generator = AnchorGenerator(sizes, ((0.5, 1.0, 2.0),) * levels)
+    channels = model.backbone.out_channels
+    resolution = model.roi_heads.box_roi_pool.output_size[0]
+    model.roi_heads.box_head = TwoMLPHead(channels * resolution**2, config.representation)
+    model.roi_heads.box_predictor = FastRCNNPredictor(config.representation, len(config.classes) + 1)
+    return model
+
+
+def to_tensor(rgb: np.ndarray) -> torch.Tensor:
+    return torch.from_numpy(np.ascontiguousarray(rgb)).permute(2, 0, 1).float().div_(255.0)
+
+
+class LearnedDetector:
+    """Detections from a trained checkpoint (see `vigil train-detector`)."""
+
+    def __init__(self, weights: str | Path = DEFAULT_WEIGHTS) -> None:
+        path = Path(weights)
+        if not path.is_file():
+            raise FileNotFoundError(f"no detector weights at {path}: run `vigil train-detector` first")
+        saved = torch.load(path, map_location="cpu", weights_only=False)
+        self.config: DetectorModelConfig = saved["model_config"]
+        self.classes = self.config.classes
+        self.metrics: dict = saved.get("metrics", {})
+        torch.set_num_threads(self.config.threads)
+        self.model = build_model(self.config)
+        self.model.load_state_dict({k: v.float() for k, v in saved["model"].items()})
+        self.model.eval()
+
+    def reset(self, seed: int | None = None) -> None:
+        """Deterministic: nothing to re-seed."""
+
+    @torch.no_grad()
+    def detect(self, frame: Frame) -> list[Detection]:
+        image = to_tensor(frame.rgb)
+        images, _ = self.model.transform([image])
+        features = self.model.backbone(images.tensors)
+        proposals, _ = self.model.rpn(images, features)
+        found, _ = self.model.roi_heads(features, proposals, images.image_sizes)
+        found = self.model.transform.postprocess(found, images.image_sizes, [tuple(image.shape[-2:])])[0]
+        height, width = frame.rgb.shape[:2]
+        detections = []
+        for box, label, score in zip(found["boxes"].numpy(), found["labels"].numpy(), found["scores"].numpy(),
+                                     strict=True):
+            if score < self.config.score_threshold:
+                continue
+            x0, y0 = int(np.floor(max(0.0, box[0]))), int(np.floor(max(0.0, box[1])))
+            x1, y1 = int(np.ceil(min(width, box[2]))), int(np.ceil(min(height, box[3])))
+            if x1 > x0 and y1 > y0:
+                detections.append(Detection(self.classes[int(label) - 1], float(score), (x0, y0, x1, y1)))
+        return detections

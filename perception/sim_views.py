@@ -1,0 +1,111 @@
+"""Randomised viewpoints in the simulated lab, for detector renders and the grounding benchmark:
+the base parked in front of a piece of furniture, the head pointed at it with jitter, and
+optionally an object held up in front of the camera. Simulation set-up only."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from vigil.config import check
+from vigil.hal.geometry import Pose
+from vigil.hal.sim.objects import TOOLBOX_LID_OPEN
+from vigil.hal.sim.robot_model import ARM_JOINTS, HEAD_JOINTS
+from vigil.hal.sim.staging import look_at
+from vigil.hal.sim.world import SimWorld
+
+ROBOT_RADIUS = 0.35  # m kept clear of every furniture footprint
+SHOW_ARM = (0.0, 0.5, 0.6, 0.0, 0.6, 0.0)  # arm joints that hold the gripper in the camera's view
+SHOW_TILT = -0.4  # rad; head tilt that sees the gripper in that pose
+TARGETS = ("table_0", "shelf_0", "toolbox_0", "chair_0", "person_0", "tv_monitor_0", "door_0")
+
+
+@dataclass(frozen=True)
+class ViewConfig:
+    distance: tuple[float, float] = (0.9, 2.2)  # m from the target's centre to the base
+    bearing_deg: float = 50.0  # largest angle off the target's facing direction
+    yaw_jitter_deg: float = 10.0
+    pan_jitter_deg: float = 8.0
+    tilt_jitter_deg: float = 6.0
+    tries: int = 40
+    lid_open: float = 0.5  # probability that the toolbox lid is open
+
+    def __post_init__(self) -> None:
+        check(0.3 <= self.distance[0] < self.distance[1],
+              f"distance: {self.distance}: need 0.3 <= min < max")
+        check(0.0 <= self.lid_open <= 1.0, f"lid_open: {self.lid_open} is outside [0, 1]")
+        check(self.tries >= 1, "tries must be >= 1")
+
+
+def _clear(world: SimWorld, x: float, y: float) -> bool:
+    half = world.config.sim.layout.room_size / 2 - ROBOT_RADIUS
+    if abs(x) > half or abs(y) > half:
+        return False
+    for name in world.layout.furniture:
+        obj = world.objects[name]
+        local = obj.pose.inverse().apply(np.array([x, y, 0.0]))
+        low, high = obj.spec.bounds()
+        if np.all(local[:2] > low[:2] - ROBOT_RADIUS) and np.all(local[:2] < high[:2] + ROBOT_RADIUS):
+            return False
+    return True
+
+
+def target_point(world: SimWorld, name: str) -> np.ndarray:
+    """The centre of the object's bounds in the world frame."""
+    obj = world.objects[name]
+    low, high = obj.spec.bounds()
+    return obj.pose.apply((low + high) / 2)
+
+
+def place_view(world: SimWorld, target: str, rng: np.random.Generator, config: ViewConfig) -> bool:
+    """Park the base in front of `target`, facing it, and point the head at it (with jitter);
+    False when no free spot was found."""
+    obj = world.objects[target]
+    point = target_point(world, target)
+    facing = float(np.arctan2(obj.pose.rotation[1, 0], obj.pose.rotation[0, 0]))
+    for _ in range(config.tries):
+        bearing = facing + np.deg2rad(rng.uniform(-config.bearing_deg, config.bearing_deg))
+        distance = rng.uniform(*config.distance)
+        x, y = point[:2] + distance * np.array([np.cos(bearing), np.sin(bearing)])
+        if not _clear(world, x, y):
+            continue
+        yaw = float(np.arctan2(point[1] - y, point[0] - x))
+        yaw += float(np.deg2rad(rng.uniform(-1, 1) * config.yaw_jitter_deg))
+        world.set_base_pose(float(x), float(y), yaw)
+        world.robot.teleport(ARM_JOINTS, world.config.arm.home)
+        pan, tilt = look_at(world, point)
+        pan += np.deg2rad(rng.uniform(-1, 1) * config.pan_jitter_deg)
+        tilt += np.deg2rad(rng.uniform(-1, 1) * config.tilt_jitter_deg)
+        point_head(world, pan, tilt)
+        return True
+    return False
+
+
+def point_head(world: SimWorld, pan: float, tilt: float) -> None:
+    """Set the head within its limits and hold it there."""
+    limits = world.config.pan_tilt
+    pan = float(np.clip(pan, *np.deg2rad(limits.pan_limits_deg)))
+    tilt = float(np.clip(tilt, *np.deg2rad(limits.tilt_limits_deg)))
+    world.robot.teleport(HEAD_JOINTS, (pan, tilt))
+    world.robot.set_targets(HEAD_JOINTS, (pan, tilt))
+    world.step(1)
+
+
+def hold_in_view(world: SimWorld, name: str) -> None:
+    """Raise the arm into the camera's view and put `name` between the finger pads."""
+    world.robot.teleport(ARM_JOINTS, SHOW_ARM)
+    world.robot.set_targets(ARM_JOINTS, SHOW_ARM)
+    point_head(world, 0.0, SHOW_TILT)
+    grasp = world.grasp_frame()
+    obj = world.objects[name]
+    low, high = obj.spec.bounds()
+    world.grasp.release()
+    obj.set_pose(grasp @ Pose(-(low + high) / 2))
+    world.grasp.attach(obj, grasp)
+    world.step(1)
+
+
+def set_random_lid(world: SimWorld, rng: np.random.Generator, config: ViewConfig) -> None:
+    world.set_lid(TOOLBOX_LID_OPEN if rng.random() < config.lid_open else 0.0)
+    world.step(1)

@@ -1,0 +1,73 @@
+"""The learned detector: a tiny training run on a few renders, checkpoint and resume, export,
+and the detector interface on a rendered frame."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from vigil.config import ConfigError
+from vigil.hal.geometry import Pose
+from vigil.hal.types import Frame, Intrinsics
+from vigil.perception.detection import Detection
+from vigil.perception.detector_training import DetectorTrainer, load_detector_config, split_by_layout
+from vigil.perception.learned_detector import DetectorModelConfig, LearnedDetector
+
+TINY = {"renders.layouts": 2, "renders.views_per_layout": 3, "holdout.layouts": 1,
+        "holdout.views_per_layout": 2, "train.iterations": 8, "train.warmup": 1, "train.batch_size": 2,
+        "train.checkpoint_every": 4, "train.validation_fraction": 0.5}
+
+
+@pytest.fixture(scope="module")
+def trained(tmp_path_factory):
+    run_dir = tmp_path_factory.mktemp("detector")
+    trainer = DetectorTrainer(load_detector_config("perception/detector", TINY), run_dir)
+    renders, holdout = trainer.renders(progress=False)
+    fixed = renders.subset(np.arange(min(2, len(renders))))  # the same images every step: loss must fall
+    losses = [trainer.step(fixed) for _ in range(8)]
+    return trainer, renders, holdout, losses
+
+
+def test_renders_have_boxes_from_segmentation(trained):
+    _, renders, holdout, _ = trained
+    assert len(renders) == 6 and len(holdout) == 2
+    assert renders.images.shape[1:] == (240, 320, 3)
+    boxes = np.concatenate(renders.boxes)
+    assert len(boxes) > 0 and np.all(boxes[:, 2] > boxes[:, 0]) and np.all(boxes[:, 3] > boxes[:, 1])
+    assert set(np.concatenate(renders.labels)) <= set(range(13))
+
+
+def test_split_keeps_whole_layouts_apart(trained):
+    _, renders, _, _ = trained
+    train, validation = split_by_layout(renders, 0.5, seed=0)
+    assert len(train) + len(validation) == len(renders)
+    assert not set(train.seeds) & set(validation.seeds)
+
+
+def test_tiny_training_lowers_the_loss(trained):
+    losses = trained[3]
+    assert np.mean(losses[-2:]) < 0.7 * losses[0]
+
+
+def test_checkpoint_resumes_and_export_loads_as_a_detector(trained, tmp_path):
+    trainer, renders, holdout, _ = trained
+    trainer.save()
+    again = DetectorTrainer(trainer.config, trainer.run_dir)
+    again.resume()
+    assert again.iteration == trainer.iteration
+    metrics = {"holdout": again.evaluate(holdout)}
+    assert metrics["holdout"]["map50"] is None or 0.0 <= metrics["holdout"]["map50"] <= 1.0
+    path = again.export(tmp_path / "detector.pt", metrics)
+    detector = LearnedDetector(path)
+    assert detector.classes == trainer.config.model.classes
+    intrinsics = Intrinsics.from_fovy(320, 240, 0.8)
+    frame = Frame(renders.images[0], np.ones((240, 320), np.float32), intrinsics, 0.0, Pose())
+    found = detector.detect(frame)
+    assert all(isinstance(d, Detection) and d.label in detector.classes for d in found)
+
+
+def test_missing_weights_and_unknown_classes_are_clear_errors(tmp_path):
+    with pytest.raises(FileNotFoundError, match="run `vigil train-detector` first"):
+        LearnedDetector(tmp_path / "none.pt")
+    with pytest.raises(ConfigError, match="unknown class\\(es\\) unicorn; the objects of L"):
+        DetectorModelConfig(classes=("cup", "unicorn"))

@@ -1,0 +1,43 @@
+"""`vigil train-detector`: render the lab with domain randomisation, train the Faster R-CNN
+detector, report mAP@0.5 per class, export the weights; `--resume` continues a killed run."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from .overrides import add_set_argument, parse_overrides
+
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser("train-detector", help="train the learned object detector",
+                                   description=__doc__)
+    parser.add_argument("--config", default="perception/detector", help="built-in config or YAML path")
+    parser.add_argument("--run-dir", type=Path, default=Path("runs/detector"),
+                        help="renders, checkpoints and log")
+    parser.add_argument("--weights", type=Path, default=None,
+                        help="where to export the trained weights (default perception/weights/detector.pt)")
+    parser.add_argument("--resume", action="store_true", help="continue from RUN_DIR/checkpoint.pt")
+    add_set_argument(parser)
+    parser.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from vigil.perception.detector_training import DetectorTrainer, load_detector_config
+    from vigil.perception.learned_detector import DEFAULT_WEIGHTS, LearnedDetector
+
+    config = load_detector_config(args.config, parse_overrides(args.overrides))
+    trainer = DetectorTrainer(config, args.run_dir)
+    if args.resume:
+        trainer.resume()
+        print(f"resumed at iteration {trainer.iteration} of {config.train.iterations}")
+    elif trainer.checkpoint_path.exists():
+        print(f"{trainer.checkpoint_path} exists: pass --resume to continue it, or use another --run-dir")
+        return 2
+    weights = trainer.train(args.weights or DEFAULT_WEIGHTS)
+    metrics = LearnedDetector(weights).metrics
+    print(f"trained {metrics['iterations']} iterations; weights in {weights}")
+    for split in ("validation", "holdout"):
+        print(f"{split}: mAP@0.5 {metrics[split]['map50']:.3f}  " + "  ".join(
+            f"{k} {v:.2f}" for k, v in metrics[split]["ap50"].items() if v is not None))
+    return 0
