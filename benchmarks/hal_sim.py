@@ -2,7 +2,7 @@
 
 Baseline in the same run: a bare SAPIEN camera in an empty scene reading back colour only, so
 `frame_ms / raw_render_ms` is the cost of the lab world plus depth and segmentation read-back.
-Run alone on the machine: `python benchmarks/hal_sim.py`.
+Run alone on the machine: `vigil bench hal-sim` (or `python benchmarks/hal_sim.py`).
 """
 
 from __future__ import annotations
@@ -10,11 +10,12 @@ from __future__ import annotations
 import argparse
 import time
 import warnings
+from pathlib import Path
 
 import numpy as np
 from tqdm import tqdm
 
-from vigil.bench import write_result
+from vigil.bench import RESULTS_DIR, write_result
 from vigil.hal import load_robot_config, make_robot
 
 RESOLUTIONS = ((84, 84), (160, 120), (320, 240), (640, 480))
@@ -46,12 +47,8 @@ def _raw_render_ms(width: int, height: int, repeats: int) -> float:
     return _per_call_ms(render, repeats)
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--frames", type=int, default=100, help="captures timed per resolution")
-    parser.add_argument("--steps", type=int, default=4800, help="physics steps timed")
-    args = parser.parse_args()
-
+def measure(frames: int = 100, steps: int = 4800) -> dict:
+    """Time the HAL in simulation; returns the result written to hal_sim.json."""
     start = time.perf_counter()
     robot = make_robot(load_robot_config("backend/sim")).connect()
     robot.camera.read()
@@ -60,8 +57,8 @@ def main() -> None:
     world = robot.world
     robot.base.set_velocity(0.3, 0.2)
     step_s = time.perf_counter()
-    world.step(args.steps)
-    hal_steps_per_s = args.steps / (time.perf_counter() - step_s)
+    world.step(steps)
+    hal_steps_per_s = steps / (time.perf_counter() - step_s)
     robot.base.stop()
     look_ms = _per_call_ms(lambda: robot.pan_tilt.set_angles(np.random.uniform(-1, 1), -0.2), 50)
     robot.close()
@@ -73,25 +70,49 @@ def main() -> None:
         sized.connect()
         for _ in range(5):
             sized.camera.read()
-        frame_ms[key] = round(_per_call_ms(sized.camera.read, args.frames), 3)
-        raw_ms[key] = round(_raw_render_ms(width, height, args.frames), 3)
+        frame_ms[key] = round(_per_call_ms(sized.camera.read, frames), 3)
+        raw_ms[key] = round(_raw_render_ms(width, height, frames), 3)
         sized.close()
-
-    result = {
-        "frame_ms": frame_ms, "raw_render_ms": raw_ms,
+    return {
+        "frame_ms": frame_ms,
+        "raw_render_ms": raw_ms,
         "frame_over_raw": {k: round(frame_ms[k] / raw_ms[k], 2) for k in frame_ms},
-        "first_frame_s": round(first_frame_s, 3), "hal_steps_per_s": round(hal_steps_per_s, 1),
+        "first_frame_s": round(first_frame_s, 3),
+        "hal_steps_per_s": round(hal_steps_per_s, 1),
         "pan_tilt_look_ms": round(look_ms, 3),
-        "config": "backend/sim", "physics_hz": world.config.sim.physics_hz,
+        "config": "backend/sim",
+        "physics_hz": load_robot_config("backend/sim").sim.physics_hz,
     }
-    path = write_result("hal_sim", result)
-    print(f"{'resolution':>12} {'HAL read ms':>12} {'raw SAPIEN ms':>14} {'ratio':>6}")
-    for key in frame_ms:
-        print(f"{key:>12} {frame_ms[key]:>12.2f} {raw_ms[key]:>14.2f} {frame_ms[key] / raw_ms[key]:>6.2f}")
-    print(f"first frame (process start to first capture): {first_frame_s:.2f} s")
-    print(f"physics steps/s with the lab world: {hal_steps_per_s:.0f}; pan-tilt look: {look_ms:.1f} ms")
+
+
+def table(result: dict) -> str:
+    lines = [f"{'resolution':>12} {'HAL read ms':>12} {'raw SAPIEN ms':>14} {'ratio':>6}"]
+    for key, ms in result["frame_ms"].items():
+        raw = result["raw_render_ms"][key]
+        lines.append(f"{key:>12} {ms:>12.2f} {raw:>14.2f} {ms / raw:>6.2f}")
+    lines.append(f"first frame (process start to first capture): {result['first_frame_s']:.2f} s")
+    lines.append(
+        f"physics steps/s with the lab world: {result['hal_steps_per_s']:.0f}; "
+        f"pan-tilt look: {result['pan_tilt_look_ms']:.1f} ms"
+    )
+    return "\n".join(lines)
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--out", type=Path, default=RESULTS_DIR, help="results folder")
+    parser.add_argument("--frames", type=int, default=100, help="captures timed per resolution")
+    parser.add_argument("--steps", type=int, default=4800, help="physics steps timed")
+
+
+def run(args: argparse.Namespace) -> int:
+    result = measure(args.frames, args.steps)
+    path = write_result("hal_sim", result, args.out)
+    print(table(result))
     print(f"wrote {path}")
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    cli = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    add_arguments(cli)
+    run(cli.parse_args())

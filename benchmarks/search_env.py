@@ -2,7 +2,7 @@
 
 Measured side by side in one run: the bare HAL loop (the same actions and camera reads,
 no detector, mental map or TorchRL), one environment, and a MultiSyncCollector over two
-worker processes. Run alone on the machine: `python benchmarks/search_env.py`.
+worker processes. Run alone on the machine: `vigil bench search-env` (or `python benchmarks/search_env.py`).
 """
 
 from __future__ import annotations
@@ -10,11 +10,12 @@ from __future__ import annotations
 import argparse
 import functools
 import time
+from pathlib import Path
 
 import numpy as np
 from torchrl.collectors import MultiSyncCollector
 
-from vigil.bench import write_result
+from vigil.bench import RESULTS_DIR, write_result
 from vigil.config import to_dict
 from vigil.envs.config import SearchEnvConfig
 from vigil.envs.factory import make_search_env
@@ -54,28 +55,38 @@ def collector_rate(config: SearchEnvConfig, workers: int, steps: int) -> float:
     return rate
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--steps", type=int, default=2000)
-    parser.add_argument("--workers", type=int, default=2)
-    args = parser.parse_args()
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--out", type=Path, default=RESULTS_DIR, help="results folder")
+    parser.add_argument("--steps", type=int, default=2000, help="steps timed per loop")
+    parser.add_argument("--workers", type=int, default=2, help="collector worker processes")
+
+
+def run(args: argparse.Namespace) -> int:
     config = SearchEnvConfig()
     env = make_search_env(config, seed=0)
     hal = hal_loop_rate(env, args.steps)
     single = env_rate(env, args.steps)
     env.robot.close()
     multi = collector_rate(config, args.workers, args.steps)
-    result = {"hal_loop_steps_per_s": round(hal, 1), "env_steps_per_s": round(single, 1),
-              f"collector_{args.workers}_workers_steps_per_s": round(multi, 1),
-              "env_over_hal": round(single / hal, 3), "config": config.robot_config,
-              "mental_map": to_dict(config.mental_map), "steps": args.steps}
-    path = write_result("search_env", result)
+    result = {
+        "hal_loop_steps_per_s": round(hal, 1),
+        "env_steps_per_s": round(single, 1),
+        f"collector_{args.workers}_workers_steps_per_s": round(multi, 1),
+        "env_over_hal": round(single / hal, 3),
+        "config": config.robot_config,
+        "mental_map": to_dict(config.mental_map),
+        "steps": args.steps,
+    }
+    path = write_result("search_env", result, args.out)
     print(f"{'loop':>28} {'steps/s':>9}")
     print(f"{'bare HAL (baseline)':>28} {hal:>9.1f}")
     print(f"{'VisualSearchEnv':>28} {single:>9.1f}")
     print(f"{f'MultiSyncCollector x{args.workers}':>28} {multi:>9.1f}")
     print(f"wrote {path}")
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    cli = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    add_arguments(cli)
+    run(cli.parse_args())

@@ -17,6 +17,7 @@ COMMAND_MODULES = (
     "vigil.commands.eval_search",
     "vigil.commands.train_detector",
     "vigil.commands.bench_perception",
+    "vigil.commands.bench_sim",
 )
 
 

@@ -1,0 +1,23 @@
+"""Smoke runs of the simulation benchmarks: they measure and write their JSON."""
+
+from __future__ import annotations
+
+import json
+
+from vigil.cli import main
+
+
+def test_hal_sim_benchmark_writes_every_resolution(tmp_path, capsys):
+    assert main(["bench", "hal-sim", "--frames", "2", "--steps", "50", "--out", str(tmp_path)]) == 0
+    result = json.loads((tmp_path / "hal_sim.json").read_text())
+    assert set(result["frame_ms"]) == {"84x84", "160x120", "320x240", "640x480"}
+    assert result["hal_steps_per_s"] > 0 and result["first_frame_s"] > 0
+    assert result["commit"] and result["machine"]["cores"] >= 1
+    assert "raw SAPIEN ms" in capsys.readouterr().out
+
+
+def test_search_env_benchmark_compares_loops(tmp_path):
+    assert main(["bench", "search-env", "--steps", "60", "--workers", "2", "--out", str(tmp_path)]) == 0
+    result = json.loads((tmp_path / "search_env.json").read_text())
+    assert result["env_steps_per_s"] > 0 and result["collector_2_workers_steps_per_s"] > 0
+    assert 0 < result["env_over_hal"] <= 1.5

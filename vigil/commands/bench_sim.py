@@ -1,0 +1,25 @@
+"""`vigil bench hal-sim` and `vigil bench search-env`: simulation throughput benchmarks."""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+
+from .bench import bench_subparsers
+
+BENCHMARKS = {
+    "hal-sim": ("hal_sim", "HAL step rate and frame capture time per resolution"),
+    "search-env": ("search_env", "visual-search environment steps per second"),
+}
+
+
+def register(subparsers) -> None:
+    group = bench_subparsers(subparsers)
+    for name, (module, summary) in BENCHMARKS.items():
+        parser = group.add_parser(name, help=summary, description=summary)
+        importlib.import_module(f"vigil.benchmarks.{module}").add_arguments(parser)
+        parser.set_defaults(func=run, module=module)
+
+
+def run(args: argparse.Namespace) -> int:
+    return importlib.import_module(f"vigil.benchmarks.{args.module}").run(args)
