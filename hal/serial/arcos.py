@@ -129,7 +129,8 @@ class ArcosCodec:
             body, sent_sum = frame[3:-2], frame[-2] << 8 | frame[-1]
             if checksum(body) != sent_sum:  # damaged, or cut short: resynchronise on the next header
                 self.counters.bad_crc += 1
-                del self._buffer[:2]
+                resync = self._buffer.find(HEADER, 2)
+                del self._buffer[:resync if resync > 0 else len(self._buffer)]
                 continue
             del self._buffer[:size]
             self.counters.received += 1
