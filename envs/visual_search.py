@@ -123,7 +123,7 @@ class VisualSearchEnv(EnvBase):
     def _observe(self) -> float:
         frame = self.robot.camera.read()
         detections = self.detector.detect(frame)
-        rendered = self.mental_map.render(detections, frame.depth.shape, frame.depth)
+        rendered = self.mental_map.render(detections, frame.depth.shape, frame.depth, self.target)
         self.mental_map.push(rendered)
         self.last_detections, self.last_frame = detections, frame
         return target_score(detections, self.target)

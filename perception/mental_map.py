@@ -1,5 +1,9 @@
 """Mental maps (the paper): the last N processed frames, each with every detection drawn as
-a mask in a fixed intensity per class, optionally with a depth channel; uint8."""
+a mask in a fixed intensity per class, optionally with a depth channel; uint8.
+
+With `target_salience` (our addition) the searched class stands out: other classes keep
+fixed intensities in the lower half of the range and the target is drawn above them, brighter
+the higher its score, so the map also shows how sure the detector is."""
 
 from __future__ import annotations
 
@@ -20,6 +24,7 @@ class MentalMapConfig:
     history: int = 15
     size: int = 84  # square maps, size x size
     depth: bool = False  # add a depth channel per frame
+    target_salience: bool = True  # draw the searched class above the others, brightness = score
 
     def __post_init__(self) -> None:
         check(1 <= self.history <= 64, f"history: {self.history} is outside [1, 64]")
@@ -36,8 +41,9 @@ class MentalMap:
     def __init__(self, config: MentalMapConfig, classes: tuple[str, ...]) -> None:
         self.config = config
         self.classes = classes
-        # class k is drawn with intensity 255 * (k + 1) / len(classes); background is 0
-        self._intensity = {c: np.uint8(round(255 * (k + 1) / len(classes))) for k, c in enumerate(classes)}
+        # class k gets intensity top * (k + 1) / len(classes); background is 0
+        top = 112 if config.target_salience else 255
+        self._intensity = {c: np.uint8(round(top * (k + 1) / len(classes))) for k, c in enumerate(classes)}
         self._frames: deque[np.ndarray] = deque(maxlen=config.history)
         self.reset()
 
@@ -46,21 +52,34 @@ class MentalMap:
         self._frames.clear()
         self._frames.extend(np.zeros(shape, dtype=np.uint8) for _ in range(self.config.history))
 
+    def _intensity_of(self, detection: Detection, target: str | None) -> np.uint8:
+        if self.config.target_salience and detection.label == target:
+            return np.uint8(128 + round(127 * detection.score))
+        return self._intensity[detection.label]
+
     def render(
-        self, detections: list[Detection], image_shape: tuple[int, int], depth: np.ndarray | None = None
+        self,
+        detections: list[Detection],
+        image_shape: tuple[int, int],
+        depth: np.ndarray | None = None,
+        target: str | None = None,
     ) -> np.ndarray:
-        """One map frame (C, size, size): larger detections first, so small ones stay visible."""
+        """One map frame (C, size, size): larger detections first, so small ones stay visible,
+        and the target's last when it is salient."""
         import cv2
 
         size = self.config.size
         canvas = np.zeros((size, size), dtype=np.uint8)
-        ordered = sorted(detections, key=lambda d: -(d.box[2] - d.box[0]) * (d.box[3] - d.box[1]))
+        known = [d for d in detections if d.label in self._intensity]
+        salient = self.config.target_salience and target is not None
+        ordered = sorted(
+            known,
+            key=lambda d: (salient and d.label == target, -(d.box[2] - d.box[0]) * (d.box[3] - d.box[1])),
+        )
         for detection in ordered:
-            if detection.label not in self._intensity:
-                continue
             region = detection.region(image_shape).astype(np.uint8)
             small = cv2.resize(region, (size, size), interpolation=cv2.INTER_AREA) > 0
-            canvas[small] = self._intensity[detection.label]
+            canvas[small] = self._intensity_of(detection, target)
         channels = [canvas]
         if self.config.depth:
             if depth is None:

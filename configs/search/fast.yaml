@@ -1,6 +1,7 @@
 # A recipe for a small CPU budget, after the data-efficient DQN literature: double DQN with
 # a dueling head, 3-step returns, a larger replay, more updates per step, random-shift
-# augmentation and soft target updates.
+# augmentation and soft target updates. Mental maps draw the searched class salient (brighter
+# with its score) above the other classes.
 env:
   episode_steps: 50
   mental_map: {history: 15, size: 84}
@@ -8,7 +9,7 @@ qnet:
   conv: paper
   dueling: true
 train:
-  total_steps: 160000
+  total_steps: 110000
   frames_per_batch: 100
   replay_size: 100000
   learning_starts: 2000

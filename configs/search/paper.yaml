@@ -3,7 +3,7 @@
 # the first half of training. The paper trained for more than 4M steps.
 env:
   episode_steps: 50
-  mental_map: {history: 15, size: 84}
+  mental_map: {history: 15, size: 84, target_salience: false}
 qnet:
   conv: paper
   dueling: false
