@@ -2,13 +2,19 @@
 
 from __future__ import annotations
 
+import argparse
+
 from vigil.benchmarks.hil import table
-from vigil.cli import build_parser
+from vigil.cli import COMMAND_MODULES
+from vigil.commands import bench_hil
 
 
 def test_bench_hil_is_a_sub_command_of_bench():
-    args = build_parser().parse_args(["bench", "hil", "--samples", "3"])
-    assert args.benchmark == "hil" and args.samples == 3
+    assert "vigil.commands.bench_hil" in COMMAND_MODULES
+    parser = argparse.ArgumentParser()
+    bench_hil.register(parser.add_subparsers(dest="command"))
+    args = parser.parse_args(["bench", "hil", "--samples", "3"])
+    assert args.benchmark == "hil" and args.samples == 3 and args.func is bench_hil.run
 
 
 def test_table_flags_cases_over_the_stop_target():
