@@ -35,12 +35,14 @@ from vigil.perception.relations import (
     Viewpoint,
 )
 from vigil.perception.segmentation import SEGMENTATION_MODES
-from vigil.perception.sim_views import ViewConfig, hold_in_view, place_view, set_random_lid
+from vigil.perception.sim_views import ViewConfig, hold_in_view, place_view, put_inside, set_random_lid
 
 PAPER = json.loads((Path(__file__).with_name("paper_predicate_accuracy.json")).read_text())
 COLUMNS = SEGMENTATION_MODES  # full, bb, gt_masks, no_depth
 LABELS = {"full": "Full", "bb": "BB", "gt_masks": "GT masks", "no_depth": "no depth"}
-VIEW_TARGETS = ("table_0", "shelf_0", "toolbox_0", "table_0", "shelf_0", "toolbox_0", "chair_0", "person_0")
+VIEW_TARGETS = ("table_0", "shelf_0", "toolbox_0", "table_0", "shelf_0", "toolbox_0", "chair_0", "person_0",
+                "toolbox_0")
+TOOLS = ("hammer", "screwdriver", "spanner", "brush")
 TARGETS = {"full": (0.90, 0.80), "gt_masks": (0.97, None)}  # issue 3: average, lowest predicate
 
 
@@ -50,6 +52,7 @@ class BenchConfig:
     scenes: int = 200
     frames: int = 10
     held_fraction: float = 0.15  # scenes with an object held up to the camera
+    filled_fraction: float = 0.5  # toolbox views with a tool moved into the toolbox first
     depth_noise: float = 0.003  # standard deviation of depth noise per metre of depth
     visible_pixels: int = 60  # an instance this visible (at 320x240) is in view; 1..this is ambiguous
     latency_frames: int = 20
@@ -73,17 +76,28 @@ def true_geometry(world, name: str) -> ObjectGeometry:
 
 
 def visible_pixels(frame: Frame) -> dict[str, int]:
-    ids, counts = np.unique(frame.segmentation, return_counts=True)
-    scale = 320 * 240 / frame.segmentation.size
-    return {frame.names[int(i)]: int(c * scale) for i, c in zip(ids, counts, strict=True)
-            if int(i) in frame.names}
+    return _pixels_by_name(frame, frame.segmentation, 320 * 240 / frame.segmentation.size)
 
 
-def with_depth_noise(frame: Frame, rng: np.random.Generator, noise: float) -> Frame:
+def _pixels_by_name(frame: Frame, segmentation: np.ndarray, scale: float = 1.0) -> dict[str, int]:
+    """Pixel counts per object name (an articulated object renders as several instances)."""
+    ids, counts = np.unique(segmentation, return_counts=True)
+    pixels: dict[str, int] = {}
+    for instance, count in zip(ids, counts, strict=True):
+        name = frame.names.get(int(instance))
+        if name is not None:
+            pixels[name] = pixels.get(name, 0) + int(count * scale)
+    return pixels
+
+
+def sensor_frame(frame: Frame, rng: np.random.Generator, noise: float) -> Frame:
+    """The frame with depth noise, and with the robot's own body cut from the depth image, as a
+    robot's self-filter does from its model."""
     import dataclasses
 
+    own = np.isin(frame.segmentation, [i for i, label in frame.labels.items() if label == "robot"])
     depth = frame.depth * (1.0 + rng.normal(0.0, noise, frame.depth.shape)).astype(np.float32)
-    return dataclasses.replace(frame, depth=np.where(frame.depth > 0, depth, 0.0).astype(np.float32))
+    return dataclasses.replace(frame, depth=np.where((frame.depth > 0) & ~own, depth, 0.0).astype(np.float32))
 
 
 def associate(objects: list[PerceivedObject], frames: list[Frame]) -> list[PerceivedObject]:
@@ -96,9 +110,9 @@ def associate(objects: list[PerceivedObject], frames: list[Frame]) -> list[Perce
     for obj in sorted(objects, key=lambda o: -o.confidence):
         frame = frames[obj.frame_index]
         x0, y0, x1, y1 = obj.detection.box
-        ids, counts = np.unique(frame.segmentation[y0:y1, x0:x1], return_counts=True)
-        best = [(c, frame.names[int(i)]) for i, c in zip(ids, counts, strict=True)
-                if frame.labels.get(int(i)) == obj.label and frame.names[int(i)] not in taken]
+        labels = {frame.names[i]: label for i, label in frame.labels.items() if i in frame.names}
+        best = [(c, name) for name, c in _pixels_by_name(frame, frame.segmentation[y0:y1, x0:x1]).items()
+                if labels[name] == obj.label and name not in taken]
         name = max(best)[1] if best else f"unmatched_{obj.name}"
         taken.add(name)
         named.append(dataclasses.replace(obj, name=name))
@@ -174,7 +188,11 @@ def stage_scene(robot, seed: int, config: BenchConfig, rng: np.random.Generator)
     if layout.movables and rng.random() < config.held_fraction:
         hold_in_view(world, layout.movables[int(rng.integers(len(layout.movables)))].name)
         return True
-    return place_view(world, VIEW_TARGETS[seed % len(VIEW_TARGETS)], rng, config.view)
+    target = VIEW_TARGETS[seed % len(VIEW_TARGETS)]
+    tools = [p.name for p in layout.movables if p.label in TOOLS and p.support != target]
+    if target == "toolbox_0" and tools and rng.random() < config.filled_fraction:
+        put_inside(world, tools[int(rng.integers(len(tools)))], target, rng)
+    return place_view(world, target, rng, config.view)
 
 
 def balanced_accuracy(records: list[tuple[str, bool, dict[str, bool]]], rng: np.random.Generator
@@ -221,7 +239,7 @@ def run(detector: Detector, detector_name: str, perception_config: PerceptionCon
                          disable=not progress):
             if not stage_scene(robot, seed, config, rng):
                 continue
-            frames = [with_depth_noise(robot.camera.read(), rng, config.depth_noise)
+            frames = [sensor_frame(robot.camera.read(), rng, config.depth_noise)
                       for _ in range(config.frames)]
             latency_frames.append(frames[0])
             detector.reset(seed)

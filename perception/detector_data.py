@@ -15,6 +15,7 @@ from vigil.config import check
 from vigil.hal.types import Frame
 from vigil.io import write_bytes_atomic
 
+from .sim_detector import object_masks
 from .sim_views import TARGETS, ViewConfig, hold_in_view, place_view, set_random_lid
 
 REFERENCE_PIXELS = 320 * 240
@@ -91,10 +92,9 @@ def instance_boxes(frame: Frame, classes: tuple[str, ...], min_pixels: int, cove
     `covered`, boxes of what stays visible, dropping instances less than `min_visible` shown."""
     boxes, labels = [], []
     scale = frame.segmentation.size / REFERENCE_PIXELS
-    for instance, label in frame.labels.items():
+    for label, mask in object_masks(frame).values():
         if label not in classes:
             continue
-        mask = frame.segmentation == instance
         total = int(mask.sum())
         if covered is not None:
             mask &= ~covered

@@ -84,7 +84,8 @@ class Perception:
         masks: dict[int, np.ndarray] = {}
         for index in sorted({c[2] for c in chosen}):
             members = [k for k, c in enumerate(chosen) if c[2] == index]
-            segmented = self.segmenter.segment(frames[index], [chosen[k][3] for k in members])
+            targets = [chosen[k][3] for k in members]
+            segmented = self.segmenter.segment(frames[index], targets, detections[index])
             masks.update(zip(members, segmented, strict=True))
         located: list[PerceivedObject] = []
         counts: dict[str, int] = {}

@@ -35,9 +35,9 @@ class RelationConfig:
     inside_height: float = 0.15  # m above a container's bottom that a centre may lie, inside it
     under_tolerance: float = 0.05  # m by which the lower object's top may pass the upper's bottom
     overlap_fraction: float = 0.3  # footprint overlap (of the smaller footprint) for Under/InFront
-    front_margin: float = 0.15  # m of depth between objects for InFront/Behind
+    front_margin: float = 0.05  # m by which the nearer object's far side may pass the other's near side
     side_margin: float = 0.1  # m across the view between centres for Left/Right
-    holding_distance: float = 0.12  # m between an object's centre and the gripper for Holding
+    holding_distance: float = 0.1  # m between an object's extent and the grasp point for Holding
     found_confidence: float = 0.3  # batch confidence for Found
     movables: tuple[str, ...] = ("cup", "spray_bottle", "hammer", "screwdriver", "spanner", "brush")
     surfaces: tuple[str, ...] = ("table", "shelf", "chair")
@@ -85,10 +85,16 @@ class Viewpoint:
         return float(np.dot(point - self.origin, self.left))
 
     def lateral_interval(self, geometry: ObjectGeometry) -> tuple[float, float]:
+        return self._interval(geometry, self.left)
+
+    def depth_interval(self, geometry: ObjectGeometry) -> tuple[float, float]:
+        return self._interval(geometry, self.forward)
+
+    def _interval(self, geometry: ObjectGeometry, axis: np.ndarray) -> tuple[float, float]:
         corners = np.array([[x, y] for x in (geometry.low[0], geometry.high[0])
                             for y in (geometry.low[1], geometry.high[1])])
-        lateral = (corners - self.origin[:2]) @ self.left[:2]
-        return float(lateral.min()), float(lateral.max())
+        along = (corners - self.origin[:2]) @ axis[:2]
+        return float(along.min()), float(along.max())
 
 
 @dataclass(frozen=True)
@@ -165,7 +171,8 @@ class Relations:
         if predicate == "On" and args[1] == FLOOR:
             x = scene.get(args[0])
             return bool(x is not None and x.geometry.low[2] <= self.config.floor_height
-                        and not self._holding(x, scene))
+                        and not self._holding(x, scene)
+                        and not any(self._inside(x, c) for c in scene.objects.values() if c is not x))
         objects = [scene.get(a) for a in args]
         if any(o is None for o in objects):
             return False
@@ -183,12 +190,13 @@ class Relations:
     def _on(self, x: SceneObject, y: SceneObject) -> bool:
         c = self.config
         gx, gy = x.geometry, y.geometry
-        return (_over(gx, gy, c.support_margin) and not self._inside(x, y)
-                and gy.low[2] + c.floor_height < gx.low[2] <= gy.high[2] + c.on_tolerance)
+        return (_over(gx, gy, c.support_margin) and not self._inside(x, y) and gx.centre[2] > gy.low[2]
+                and c.floor_height < gx.low[2] <= gy.high[2] + c.on_tolerance)
 
     def _in_front(self, x: SceneObject, y: SceneObject, view: Viewpoint) -> bool:
+        """x lies wholly nearer than y (up to a margin) and the two overlap across the view."""
         c = self.config
-        if view.depth(x.geometry.centre) > view.depth(y.geometry.centre) - c.front_margin:
+        if view.depth_interval(x.geometry)[1] > view.depth_interval(y.geometry)[0] + c.front_margin:
             return False
         (xl, xh), (yl, yh) = view.lateral_interval(x.geometry), view.lateral_interval(y.geometry)
         overlap = min(xh, yh) - max(xl, yl)
@@ -203,8 +211,11 @@ class Relations:
                 and _footprint_overlap(x.geometry, y.geometry) >= c.overlap_fraction)
 
     def _holding(self, x: SceneObject, scene: RelationScene) -> bool:
-        return (scene.gripper is not None and x.label in self.config.movables
-                and float(np.linalg.norm(x.geometry.centre - scene.gripper)) <= self.config.holding_distance)
+        """The gripper's grasp point lies within `holding_distance` of x's extent."""
+        if scene.gripper is None or x.label not in self.config.movables:
+            return False
+        point = ObjectGeometry(scene.gripper, scene.gripper, scene.gripper)
+        return gap(x.geometry, point) <= self.config.holding_distance
 
     def _free(self, x: SceneObject, scene: RelationScene) -> bool:
         c = self.config

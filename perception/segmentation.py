@@ -20,6 +20,7 @@ from vigil.hal.types import Frame
 
 from .detection import Detection
 from .features import FeatureSource
+from .sim_detector import object_masks
 
 SegmentationMode = Literal["full", "bb", "gt_masks", "no_depth"]
 SEGMENTATION_MODES: tuple[str, ...] = ("full", "bb", "gt_masks", "no_depth")
@@ -39,8 +40,12 @@ class SegmentationConfig:
     neighbour_seeds: int = 400  # confident pixels the neighbours are drawn from
     spatial_weight: float = 0.5  # weight of image position (per box size) in the neighbour distance
     depth_quantiles: tuple[float, float] = (0.1, 0.9)  # the object's depth range, from its mask
-    depth_margin: float = 0.08  # m beyond that range still kept
-    largest_part: bool = True  # keep only the largest connected part after the depth gate
+    depth_margin: float = 0.08  # m beyond that range still kept, at least
+    depth_margin_factor: float = 0.5  # ... or this fraction of the box's width in metres at the object
+    largest_part: bool = True  # keep only the largest parts, parts split where depth jumps
+    part_fraction: float = 0.25  # parts at least this fraction of the largest one's area are kept
+    depth_jump: tuple[float, float] = (0.03, 0.03)  # m + fraction of depth between neighbours that splits
+    claim_ratio: float = 0.5  # other detections with boxes under this fraction of the area keep their pixels
     floor_height: float = 0.015  # m; pixels whose world point lies lower are floor, not object
     seed: int = 0
 
@@ -66,15 +71,15 @@ def box_mask(box: tuple[int, int, int, int], shape: tuple[int, int]) -> np.ndarr
 
 
 def ground_truth_mask(frame: Frame, detection: Detection) -> np.ndarray:
-    """The simulator instance that fills most of the box, preferring the detection's class."""
+    """The simulator object of the detection's class that fills most of the box."""
     if frame.segmentation is None:
         raise ValueError("the gt_masks ablation needs frames with ground-truth segmentation")
-    x0, y0, x1, y1 = detection.box
-    ids, counts = np.unique(frame.segmentation[y0:y1, x0:x1], return_counts=True)
-    same = [(c, i) for i, c in zip(ids, counts, strict=True) if frame.labels.get(int(i)) == detection.label]
-    if not same:
+    inside = box_mask(detection.box, frame.depth.shape)
+    same = [mask for label, mask in object_masks(frame).values() if label == detection.label]
+    overlaps = [int((mask & inside).sum()) for mask in same]
+    if not same or max(overlaps) == 0:
         return np.zeros(frame.depth.shape, dtype=bool)
-    return (frame.segmentation == max(same)[1]) & box_mask(detection.box, frame.depth.shape)
+    return same[int(np.argmax(overlaps))] & inside
 
 
 class BoxSegmenter:
@@ -85,7 +90,10 @@ class BoxSegmenter:
         self.source = features
         self._rng = np.random.default_rng(config.seed)
 
-    def segment(self, frame: Frame, detections: list[Detection]) -> list[np.ndarray]:
+    def segment(self, frame: Frame, detections: list[Detection],
+                context: list[Detection] | None = None) -> list[np.ndarray]:
+        """A mask per detection. `context` (default: `detections`) are all the detections of the
+        frame: the boxes of much smaller ones inside a box are left to their own objects."""
         mode = self.config.mode
         shape = frame.depth.shape
         if mode == "bb":
@@ -95,10 +103,22 @@ class BoxSegmenter:
         if not detections:
             return []
         features = self.source.features(frame)
-        return [self._segment_box(frame, features, d.box) for d in detections]
+        context = detections if context is None else context
+        return [self._segment_box(frame, features, d.box, self._claimed(d, context, shape))
+                for d in detections]
+
+    def _claimed(self, detection: Detection, context: list[Detection], shape: tuple[int, int]) -> np.ndarray:
+        """Pixels of the boxes of other, much smaller detections."""
+        claimed = np.zeros(shape, dtype=bool)
+        area = _area(detection.box)
+        for other in context:
+            if other is not detection and _area(other.box) < self.config.claim_ratio * area:
+                claimed |= box_mask(other.box, shape)
+        return claimed
 
     # -- the paper's segmentation ----------------------------------------------------------
-    def _segment_box(self, frame: Frame, features: np.ndarray, box: tuple[int, int, int, int]) -> np.ndarray:
+    def _segment_box(self, frame: Frame, features: np.ndarray, box: tuple[int, int, int, int],
+                     claimed: np.ndarray) -> np.ndarray:
         c = self.config
         height, width = frame.depth.shape
         x0, y0, x1, y1 = box
@@ -110,22 +130,23 @@ class BoxSegmenter:
         cols = np.arange(ex0, ex1, stride)
         grid_v, grid_u = np.meshgrid(rows, cols, indexing="ij")
         inside = (grid_u >= x0) & (grid_u < x1) & (grid_v >= y0) & (grid_v < y1)
-        if inside.all() or not inside.any():  # no ring (box fills the image) or an empty box
-            whole = box_mask(box, (height, width))
-            return self._depth_gate(frame, whole) if c.mode == "full" else whole
-        sample = features[grid_v, grid_u]
-        flat = sample.reshape(-1, sample.shape[-1]).astype(np.float32)
-        probability = self._cluster_probability(flat, inside.reshape(-1))
+        free = ~claimed[grid_v, grid_u]
+        if (inside | ~free).all() or not (inside & free).any():  # no ring left, or nothing to segment
+            whole = box_mask(box, (height, width)) & ~claimed
+            return self._depth_gate(frame, whole, box) if c.mode == "full" else whole
+        flat = features[grid_v[free], grid_u[free]].astype(np.float32)
+        probability = self._cluster_probability(flat, inside[free])
         scale = np.array([1.0 / max(1, x1 - x0), 1.0 / max(1, y1 - y0)]) * c.spatial_weight
-        position = np.stack([grid_u.reshape(-1), grid_v.reshape(-1)], axis=-1) * scale
-        probability = self._nearest_neighbours(np.concatenate([flat, position], axis=-1), probability)
-        coarse = (probability.reshape(inside.shape) >= 0.5) & inside
+        position = np.stack([grid_u[free], grid_v[free]], axis=-1) * scale
+        refined = np.zeros(inside.shape)
+        refined[free] = self._nearest_neighbours(np.concatenate([flat, position], axis=-1), probability)
+        coarse = (refined >= 0.5) & inside
         mask = np.zeros((height, width), dtype=bool)
         # each sampled pixel stands for the stride x stride block it starts
         block = np.kron(coarse, np.ones((stride, stride), dtype=bool))
         mask[ey0:ey1, ex0:ex1] = block[:ey1 - ey0, :ex1 - ex0]
-        mask &= box_mask(box, (height, width))
-        return self._depth_gate(frame, mask) if c.mode == "full" else mask
+        mask &= box_mask(box, (height, width)) & ~claimed
+        return self._depth_gate(frame, mask, box) if c.mode == "full" else mask
 
     def _cluster_probability(self, flat: np.ndarray, inside: np.ndarray) -> np.ndarray:
         """P(foreground) per pixel from how much more often its cluster occurs in the box than
@@ -172,7 +193,7 @@ class BoxSegmenter:
         refined[unsure] = votes[nearest].mean(axis=1)
         return refined
 
-    def _depth_gate(self, frame: Frame, mask: np.ndarray) -> np.ndarray:
+    def _depth_gate(self, frame: Frame, mask: np.ndarray, box: tuple[int, int, int, int]) -> np.ndarray:
         """Drop pixels on the floor plane, keep those with depth within the object's depth range
         (quantiles of its mask, widened by a margin), then, if configured, its largest part."""
         import cv2
@@ -186,19 +207,44 @@ class BoxSegmenter:
         if not valid.any():
             return valid
         near, far = np.quantile(depth[valid], c.depth_quantiles)
-        gated = valid & (depth >= near - c.depth_margin) & (depth <= far + c.depth_margin)
+        x0, _, x1, _ = box
+        margin = max(c.depth_margin, c.depth_margin_factor * (x1 - x0) * float(np.median(depth[valid]))
+                     / frame.intrinsics.fx)
+        gated = valid & (depth >= near - margin) & (depth <= far + margin)
         if not c.largest_part:
             return gated
-        count, parts, stats, _ = cv2.connectedComponentsWithStats(gated.astype(np.uint8), connectivity=8)
-        if count <= 2:
+        edges = gated & _depth_edges(depth, *c.depth_jump)
+        inner = (gated & ~edges).astype(np.uint8)
+        count, parts, stats, _ = cv2.connectedComponentsWithStats(inner, connectivity=4)
+        if count <= 1:
             return gated
-        return parts == 1 + int(np.argmax(stats[1:, cv2.CC_STAT_AREA]))
+        areas = stats[1:, cv2.CC_STAT_AREA]
+        kept = np.isin(parts, 1 + np.flatnonzero(areas >= c.part_fraction * areas.max()))
+        grown = cv2.dilate(kept.astype(np.uint8), np.ones((3, 3), np.uint8)).astype(bool)
+        return kept | (edges & grown)  # with the rims of the kept parts
 
 
 def _heights(frame: Frame, rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
     """Height above the floor (world z) of the given pixels."""
     points = frame.pose.apply(frame.intrinsics.unproject(cols + 0.5, rows + 0.5, frame.depth[rows, cols]))
     return points[..., 2]
+
+
+def _depth_edges(depth: np.ndarray, absolute: float, relative: float) -> np.ndarray:
+    """Pixels whose depth jumps from a 4-neighbour's by more than absolute + relative * depth."""
+    edges = np.zeros(depth.shape, dtype=bool)
+    limit = absolute + relative * depth
+    vertical = np.abs(np.diff(depth, axis=0)) > np.minimum(limit[1:], limit[:-1])
+    horizontal = np.abs(np.diff(depth, axis=1)) > np.minimum(limit[:, 1:], limit[:, :-1])
+    edges[1:] |= vertical
+    edges[:-1] |= vertical
+    edges[:, 1:] |= horizontal
+    edges[:, :-1] |= horizontal
+    return edges
+
+
+def _area(box: tuple[int, int, int, int]) -> int:
+    return max(0, box[2] - box[0]) * max(0, box[3] - box[1])
 
 
 def _squared_distances(a: np.ndarray, b: np.ndarray) -> np.ndarray:

@@ -23,6 +23,15 @@ DETECTABLE_CLASSES = ("brush", "chair", "cup", "hammer", "person", "spray_bottle
                       "shelf", "toolbox", "tv_monitor", "table", "door")
 
 
+def object_masks(frame: Frame) -> dict[str, tuple[str, np.ndarray]]:
+    """(class, mask) of every object in view by name: an articulated object (the toolbox and its
+    lid) renders as several instances of one name."""
+    ids: dict[str, list[int]] = {}
+    for instance in frame.labels:
+        ids.setdefault(frame.names.get(instance, f"instance_{instance}"), []).append(instance)
+    return {name: (frame.labels[group[0]], np.isin(frame.segmentation, group)) for name, group in ids.items()}
+
+
 @dataclass(frozen=True)
 class SimDetectorConfig:
     classes: tuple[str, ...] = DETECTABLE_CLASSES
@@ -73,17 +82,16 @@ class SimDetector:
         detections = [
             d
             for d in (
-                self._detect_instance(frame, i, label)
-                for i, label in frame.labels.items()
+                self._detect_object(frame, mask, label)
+                for label, mask in object_masks(frame).values()
                 if label in self.classes
             )
             if d is not None
         ]
         return detections + self._false_positives(frame)
 
-    def _detect_instance(self, frame: Frame, instance: int, label: str) -> Detection | None:
+    def _detect_object(self, frame: Frame, mask: np.ndarray, label: str) -> Detection | None:
         c = self.config
-        mask = frame.segmentation == instance
         pixels = int(mask.sum())
         if pixels < c.min_pixels or self._rng.random() < c.miss_rate:
             return None

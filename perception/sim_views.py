@@ -106,6 +106,19 @@ def hold_in_view(world: SimWorld, name: str) -> None:
     world.step(1)
 
 
+def put_inside(world: SimWorld, name: str, container: str, rng: np.random.Generator) -> None:
+    """Lay `name` in `container` along its long side at a random spot, and let it settle."""
+    box = world.objects[container]
+    region = box.spec.container
+    low, high = world.objects[name].spec.bounds()
+    slack = np.maximum(0.0, np.asarray(region.half_xy) - np.maximum(np.abs(low[:2]), np.abs(high[:2])))
+    xy = np.asarray(region.center_xy) + rng.uniform(-slack, slack)
+    yaw = float(rng.choice([0.0, np.pi]))
+    local = Pose.from_xyz_rpy((*xy, region.bottom + 0.002 - low[2]), (0.0, 0.0, yaw))
+    world.objects[name].set_pose(box.pose @ local)
+    world.step(int(0.25 / world.dt))
+
+
 def set_random_lid(world: SimWorld, rng: np.random.Generator, config: ViewConfig) -> None:
     world.set_lid(TOOLBOX_LID_OPEN if rng.random() < config.lid_open else 0.0)
     world.step(1)

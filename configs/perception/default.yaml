@@ -14,7 +14,7 @@ relations:
   free_clearance: 0.05
   on_tolerance: 0.05
   inside_height: 0.15
-  front_margin: 0.15
+  front_margin: 0.05
   side_margin: 0.1
-  holding_distance: 0.12
+  holding_distance: 0.1
   found_confidence: 0.3

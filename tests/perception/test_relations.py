@@ -111,3 +111,8 @@ def test_perceived_state_holds_atoms_with_the_weakest_confidence():
     assert state.holds("On", "table_0", "floor")
     assert not state.holds("Clear", "table_0")
     assert state.confidence("Inside", "cup_0", "table_0") == 0.0
+
+
+def test_an_object_inside_a_container_is_not_on_the_floor():
+    assert not Relations().holds("On", ("spanner_0", "floor"), ALL)
+    assert Relations().holds("On", ("spanner_0", "floor"), scene(SPANNER))

@@ -54,3 +54,27 @@ def test_ground_truth_masks_come_from_the_simulator():
 def test_unknown_mode_is_a_clear_error():
     with pytest.raises(ConfigError, match="mode: 'crf' is not one of"):
         SegmentationConfig(mode="crf")
+
+
+def test_a_smaller_detection_inside_the_box_keeps_its_pixels():
+    frame = square_frame()
+    rgb = frame.rgb.copy()
+    rgb[50:60, 70:80] = (30, 30, 200)  # a blue object on the red block
+    frame = dataclasses.replace(frame, rgb=rgb)
+    small = Detection("spanner", 0.8, (70, 50, 80, 60))
+    segmenter = BoxSegmenter(SegmentationConfig(), ColorFeatures())
+    mask = segmenter.segment(frame, [LOOSE], context=[LOOSE, small])[0]
+    assert not mask[50:60, 70:80].any()
+    assert mask[40:50, 60:100].all()
+
+
+def test_background_behind_a_depth_jump_is_cut_off():
+    frame = square_frame(color=(200, 30, 30))
+    rgb, depth = frame.rgb.copy(), frame.depth.copy()
+    rgb[40:80, 100:104] = (200, 30, 30)  # the same red, 0.5 m further away, touching the block
+    depth[40:80, 100:104] = 0.95
+    frame = dataclasses.replace(frame, rgb=rgb, depth=depth)
+    wide = Detection("cup", 0.9, (52, 32, 112, 88))
+    config = SegmentationConfig(depth_margin=0.5, depth_margin_factor=0.0, part_fraction=0.5)
+    mask = BoxSegmenter(config, ColorFeatures()).segment(frame, [wide])[0]
+    assert iou(mask, frame.segmentation == 2) > 0.9
