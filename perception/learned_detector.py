@@ -3,7 +3,7 @@ without any pretrained weights (nothing is downloaded) and trained on renders of
 
 The box head is slimmer than torchvision's (a 256-wide MLP instead of 1024) so that the
 checkpoint stays small and a 320x240 frame runs fast on a CPU; anchors start at 16 pixels for
-the small tools of L.
+the small tools of L. Its backbone features also serve segmentation inside the box.
 """
 
 from __future__ import annotations
@@ -85,6 +85,7 @@ class LearnedDetector:
         self.model = build_model(self.config)
         self.model.load_state_dict({k: v.float() for k, v in saved["model"].items()})
         self.model.eval()
+        self._backbone: tuple[Frame, np.ndarray, np.ndarray] | None = None
 
     def reset(self, seed: int | None = None) -> None:
         """Deterministic: nothing to re-seed."""
@@ -97,6 +98,12 @@ class LearnedDetector:
         proposals, _ = self.model.rpn(images, features)
         found, _ = self.model.roi_heads(features, proposals, images.image_sizes)
         found = self.model.transform.postprocess(found, images.image_sizes, [tuple(image.shape[-2:])])[0]
+        finest = features["0"][0]
+        unit = (finest / finest.norm(dim=0, keepdim=True).clamp_min(1e-6)).permute(1, 2, 0).numpy()
+        # pixels -> cells: the transform's resize, then the stride over the padded batch tensor
+        scale = np.array(images.image_sizes[0]) / np.array(frame.rgb.shape[:2])
+        scale *= np.array(finest.shape[-2:]) / np.array(images.tensors.shape[-2:])
+        self._backbone = (frame, unit, scale)
         height, width = frame.rgb.shape[:2]
         detections = []
         for box, label, score in zip(found["boxes"].numpy(), found["labels"].numpy(), found["scores"].numpy(),
@@ -108,3 +115,11 @@ class LearnedDetector:
             if x1 > x0 and y1 > y0:
                 detections.append(Detection(self.classes[int(label) - 1], float(score), (x0, y0, x1, y1)))
         return detections
+
+    def sample(self, frame: Frame, rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
+        """Unit-length backbone features (the finest FPN level) of the cells holding the pixels."""
+        if self._backbone is None or self._backbone[0] is not frame:
+            self.detect(frame)
+        _, cells, scale = self._backbone
+        return cells[np.minimum((rows * scale[0]).astype(int), cells.shape[0] - 1),
+                     np.minimum((cols * scale[1]).astype(int), cells.shape[1] - 1)]

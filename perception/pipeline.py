@@ -11,7 +11,7 @@ from vigil.config import from_dict, load_yaml, resolve_config_path
 from vigil.hal.types import Frame
 
 from .detection import Detection, Detector
-from .features import ColorFeatures, FeatureSource
+from .features import ColorFeatures, FeatureSource, FeatureStack
 from .localisation import LocalisationConfig, ObjectGeometry, localise, require_depth
 from .relations import RelationConfig, Relations, RelationScene, SceneObject, Viewpoint
 from .segmentation import BoxSegmenter, SegmentationConfig
@@ -25,7 +25,8 @@ class PerceptionConfig:
     temporal: TemporalConfig = field(default_factory=TemporalConfig)
     localisation: LocalisationConfig = field(default_factory=LocalisationConfig)
     relations: RelationConfig = field(default_factory=RelationConfig)
-    color_blur: int = 3  # pixels; blur of the colour features when the detector has no backbone
+    color_blur: int = 3  # pixels; blur of the colour features
+    backbone_weight: float = 0.5  # weight of a learned detector's backbone features beside colour
 
 
 def load_perception_config(name_or_path: str = "perception/default") -> PerceptionConfig:
@@ -54,15 +55,17 @@ class PerceivedScene:
 
 
 class Perception:
-    """Runs the pipeline with `detector`; segmentation uses the detector's backbone features
-    when it has them (`features(frame)`), colour otherwise."""
+    """Runs the pipeline with `detector`; segmentation uses colour and, when the detector has a
+    backbone (a `sample(frame, rows, cols)` method), its features too."""
 
     def __init__(self, detector: Detector, config: PerceptionConfig | None = None,
                  features: FeatureSource | None = None) -> None:
         self.config = config or PerceptionConfig()
         self.detector = detector
         if features is None:
-            features = detector if hasattr(detector, "features") else ColorFeatures(self.config.color_blur)
+            color = ColorFeatures(self.config.color_blur)
+            features = (FeatureStack([(color, 1.0), (detector, self.config.backbone_weight)])
+                        if hasattr(detector, "sample") else color)
         self.segmenter = BoxSegmenter(self.config.segmentation, features)
         self.relations = Relations(self.config.relations)
 

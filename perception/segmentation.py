@@ -102,10 +102,8 @@ class BoxSegmenter:
             return [ground_truth_mask(frame, d) for d in detections]
         if not detections:
             return []
-        features = self.source.features(frame)
         context = detections if context is None else context
-        return [self._segment_box(frame, features, d.box, self._claimed(d, context, shape))
-                for d in detections]
+        return [self._segment_box(frame, d.box, self._claimed(d, context, shape)) for d in detections]
 
     def _claimed(self, detection: Detection, context: list[Detection], shape: tuple[int, int]) -> np.ndarray:
         """Pixels of the boxes of other, much smaller detections."""
@@ -117,8 +115,7 @@ class BoxSegmenter:
         return claimed
 
     # -- the paper's segmentation ----------------------------------------------------------
-    def _segment_box(self, frame: Frame, features: np.ndarray, box: tuple[int, int, int, int],
-                     claimed: np.ndarray) -> np.ndarray:
+    def _segment_box(self, frame: Frame, box: tuple[int, int, int, int], claimed: np.ndarray) -> np.ndarray:
         c = self.config
         height, width = frame.depth.shape
         x0, y0, x1, y1 = box
@@ -134,7 +131,7 @@ class BoxSegmenter:
         if (inside | ~free).all() or not (inside & free).any():  # no ring left, or nothing to segment
             whole = box_mask(box, (height, width)) & ~claimed
             return self._depth_gate(frame, whole, box) if c.mode == "full" else whole
-        flat = features[grid_v[free], grid_u[free]].astype(np.float32)
+        flat = self.source.sample(frame, grid_v[free], grid_u[free]).astype(np.float32)
         probability = self._cluster_probability(flat, inside[free])
         scale = np.array([1.0 / max(1, x1 - x0), 1.0 / max(1, y1 - y0)]) * c.spatial_weight
         position = np.stack([grid_u[free], grid_v[free]], axis=-1) * scale

@@ -12,9 +12,10 @@ from vigil.hal.types import Frame, Intrinsics
 from vigil.perception.detection import Detection
 from vigil.perception.detector_training import DetectorTrainer, load_detector_config, split_by_layout
 from vigil.perception.learned_detector import DetectorModelConfig, LearnedDetector
+from vigil.perception.pipeline import Perception
 
-TINY = {"renders.layouts": 2, "renders.views_per_layout": 3, "holdout.layouts": 1,
-        "holdout.views_per_layout": 2, "train.iterations": 8, "train.warmup": 1, "train.batch_size": 2,
+TINY = {"renders.layouts": 2, "renders.views_per_layout": 2, "holdout.layouts": 1,
+        "holdout.views_per_layout": 2, "train.iterations": 8, "train.warmup": 1, "train.batch_size": 1,
         "train.checkpoint_every": 4, "train.validation_fraction": 0.5}
 
 
@@ -30,7 +31,7 @@ def trained(tmp_path_factory):
 
 def test_renders_have_boxes_from_segmentation(trained):
     _, renders, holdout, _ = trained
-    assert len(renders) == 6 and len(holdout) == 2
+    assert len(renders) == 4 and len(holdout) == 2
     assert renders.images.shape[1:] == (240, 320, 3)
     boxes = np.concatenate(renders.boxes)
     assert len(boxes) > 0 and np.all(boxes[:, 2] > boxes[:, 0]) and np.all(boxes[:, 3] > boxes[:, 1])
@@ -64,6 +65,11 @@ def test_checkpoint_resumes_and_export_loads_as_a_detector(trained, tmp_path):
     frame = Frame(renders.images[0], np.ones((240, 320), np.float32), intrinsics, 0.0, Pose())
     found = detector.detect(frame)
     assert all(isinstance(d, Detection) and d.label in detector.classes for d in found)
+    features = detector.sample(frame, np.array([0, 120, 239]), np.array([0, 160, 319]))
+    assert features.shape[0] == 3
+    assert np.allclose(np.linalg.norm(features, axis=1), 1.0, atol=1e-3)
+    stacked = Perception(detector).segmenter.source.sample(frame, np.array([5]), np.array([5]))
+    assert stacked.shape == (1, 3 + features.shape[1])  # colour beside the backbone
 
 
 def test_missing_weights_and_unknown_classes_are_clear_errors(tmp_path):
