@@ -6,7 +6,6 @@ atomic checkpoints and resume. A run folder holds `renders.npz`, `holdout.npz`,
 from __future__ import annotations
 
 import csv
-import io
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -15,9 +14,8 @@ import numpy as np
 import torch
 from tqdm import tqdm
 
+from vigil.checkpoint import load_checkpoint, save_checkpoint
 from vigil.config import check, from_dict, load_yaml, replace, resolve_config_path
-from vigil.io import write_bytes_atomic
-from vigil.policies.checkpoint import load_checkpoint, save_checkpoint
 
 from .average_precision import average_precision
 from .detector_data import RenderConfig, RenderSet, render_set
@@ -199,6 +197,4 @@ class DetectorTrainer:
     def export(self, path: str | Path, metrics: dict) -> Path:
         """Half-precision weights with the model config and metrics, for `LearnedDetector`."""
         state = {k: v.half() if v.is_floating_point() else v for k, v in self.model.state_dict().items()}
-        buffer = io.BytesIO()
-        torch.save({"model": state, "model_config": self.config.model, "metrics": metrics}, buffer)
-        return write_bytes_atomic(path, buffer.getvalue())
+        return save_checkpoint(path, {"model": state, "model_config": self.config.model, "metrics": metrics})
