@@ -13,17 +13,14 @@ import time
 from pathlib import Path
 
 import numpy as np
-from torchrl.collectors import MultiSyncCollector
 
 from vigil.bench import RESULTS_DIR, write_result
 from vigil.config import to_dict
-from vigil.envs.config import SearchEnvConfig
-from vigil.envs.factory import make_search_env
-from vigil.envs.visual_search import SearchAction
-from vigil.policies.train import _env_from_dict
 
 
 def hal_loop_rate(env, steps: int) -> float:
+    from vigil.envs.actions import SearchAction
+
     rng = np.random.default_rng(0)
     env.reset()
     start = time.perf_counter()
@@ -41,7 +38,11 @@ def env_rate(env, steps: int) -> float:
     return steps / (time.perf_counter() - start)
 
 
-def collector_rate(config: SearchEnvConfig, workers: int, steps: int) -> float:
+def collector_rate(config, workers: int, steps: int) -> float:
+    from torchrl.collectors import MultiSyncCollector
+
+    from vigil.policies.train import _env_from_dict
+
     makers = [functools.partial(_env_from_dict, to_dict(config), k) for k in range(workers)]
     collector = MultiSyncCollector(makers, None, frames_per_batch=200, total_frames=steps + 400)
     batches = iter(collector)
@@ -62,6 +63,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from vigil.envs.config import SearchEnvConfig
+    from vigil.envs.factory import make_search_env
+
     config = SearchEnvConfig()
     env = make_search_env(config, seed=0)
     hal = hal_loop_rate(env, args.steps)
