@@ -2,7 +2,7 @@
 
 Baseline in the same run: a bare SAPIEN camera in an empty scene reading back colour only, so
 `frame_ms / raw_render_ms` is the cost of the lab world plus depth and segmentation read-back.
-Run alone on the machine: `vigil bench hal-sim` (or `python benchmarks/hal_sim.py`).
+Run alone on the machine: `vigil bench hal-sim`.
 """
 
 from __future__ import annotations
@@ -110,9 +110,3 @@ def run(args: argparse.Namespace) -> int:
     print(table(result))
     print(f"wrote {path}")
     return 0
-
-
-if __name__ == "__main__":
-    cli = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    add_arguments(cli)
-    run(cli.parse_args())

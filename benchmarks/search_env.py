@@ -2,7 +2,7 @@
 
 Measured side by side in one run: the bare HAL loop (the same actions and camera reads,
 no detector, mental map or TorchRL), one environment, and a MultiSyncCollector over two
-worker processes. Run alone on the machine: `vigil bench search-env` (or `python benchmarks/search_env.py`).
+worker processes. Run alone on the machine: `vigil bench search-env`.
 """
 
 from __future__ import annotations
@@ -88,9 +88,3 @@ def run(args: argparse.Namespace) -> int:
     print(f"{f'MultiSyncCollector x{args.workers}':>28} {multi:>9.1f}")
     print(f"wrote {path}")
     return 0
-
-
-if __name__ == "__main__":
-    cli = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    add_arguments(cli)
-    run(cli.parse_args())

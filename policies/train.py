@@ -17,13 +17,13 @@ from torchrl.objectives import DQNLoss, HardUpdate, SoftUpdate
 from torchrl.record.loggers.csv import CSVLogger
 from tqdm import tqdm
 
+from vigil.checkpoint import load_checkpoint, save_checkpoint
 from vigil.config import from_dict, to_dict
 from vigil.envs.config import SearchEnvConfig
 from vigil.envs.factory import make_search_env
 
 from .actor import build_actor
 from .augment import random_shift
-from .checkpoint import load_checkpoint, save_checkpoint
 from .config import SearchConfig
 from .replay import COLLECTOR_TRAJ, FrameStackReplay
 

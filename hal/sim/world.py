@@ -15,6 +15,7 @@ with warnings.catch_warnings():  # SAPIEN warns when it falls back to its bundle
 from ..config import RobotConfig
 from ..errors import BackendUnavailableError
 from ..geometry import Pose
+from ..kinematics import OPTICAL_FROM_CAMERA
 from .grasp import GraspConstraint
 from .layout import Layout, furniture_inventory, movable_inventory, sample_layout
 from .objects import PERSON_HAND, SPECS, TOOLBOX_LID_OPEN, SimObject, build_object
@@ -23,7 +24,6 @@ from .robot_model import ARM_JOINTS, BASE_JOINTS, FINGER_JOINTS, HEAD_JOINTS, Ro
 PARKING_X = 100.0  # m; unused objects wait here, out of every view
 WALL_HEIGHT = 2.6
 WALL_THICKNESS = 0.1
-OPTICAL_FROM_CAMERA = np.array([[0.0, 0.0, 1.0], [-1.0, 0.0, 0.0], [0.0, -1.0, 0.0]])
 
 
 @dataclass(frozen=True)

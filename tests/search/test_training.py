@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 
-from vigil.policies.checkpoint import load_checkpoint
+from vigil.checkpoint import load_checkpoint
 from vigil.policies.config import load_search_config
 from vigil.policies.train import SearchTrainer
 

@@ -38,11 +38,11 @@ def run(args: argparse.Namespace) -> int:
     import time
 
     from vigil.bench import write_result
+    from vigil.checkpoint import load_checkpoint
     from vigil.config import from_dict, replace
     from vigil.envs.factory import make_search_env
     from vigil.policies.actor import build_actor
     from vigil.policies.baselines import GreedyQSearcher, OracleSearcher, RandomSearcher, SweepSearcher
-    from vigil.policies.checkpoint import load_checkpoint
     from vigil.policies.config import SearchConfig
     from vigil.policies.evaluate import evaluate
     from vigil.policies.report import plot_learning_curve, plot_success_curves, table
