@@ -66,6 +66,8 @@ class SearchTrainer:
         self.config, self.run_dir = config, Path(run_dir)
         t = config.train
         torch.manual_seed(t.seed)
+        if t.threads:
+            torch.set_num_threads(t.threads)
         self.env = make_search_env(config.env, seed=t.seed)
         self.actor = build_actor(self.env, config.qnet)
         self.egreedy = EGreedyModule(
