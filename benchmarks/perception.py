@@ -217,14 +217,16 @@ def balanced_accuracy(records: list[tuple[str, bool, dict[str, bool]]], rng: np.
     return accuracy, cases
 
 
-def run(detector: Detector, detector_name: str, perception_config: PerceptionConfig, config: BenchConfig,
+def run(detectors: dict[str, Detector], scored: str, perception_config: PerceptionConfig, config: BenchConfig,
         detector_map50: float | None, out: Path = RESULTS_DIR / "perception.json",
         progress: bool = True) -> dict:
-    """Score `config.scenes` scenes and write JSON, markdown and a PNG chart beside `out`."""
+    """Score `config.scenes` scenes with `detectors[scored]`, time every detector's pipeline on
+    the same frames, and write JSON, markdown and a PNG chart beside `out`."""
     import dataclasses
 
     from vigil.hal import load_robot_config, make_robot
 
+    detector = detectors[scored]
     robot = make_robot(load_robot_config("backend/sim", {"sim.seed": config.first_seed})).connect()
     rng = np.random.default_rng(config.seed)
     pipelines = {mode: Perception(detector, dataclasses.replace(
@@ -257,14 +259,18 @@ def run(detector: Detector, detector_name: str, perception_config: PerceptionCon
     finally:
         robot.close()
     accuracy, cases = balanced_accuracy(records, rng)
+    latency = {name: latency_ms(Perception(d, perception_config), latency_frames[: config.latency_frames])
+               for name, d in detectors.items()}
     result = {
         "accuracy": accuracy,
         "cases_per_predicate": cases,
         "paper": {column: {p: PAPER["rows"][p][PAPER["columns"].index(column)] for p in PAPER["rows"]}
                   for column in COLUMNS},
-        "detector": detector_name,
+        "detector": scored,
         "detector_map50": detector_map50,
-        "latency_ms_320x240": latency_ms(pipelines["full"], latency_frames[: config.latency_frames]),
+        "latency_ms_by_detector": latency,
+        # the learned detector's pipeline when there is one: that is what runs on a robot
+        "latency_ms_320x240": latency.get("learned", latency[scored]),
         "scenes": scenes,
         "seeds": [config.first_seed, config.first_seed + config.scenes - 1],
     }
@@ -304,7 +310,7 @@ def table(result: dict) -> str:
     map50 = result["detector_map50"]
     lines.append(f"scenes {result['scenes']}, detector {result['detector']}, detector mAP@0.5 "
                  f"{'missing (no trained weights)' if map50 is None else f'{map50:.3f}'}, "
-                 f"latency {result['latency_ms_320x240']} ms per 320x240 frame")
+                 f"latency per 320x240 frame (ms): {result['latency_ms_by_detector']}")
     return "\n".join(lines)
 
 
@@ -322,8 +328,8 @@ def markdown(result: dict) -> str:
         lines.append(f"| {predicate} | " + " | ".join(cells) + f" | {cases} |")
     map50 = result["detector_map50"]
     lines += ["", f"Detector mAP@0.5 on held-out renders: {'missing' if map50 is None else f'{map50:.3f}'}.",
-              f"Latency (detect + segment + localise + relations): {result['latency_ms_320x240']} ms "
-              "per 320x240 frame.", ""]
+              "Latency per 320x240 frame (detect + segment + localise + relations), by detector: "
+              + ", ".join(f"{k} {v} ms" for k, v in result["latency_ms_by_detector"].items()) + ".", ""]
     return "\n".join(lines)
 
 

@@ -35,12 +35,14 @@ def run(args: argparse.Namespace) -> int:
     weights = args.weights or DEFAULT_WEIGHTS
     if args.detector == "learned" and not weights.is_file():
         raise ConfigError(f"--detector learned: no weights at {weights}; run `vigil train-detector` first")
-    learned = LearnedDetector(weights) if weights.is_file() else None
-    detector = learned if learned is not None and args.detector != "sim" else SimDetector()
-    map50 = learned.metrics["holdout"]["map50"] if learned is not None else None
+    detectors = {"sim": SimDetector()}
+    map50 = None
+    if weights.is_file():
+        detectors["learned"] = LearnedDetector(weights)
+        map50 = detectors["learned"].metrics["holdout"]["map50"]
+    scored = "sim" if args.detector == "sim" or "learned" not in detectors else "learned"
     config = perception.BenchConfig(scenes=args.scenes)
     kwargs = {"out": args.out} if args.out else {}
-    name = "learned" if detector is learned else "sim"
-    result = perception.run(detector, name, load_perception_config(args.config), config, map50, **kwargs)
+    result = perception.run(detectors, scored, load_perception_config(args.config), config, map50, **kwargs)
     print(perception.table(result))
     return 0
