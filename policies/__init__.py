@@ -6,5 +6,13 @@ from .qnet import MentalMapQNet, QNetConfig
 from .replay import FrameStackReplay
 from .train import SearchTrainer
 
-__all__ = ["FrameStackReplay", "MentalMapQNet", "QNetConfig", "SearchConfig", "SearchTrainer", "TrainConfig",
-           "build_actor", "load_search_config"]
+__all__ = [
+    "FrameStackReplay",
+    "MentalMapQNet",
+    "QNetConfig",
+    "SearchConfig",
+    "SearchTrainer",
+    "TrainConfig",
+    "build_actor",
+    "load_search_config",
+]

@@ -36,6 +36,7 @@ class TrainConfig:
     workers: int = 1  # >1: MultiSyncCollector over that many processes
     checkpoint_every: int = 10_000  # environment steps
     seed: int = 0
+    logger: Literal["csv", "tensorboard"] = "csv"  # tensorboard needs the `tensorboard` extra
     threads: int = 0  # torch threads for learning; 0 keeps torch's default (1 holds up better under load)
 
     def __post_init__(self) -> None:

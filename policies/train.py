@@ -18,7 +18,7 @@ from torchrl.record.loggers.csv import CSVLogger
 from tqdm import tqdm
 
 from vigil.checkpoint import load_checkpoint, save_checkpoint
-from vigil.config import from_dict, to_dict
+from vigil.config import ConfigError, from_dict, to_dict
 from vigil.envs.config import SearchEnvConfig
 from vigil.envs.factory import make_search_env
 
@@ -31,6 +31,20 @@ from .replay import COLLECTOR_TRAJ, FrameStackReplay
 def _env_from_dict(env_config: dict, seed: int):
     """Module-level factory so worker processes can rebuild the environment."""
     return make_search_env(from_dict(SearchEnvConfig, env_config), seed=seed)
+
+
+def make_logger(kind: str, run_dir: Path):
+    """TorchRL's CSV logger, or its TensorBoard logger when that extra is installed."""
+    if kind == "csv":
+        return CSVLogger(exp_name="search", log_dir=str(run_dir))
+    try:
+        from torchrl.record.loggers.tensorboard import TensorboardLogger
+
+        return TensorboardLogger(exp_name="search", log_dir=str(run_dir))
+    except ImportError:
+        raise ConfigError(
+            "train.logger: tensorboard needs `pip install vigil[tensorboard]`; or use train.logger: csv"
+        ) from None
 
 
 @dataclass
@@ -96,7 +110,7 @@ class SearchTrainer:
         self.steps = 0
         self.updates = 0
         self.history: list[dict[str, float]] = []
-        self.logger = CSVLogger(exp_name="search", log_dir=str(self.run_dir))
+        self.logger = make_logger(t.logger, self.run_dir)
         self._update_debt = 0.0
 
     @property
