@@ -25,7 +25,7 @@ from .learned_detector import DEFAULT_WEIGHTS, DetectorModelConfig, build_model,
 @dataclass(frozen=True)
 class TrainConfig:
     iterations: int = 6000
-    time_budget_s: float = 0.0  # stop early when training has run this long (0: no limit)
+    time_budget_s: float = 0.0  # stop when training has run this long (0: no limit); the decay follows it
     batch_size: int = 4
     learning_rate: float = 1e-3  # AdamW, cosine decay after a linear warm-up
     weight_decay: float = 1e-4
@@ -80,6 +80,7 @@ class DetectorTrainer:
         self.optimiser = torch.optim.AdamW(self.model.parameters(), lr=config.train.learning_rate,
                                            weight_decay=config.train.weight_decay)
         self.iteration = 0
+        self.elapsed = 0.0  # s of training so far, across resumes
         self._rng = np.random.default_rng(config.train.seed)
         torch.manual_seed(config.train.seed)
 
@@ -123,6 +124,8 @@ class DetectorTrainer:
         if self.iteration < t.warmup:
             return t.learning_rate * (self.iteration + 1) / t.warmup
         progress = (self.iteration - t.warmup) / max(1, t.iterations - t.warmup)
+        if t.time_budget_s:
+            progress = max(progress, self.elapsed / t.time_budget_s)
         return t.learning_rate * 0.5 * (1.0 + np.cos(np.pi * min(1.0, progress)))
 
     def step(self, renders: RenderSet) -> float:
@@ -142,7 +145,7 @@ class DetectorTrainer:
     def save(self) -> None:
         save_checkpoint(self.checkpoint_path, {
             "model": self.model.state_dict(), "optimiser": self.optimiser.state_dict(),
-            "iteration": self.iteration, "rng": self._rng.bit_generator.state,
+            "iteration": self.iteration, "elapsed": self.elapsed, "rng": self._rng.bit_generator.state,
             "torch_rng": torch.get_rng_state(), "config": self.config})
 
     def resume(self) -> None:
@@ -150,6 +153,7 @@ class DetectorTrainer:
         self.model.load_state_dict(state["model"])
         self.optimiser.load_state_dict(state["optimiser"])
         self.iteration = state["iteration"]
+        self.elapsed = state["elapsed"]
         self._rng.bit_generator.state = state["rng"]
         torch.set_rng_state(state["torch_rng"])
 
@@ -159,24 +163,24 @@ class DetectorTrainer:
         train_set, holdout = self.renders(progress)
         train_part, validation = split_by_layout(train_set, t.validation_fraction, t.seed)
         self.run_dir.mkdir(parents=True, exist_ok=True)
-        start = time.monotonic()
         with open(self.run_dir / "log.csv", "a", newline="") as log:
             writer = csv.writer(log)
             bar = tqdm(total=t.iterations, initial=self.iteration, desc="train", disable=not progress)
-            while self.iteration < t.iterations:
+            while self.iteration < t.iterations and not (t.time_budget_s and self.elapsed >= t.time_budget_s):
+                start = time.monotonic()
                 loss = self.step(train_part)
-                writer.writerow([self.iteration, f"{loss:.4f}", f"{time.monotonic() - start:.1f}"])
+                self.elapsed += time.monotonic() - start
+                writer.writerow([self.iteration, f"{loss:.4f}", f"{self.elapsed:.1f}"])
                 bar.update(1)
                 bar.set_postfix(loss=f"{loss:.3f}")
                 if self.iteration % t.checkpoint_every == 0:
                     self.save()
                     log.flush()
-                if t.time_budget_s and time.monotonic() - start > t.time_budget_s:
-                    break
             bar.close()
         self.save()
-        metrics = {"iterations": self.iteration, "validation": self.evaluate(validation),
-                   "holdout": self.evaluate(holdout), "train_images": len(train_part),
+        metrics = {"iterations": self.iteration, "train_seconds": round(self.elapsed),
+                   "validation": self.evaluate(validation), "holdout": self.evaluate(holdout),
+                   "train_images": len(train_part),
                    "validation_images": len(validation), "holdout_images": len(holdout)}
         return self.export(weights, metrics)
 

@@ -13,8 +13,8 @@ holdout:            # unseen seeds, for the reported mAP@0.5
   layouts: 30
   views_per_layout: 8
 train:
-  iterations: 5000
-  time_budget_s: 1800
+  iterations: 20000    # an upper bound: the time budget ends the run and drives the decay
+  time_budget_s: 1500
   batch_size: 4
   learning_rate: 0.001
   warmup: 200
