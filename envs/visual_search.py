@@ -65,6 +65,16 @@ class VisualSearchEnv(EnvBase):
         flag = Categorical(2, shape=(1,), dtype=torch.bool)
         self.done_spec = Composite(done=flag, terminated=flag.clone(), truncated=flag.clone())
 
+    def begin_search(self, target: str) -> TensorDict:
+        """Start searching for class `target` from where the robot stands, leaving the scene as
+        it is (the monitor's searches); returns the first observation."""
+        if target not in self.targets:
+            raise ValueError(f"cannot search for {target!r}; searchable classes: {', '.join(self.targets)}")
+        self.target = target
+        self.steps_taken = 0
+        self.mental_map.reset()
+        return self._observation(self._observe(), 0)
+
     def reset_input(self, episode_seed: int) -> TensorDict:
         """Input to `reset()` that lays out the episode of `episode_seed`."""
         return TensorDict({"episode_seed": torch.tensor(episode_seed, dtype=torch.int64)}, batch_size=[])
