@@ -218,10 +218,11 @@ def balanced_accuracy(records: list[tuple[str, bool, dict[str, bool]]], rng: np.
 
 
 def run(detectors: dict[str, Detector], scored: str, perception_config: PerceptionConfig, config: BenchConfig,
-        detector_map50: float | None, out: Path = RESULTS_DIR / "perception.json",
+        detector_metrics: dict | None, out: Path = RESULTS_DIR / "perception.json",
         progress: bool = True) -> dict:
     """Score `config.scenes` scenes with `detectors[scored]`, time every detector's pipeline on
-    the same frames, and write JSON, markdown and a PNG chart beside `out`."""
+    the same frames, and write JSON, markdown and a PNG chart beside `out`. `detector_metrics`
+    are those stored with the learned detector's weights (None without them)."""
     import dataclasses
 
     from vigil.hal import load_robot_config, make_robot
@@ -267,7 +268,10 @@ def run(detectors: dict[str, Detector], scored: str, perception_config: Percepti
         "paper": {column: {p: PAPER["rows"][p][PAPER["columns"].index(column)] for p in PAPER["rows"]}
                   for column in COLUMNS},
         "detector": scored,
-        "detector_map50": detector_map50,
+        "detector_map50": detector_metrics["holdout"]["map50"] if detector_metrics else None,
+        "detector_ap50": detector_metrics["holdout"]["ap50"] if detector_metrics else None,
+        "detector_training": ({k: v for k, v in detector_metrics.items() if k != "holdout"}
+                              if detector_metrics else None),
         "latency_ms_by_detector": latency,
         # the learned detector's pipeline when there is one: that is what runs on a robot
         "latency_ms_320x240": latency.get("learned", latency[scored]),
@@ -330,6 +334,10 @@ def markdown(result: dict) -> str:
     lines += ["", f"Detector mAP@0.5 on held-out renders: {'missing' if map50 is None else f'{map50:.3f}'}.",
               "Latency per 320x240 frame (detect + segment + localise + relations), by detector: "
               + ", ".join(f"{k} {v} ms" for k, v in result["latency_ms_by_detector"].items()) + ".", ""]
+    if result["detector_ap50"]:
+        lines += ["| class | AP@0.5 (held-out renders) |", "|---|---:|"]
+        lines += [f"| {k} | {'-' if v is None else f'{v:.3f}'} |" for k, v in result["detector_ap50"].items()]
+        lines.append("")
     return "\n".join(lines)
 
 

@@ -36,13 +36,13 @@ def run(args: argparse.Namespace) -> int:
     if args.detector == "learned" and not weights.is_file():
         raise ConfigError(f"--detector learned: no weights at {weights}; run `vigil train-detector` first")
     detectors = {"sim": SimDetector()}
-    map50 = None
+    metrics = None
     if weights.is_file():
         detectors["learned"] = LearnedDetector(weights)
-        map50 = detectors["learned"].metrics["holdout"]["map50"]
+        metrics = detectors["learned"].metrics
     scored = "sim" if args.detector == "sim" or "learned" not in detectors else "learned"
     config = perception.BenchConfig(scenes=args.scenes)
     kwargs = {"out": args.out} if args.out else {}
-    result = perception.run(detectors, scored, load_perception_config(args.config), config, map50, **kwargs)
+    result = perception.run(detectors, scored, load_perception_config(args.config), config, metrics, **kwargs)
     print(perception.table(result))
     return 0
