@@ -165,14 +165,17 @@ class DetectorTrainer:
         self.run_dir.mkdir(parents=True, exist_ok=True)
         with open(self.run_dir / "log.csv", "a", newline="") as log:
             writer = csv.writer(log)
-            bar = tqdm(total=t.iterations, initial=self.iteration, desc="train", disable=not progress)
+            timed = bool(t.time_budget_s)  # the bar counts seconds of the budget, else iterations
+            bar = tqdm(total=round(t.time_budget_s) if timed else t.iterations, unit="s" if timed else "it",
+                       initial=round(self.elapsed) if timed else self.iteration, desc="train",
+                       disable=not progress)
             while self.iteration < t.iterations and not (t.time_budget_s and self.elapsed >= t.time_budget_s):
                 start = time.monotonic()
                 loss = self.step(train_part)
                 self.elapsed += time.monotonic() - start
                 writer.writerow([self.iteration, f"{loss:.4f}", f"{self.elapsed:.1f}"])
-                bar.update(1)
-                bar.set_postfix(loss=f"{loss:.3f}")
+                bar.update(round(self.elapsed) - bar.n if timed else 1)
+                bar.set_postfix(iteration=self.iteration, loss=f"{loss:.3f}")
                 if self.iteration % t.checkpoint_every == 0:
                     self.save()
                     log.flush()

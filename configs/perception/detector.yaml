@@ -18,4 +18,4 @@ train:
   batch_size: 4
   learning_rate: 0.001
   warmup: 200
-  checkpoint_every: 200
+  checkpoint_every: 50
