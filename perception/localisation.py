@@ -31,6 +31,11 @@ class ObjectGeometry:
     high: np.ndarray
 
     @property
+    def middle(self) -> np.ndarray:
+        """Midpoint of the extent."""
+        return (self.low + self.high) / 2
+
+    @property
     def size(self) -> np.ndarray:
         return self.high - self.low
 

@@ -1,5 +1,7 @@
 """The 13 predicates of the paper's language L as 3D qualitative relations between objects,
-from their centres of mass and axis-aligned extents in the world frame.
+from their axis-aligned extents in the world frame and the extents' midpoints. (A midpoint, not
+the centre of mass of the seen points: pixels crowd on an object's near side, since each covers
+less surface there, which pulls the mean of a large object's points towards the camera.)
 
 InFront, Behind, Left and Right are taken from the robot's point of view: depth along the
 camera's heading on the floor plane, left across it. Holding needs the gripper's position.
@@ -36,7 +38,7 @@ class RelationConfig:
     under_tolerance: float = 0.05  # m by which the lower object's top may pass the upper's bottom
     overlap_fraction: float = 0.3  # footprint overlap (of the smaller footprint) for Under/InFront
     front_margin: float = 0.05  # m by which the nearer object's far side may pass the other's near side
-    side_margin: float = 0.1  # m across the view between centres for Left/Right
+    side_margin: float = 0.1  # m across the view between the extents' midpoints for Left/Right
     holding_distance: float = 0.1  # m between an object's extent and the grasp point for Holding
     found_confidence: float = 0.3  # batch confidence for Found
     movables: tuple[str, ...] = ("cup", "spray_bottle", "hammer", "screwdriver", "spanner", "brush")
@@ -203,7 +205,7 @@ class Relations:
         return overlap >= c.overlap_fraction * max(1e-3, min(xh - xl, yh - yl))
 
     def _left(self, x: SceneObject, y: SceneObject, view: Viewpoint) -> bool:
-        return view.lateral(x.geometry.centre) > view.lateral(y.geometry.centre) + self.config.side_margin
+        return view.lateral(x.geometry.middle) > view.lateral(y.geometry.middle) + self.config.side_margin
 
     def _under(self, x: SceneObject, y: SceneObject) -> bool:
         c = self.config
