@@ -116,3 +116,11 @@ def test_perceived_state_holds_atoms_with_the_weakest_confidence():
 def test_an_object_inside_a_container_is_not_on_the_floor():
     assert not Relations().holds("On", ("spanner_0", "floor"), ALL)
     assert Relations().holds("On", ("spanner_0", "floor"), scene(SPANNER))
+
+
+def test_left_and_right_use_the_middle_of_the_extent_not_the_mean_point():
+    # a wide table whose seen points crowd on its right end (mean at y = -0.5, extent -0.6..0.6)
+    seen = ObjectGeometry(np.array([2.0, -0.5, 0.5]), np.array([1.7, -0.6, 0.0]), np.array([2.3, 0.6, 0.75]))
+    table = SceneObject("table_0", "table", seen)
+    cup = box("cup_0", "cup", (2.0, -0.4, 0.75), (2.05, -0.35, 0.85))
+    assert Relations().holds("Right", ("cup_0", "table_0"), scene(table, cup))
