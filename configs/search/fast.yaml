@@ -5,23 +5,28 @@
 env:
   episode_steps: 50
   mental_map: {history: 15, size: 84}
+  # the paper's reward shape, scaled by 1/50 (score**5 in [0, 1], penalty -0.002): DQN learns
+  # far better with rewards of order one (Mnih et al. clipped theirs to [-1, 1])
+  reward: {scale: 1.0, penalty: -0.002}
 qnet:
   conv: paper
   dueling: true
 train:
-  total_steps: 110000
+  total_steps: 64000
   frames_per_batch: 100
   replay_size: 100000
-  learning_starts: 2000
+  learning_starts: 1000
   batch_size: 32
   updates_per_step: 0.25
   n_steps: 3
   double_dqn: true
   loss: smooth_l1
-  lr: 0.0001
+  lr: 0.00025
+  gamma: 0.97
   target_update: soft
   target_tau: 0.01
-  eps_fraction: 0.3
+  eps_fraction: 0.2
   eps_end: 0.05
   random_shift: 4
-  checkpoint_every: 10000
+  checkpoint_every: 8000
+  threads: 1
