@@ -83,6 +83,7 @@ class DetectorTrainer:
         self.elapsed = 0.0  # s of training so far, across resumes
         self._rng = np.random.default_rng(config.train.seed)
         torch.manual_seed(config.train.seed)
+        torch.set_flush_denormal(True)  # denormal values slow CPU training by an order of magnitude
 
     @property
     def checkpoint_path(self) -> Path:

@@ -82,6 +82,7 @@ class LearnedDetector:
         self.classes = self.config.classes
         self.metrics: dict = saved.get("metrics", {})
         torch.set_num_threads(self.config.threads)
+        torch.set_flush_denormal(True)  # denormal activations made CPU inference 50x slower
         self.model = build_model(self.config)
         self.model.load_state_dict({k: v.float() for k, v in saved["model"].items()})
         self.model.eval()
