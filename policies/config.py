@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from importlib import resources
 from pathlib import Path
 from typing import Literal
 
@@ -10,6 +11,8 @@ from vigil.config import check, from_dict, load_yaml, resolve_config_path
 from vigil.envs.config import SearchEnvConfig
 
 from .qnet import QNetConfig
+
+DEFAULT_POLICY = Path(str(resources.files("vigil.policies").joinpath("weights/search.pt")))
 
 
 @dataclass(frozen=True)

@@ -9,14 +9,17 @@ from pathlib import Path
 
 from .overrides import add_set_argument, parse_overrides
 
-DEFAULT_POLICY = Path("policies/weights/search.pt")
-
 
 def register(subparsers) -> None:
     parser = subparsers.add_parser(
         "eval-search", help="evaluate visual search against baselines", description=__doc__
     )
-    parser.add_argument("--policy", type=Path, default=DEFAULT_POLICY, help="policy.pt from train-search")
+    parser.add_argument(
+        "--policy",
+        type=Path,
+        default=None,
+        help="policy.pt from train-search (default: the policy shipped with vigil)",
+    )
     parser.add_argument("--steps", type=int, default=100_000, help="step budget per searcher")
     parser.add_argument(
         "--searchers",
@@ -52,7 +55,10 @@ def run(args: argparse.Namespace) -> int:
     unknown = sorted(set(names) - set(known))
     if unknown:
         raise SystemExit(f"eval-search: unknown searcher(s) {', '.join(unknown)}; valid: {', '.join(known)}")
-    state = load_checkpoint(args.policy) if "trained" in names else None
+    from vigil.policies.config import DEFAULT_POLICY
+
+    policy = args.policy or DEFAULT_POLICY
+    state = load_checkpoint(policy) if "trained" in names else None
     config = from_dict(SearchConfig, state["config"]) if state else SearchConfig()
     config = replace(config, {"env.mode": "eval", **parse_overrides(args.overrides)})
     env = make_search_env(config.env, seed=0)
@@ -87,7 +93,7 @@ def run(args: argparse.Namespace) -> int:
             "train_wall_h": (sum(1.0 / r * 100 for r in train_rates) / 3600.0) if train_rates else 0.0,
             "env_steps_per_s": total_eval_steps / wall,
             "config": config.env.robot_config,
-            "policy": str(args.policy),
+            "policy": str(args.policy or "shipped policy"),
         },
         args.out,
     )
