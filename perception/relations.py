@@ -24,7 +24,7 @@ from .localisation import ObjectGeometry
 PREDICATES: tuple[str, ...] = ("CloseTo", "Found", "Free", "Holding", "Inside", "On", "InFront", "Left",
                                "Right", "Under", "Behind", "Clear", "Empty")
 BINARY: tuple[str, ...] = ("CloseTo", "Inside", "On", "InFront", "Behind", "Left", "Right", "Under")
-FLOOR = "floor"
+FLOOR = "floor_0"  # the floor instance, named like every other object (table_0, cup_0)
 
 
 @dataclass(frozen=True)

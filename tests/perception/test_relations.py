@@ -55,8 +55,8 @@ CASES = [  # predicate, args, scene, expected
     ("Inside", ("cup_0", "toolbox_0"), ALL, False),
     ("On", ("cup_0", "table_0"), ALL, True),
     ("On", ("spanner_0", "table_0"), ALL, False),
-    ("On", ("table_0", "floor"), ALL, True),
-    ("On", ("cup_0", "floor"), ALL, False),
+    ("On", ("table_0", "floor_0"), ALL, True),
+    ("On", ("cup_0", "floor_0"), ALL, False),
     ("InFront", ("brush_0", "table_0"), ALL, True),
     ("InFront", ("table_0", "brush_0"), ALL, False),
     ("Left", ("toolbox_0", "table_0"), ALL, True),
@@ -108,14 +108,14 @@ def test_perceived_state_holds_atoms_with_the_weakest_confidence():
     state = perceived_state(scene(TABLE, weak_cup, HAMMER), Relations())
     assert state.confidence("On", "cup_0", "table_0") == pytest.approx(0.4)
     assert state.confidence("Found", "table") == pytest.approx(1.0)
-    assert state.holds("On", "table_0", "floor")
+    assert state.holds("On", "table_0", "floor_0")
     assert not state.holds("Clear", "table_0")
     assert state.confidence("Inside", "cup_0", "table_0") == 0.0
 
 
 def test_an_object_inside_a_container_is_not_on_the_floor():
-    assert not Relations().holds("On", ("spanner_0", "floor"), ALL)
-    assert Relations().holds("On", ("spanner_0", "floor"), scene(SPANNER))
+    assert not Relations().holds("On", ("spanner_0", "floor_0"), ALL)
+    assert Relations().holds("On", ("spanner_0", "floor_0"), scene(SPANNER))
 
 
 def test_left_and_right_use_the_middle_of_the_extent_not_the_mean_point():
