@@ -82,6 +82,7 @@ class SearchTrainer:
         torch.manual_seed(t.seed)
         if t.threads:
             torch.set_num_threads(t.threads)
+        torch.set_flush_denormal(True)  # denormal floats slow CPU convolutions many times over
         self.env = make_search_env(config.env, seed=t.seed)
         self.actor = build_actor(self.env, config.qnet)
         self.egreedy = EGreedyModule(
