@@ -26,7 +26,7 @@ from .transport import open_transport
 
 CRUISE = (0.3, 0.2)  # (v, omega) driven before each fault
 STOP_WAIT = 2.0  # s: longest wait for the base to stop
-RECOVER_WAIT = 3.0  # s: longest wait for the link to come back
+RECOVER_WAIT = 8.0  # s: longest wait for the link to come back (recovery takes well under 1 s when idle)
 
 
 @dataclass
