@@ -95,8 +95,9 @@ def test_gripper_grasps_the_cup_and_lifts_it_ten_centimetres(harness, robot):
     state = pick_from_above(robot, grasp, base_pose, lift=0.10)
     assert state.holding and state.closed
     assert harness.object_height("cup") - before == pytest.approx(0.10, abs=0.01)
-    opened = robot.arm.open_gripper()
-    assert not opened.holding and opened.opening > 0.1
+    assert not robot.arm.open_gripper().holding
+    robot.sleep(0.5)  # a serial gripper reports its opening at its own rate
+    assert robot.arm.gripper_state().opening > 0.1
 
 
 def test_estop_blocks_motion_until_reset(robot):
