@@ -39,6 +39,7 @@ scene = sapien.Scene()
 camera = scene.add_camera("probe", 8, 8, 1.0, 0.01, 10.0)
 scene.update_render()
 camera.take_picture()
+camera.get_picture("Color")  # read back: a picture still in flight crashes lavapipe at exit
 PY
 }
 
