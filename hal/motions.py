@@ -21,6 +21,17 @@ def top_down_grasp_pose(centre: np.ndarray, bottom: float, top: float, closing: 
     return Pose.from_matrix(np.block([[rotation, position[:, None]], [np.zeros((1, 3)), np.ones((1, 1))]]))
 
 
+def side_grasp_pose(centre: np.ndarray, height: float, toward: np.ndarray) -> Pose:
+    """World pose of the grasp centre for a horizontal grasp at `height` (m) of an object
+    standing at `centre`, the hand approaching along the horizontal direction `toward`."""
+    approach = np.array([toward[0], toward[1], 0.0], dtype=np.float64)
+    approach /= np.linalg.norm(approach)
+    closing = np.cross([0.0, 0.0, 1.0], approach)
+    rotation = np.column_stack([np.cross(closing, approach), closing, approach])
+    position = np.array([centre[0], centre[1], height])
+    return Pose.from_matrix(np.block([[rotation, position[:, None]], [np.zeros((1, 3)), np.ones((1, 1))]]))
+
+
 def offset_along_world_z(pose: Pose, dz: float, base_pose: Pose) -> Pose:
     """`pose` (base frame) shifted `dz` metres along the world's vertical."""
     up_in_base = base_pose.rotation.T @ np.array([0.0, 0.0, 1.0])
@@ -36,3 +47,20 @@ def pick_from_above(robot: Robot, grasp: Pose, base_pose: Pose, approach: float 
     state = robot.arm.close_gripper()
     robot.arm.move_to_pose(offset_along_world_z(grasp, lift, base_pose))
     return state
+
+
+def look_at(robot: Robot, point: np.ndarray, iterations: int = 3, tolerance: float = 0.01) -> None:
+    """Point the camera's optical axis at `point` (world frame), from the camera's own pose
+    in each frame: a few corrections converge, whatever the head's geometry. Angles are
+    clipped to the pan-tilt's limits."""
+    (pan_low, pan_high), (tilt_low, tilt_high) = robot.pan_tilt.pan_limits, robot.pan_tilt.tilt_limits
+    for _ in range(iterations):
+        x, y, z = robot.camera.read().pose.inverse().apply(np.asarray(point, dtype=np.float64))
+        d_pan = -float(np.arctan2(x, z))  # optical x points right; positive pan turns left
+        d_tilt = -float(np.arctan2(y, np.hypot(x, z)))  # optical y points down; positive tilt looks up
+        if abs(d_pan) < tolerance and abs(d_tilt) < tolerance:
+            return
+        pan, tilt = robot.pan_tilt.angles()
+        robot.pan_tilt.set_angles(
+            float(np.clip(pan + d_pan, pan_low, pan_high)), float(np.clip(tilt + d_tilt, tilt_low, tilt_high))
+        )

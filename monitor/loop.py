@@ -20,8 +20,8 @@ from .tasks import ROBOT, Task
 
 
 class Perception(Protocol):
-    def perceive(self) -> frozenset[Atom]:
-        """Atoms of L that hold, from a batch of frames."""
+    def perceive(self, attend: tuple[str, ...] = ()) -> frozenset[Atom]:
+        """Atoms of L that hold, from a batch of frames taken looking at `attend` (names)."""
 
 
 class Searcher(Protocol):
@@ -75,6 +75,13 @@ def _primary_objects(step: Step) -> list[str]:
     return [a for a in step.action[1:] if kind_of(a) != "robot"]
 
 
+def _attention(step: Step) -> tuple[str, ...]:
+    """What to look at to check a step: its item if it has one, else its first object."""
+    objects = _primary_objects(step)
+    items = [a for a in objects if kind_of(a) == "item"]
+    return tuple((items or objects)[:1])
+
+
 class ExecutionMonitor:
     def __init__(
         self,
@@ -119,6 +126,7 @@ class ExecutionMonitor:
             if goal <= state:
                 self.log.emit("subgoal_reached", subgoal=index, attempt=attempt)
                 return True
+            state = self._find_goal_objects(goal, state)
             template = self.selector.select(goal, state)
             plan = self.planner.solve(*template.problem(goal, state))
             result.plans.append((template.name, plan.actions))
@@ -140,9 +148,22 @@ class ExecutionMonitor:
         result.reason = f"sub-goal {index} not reached after {self.config.max_replans} re-plans"
         return False
 
+    def _find_goal_objects(self, goal: frozenset[Atom], state: frozenset[Atom]) -> frozenset[Atom]:
+        """Search for the sub-goal's objects that are not Found, so planning starts from where
+        they are."""
+        names = sorted({a for atom in goal for a in atom[1:] if kind_of(a) not in ("robot", "person")})
+        missing = [n for n in names if ("found", ROBOT, n) not in state]
+        for name in missing:
+            found = self.searcher.search(name)
+            self.log.emit("search", object=name, reason="subgoal", found=found)
+        return self.belief() if missing else state
+
     def _execute(self, steps: tuple[Step, ...]) -> Failure | None:
         for step in steps:
-            failure = self._check(step, step.requires, "precondition", search=True)
+            # the end of a durable action does not re-verify what it is about to undo (the object
+            # it grasps is in the hand, hidden by it): that was verified when the action started
+            requires = step.requires - step.deletes if step.name.endswith("_end") else step.requires
+            failure = self._check(step, requires, "precondition", search=True)
             if failure:
                 return failure
             self.log.emit("action", action=list(step.action))
@@ -181,11 +202,11 @@ class ExecutionMonitor:
         checked = ("perception", "robot")
         wanted = {a for a in expected if source_of(a) in checked}
         gone = {a for a in absent if source_of(a) in checked}
-        perceived = self.perception.perceive() | self.skills.robot_state()
+        perceived = self.perception.perceive(_attention(step)) | self.skills.robot_state()
         if search:
             for atom in sorted(a for a in wanted - perceived if a[0] == "found"):
-                self.log.emit("search", object=atom[2], reason=phase)
-                self.searcher.search(atom[2])
+                found = self.searcher.search(atom[2])
+                self.log.emit("search", object=atom[2], reason=phase, found=found)
                 perceived = self.perception.perceive() | self.skills.robot_state()
         missing, lingering = wanted - perceived, gone & perceived
         self.log.emit(
@@ -204,6 +225,8 @@ class ExecutionMonitor:
             phase=phase,
             item=item,
             expected=sorted(wanted),
+            missing=sorted(missing),
+            lingering=sorted(lingering),
             perceived=sorted(perceived),
         )
         return Failure(step.action, item, phase, frozenset(wanted), perceived)

@@ -81,7 +81,8 @@ class Navigator:
 
         self._loop(step, "position")
 
-    def stand_off(self, low: np.ndarray, high: np.ndarray, focus: np.ndarray | None = None) -> None:
+    def stand_off(self, low: np.ndarray, high: np.ndarray, focus: np.ndarray | None = None,
+                  standoff: float | None = None) -> None:
         """Stop in front of the side of an object's extent (low, high) that faces the robot and
         lies nearest `focus` (a point on it to reach, e.g. an item on a table), level with
         `focus`, facing the object."""
@@ -101,7 +102,8 @@ class Navigator:
             ]
         _, axis, sign, bound = min(faces)
         goal = np.array(focus_xy, dtype=np.float64)
-        goal[axis] = bound + sign * (self.config.standoff + self.config.base_half_length)
+        gap = self.config.standoff if standoff is None else standoff
+        goal[axis] = bound + sign * (gap + self.config.base_half_length)
         other = 1 - axis
         goal[other] = np.clip(goal[other], low[other], high[other])
         self.drive_to(float(goal[0]), float(goal[1]))

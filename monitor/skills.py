@@ -13,11 +13,13 @@ from vigil.config import check
 from vigil.envs.actions import SearchAction, apply_search_action
 from vigil.envs.config import ActionSteps
 from vigil.hal import HardwareError, Pose, Robot
-from vigil.hal.motions import top_down_grasp_pose
+from vigil.hal.errors import UnreachablePoseError
+from vigil.hal.motions import side_grasp_pose, top_down_grasp_pose
 from vigil.perception.localisation import ObjectGeometry
 
 from .loop import SkillError
 from .navigation import NavigationConfig, Navigator
+from .library import kind_of
 from .planner import Atom, Step
 from .tasks import ROBOT
 
@@ -32,11 +34,15 @@ class WorldModel(Protocol):
 @dataclass(frozen=True)
 class SkillConfig:
     carry_joints: tuple[float, ...] = (0.0, -0.2, 1.6, 0.0, 1.2, 0.0)  # arm raised, object up front
-    approach_height: float = 0.10  # m above a grasp or release point before moving onto it
+    approach_height: float = 0.10  # m above a release point before moving onto it
+    approach_heights: tuple[float, ...] = (0.10, 0.06, 0.03)  # m before a grasp, tried in order
+    side_grasp_height: float = 0.08  # m; objects at least this tall are grasped from the side
     lift: float = 0.10  # m
     release_clearance: float = 0.02  # m between an object's bottom and its support when released
     handover_height: float = 1.05  # m, the person's hand
-    handover_reach: float = 0.15  # m in front of the person's extent, towards the robot
+    handover_reach: float = 0.55  # m from the base's centre towards the person, at most
+    handover_clearance: float = 0.05  # m kept between the offered object and the person's extent
+    person_standoff: float = 0.3  # m between the base's front and the person (room for the arm)
     leave_distance: float = 0.4  # m backed off when leaving an object
     open_fraction: float = 0.8  # of the gripper's opening above which the hand counts as open
     navigation: NavigationConfig = field(default_factory=NavigationConfig)
@@ -134,7 +140,8 @@ class HalSkills:
         on_it = focus is not None and bool(
             np.all(focus.centre[:2] >= g.low[:2]) and np.all(focus.centre[:2] <= g.high[:2])
         )
-        self.navigator.stand_off(g.low, g.high, focus.centre if on_it else None)
+        standoff = self.config.person_standoff if kind_of(name) == "person" else None
+        self.navigator.stand_off(g.low, g.high, focus.centre if on_it else None, standoff)
 
     def _leave(self, name: str) -> None:
         self.navigator.back_off(self.config.leave_distance)
@@ -151,15 +158,55 @@ class HalSkills:
     def _close_hand(self) -> None:
         self.robot.arm.close_gripper()
 
-    def _reach_and_close(self, item: str, support: str) -> None:
-        g = self._geometry(item)
+    def _reachable(self, world_pose: Pose) -> bool:
+        try:
+            self.robot.arm.inverse_kinematics(self._base_pose().inverse() @ world_pose,
+                                              np.asarray(self.config.carry_joints))
+        except UnreachablePoseError:
+            return False
+        return True
+
+    def _grasp_and_approach(self, g: ObjectGeometry) -> tuple[Pose, Pose]:
+        """A grasp of the extent `g` and a pose to come onto it from, both within reach: from
+        the side, half-way up, for objects taller than `side_grasp_height`; else from above."""
+        if g.size[2] >= self.config.side_grasp_height:
+            return self._side_grasp(g)
+        return self._top_down_grasp(g)
+
+    def _side_grasp(self, g: ObjectGeometry) -> tuple[Pose, Pose]:
+        toward = g.middle[:2] - self._base_pose().position[:2]
+        grasp = side_grasp_pose(g.middle, float(g.low[2] + g.size[2] / 2), toward)
+        if self._reachable(grasp):
+            for back in self.config.approach_heights:
+                before = Pose(grasp.position - back * grasp.rotation[:, 2], grasp.quaternion)
+                if self._reachable(before):
+                    return grasp, before
+        raise SkillError(f"no side grasp of the object at {np.round(g.middle, 2).tolist()} is within reach")
+
+    def _top_down_grasp(self, g: ObjectGeometry) -> tuple[Pose, Pose]:
+        """As high on the object as the arm allows, approached from as high as it allows."""
         closing = np.array([1.0, 0.0]) if g.size[0] <= g.size[1] else np.array([0.0, 1.0])
-        grasp = top_down_grasp_pose(g.centre, float(g.low[2]), float(g.high[2]), closing)
+        top = top_down_grasp_pose(g.centre, float(g.low[2]), float(g.high[2]), closing)
+        lowest = float(g.low[2] + g.size[2] / 2)
+        for drop in np.arange(0.0, max(0.0, float(top.position[2]) - lowest) + 1e-6, 0.02):
+            grasp = self._above(top, -float(drop))
+            if not self._reachable(grasp):
+                continue
+            for height in self.config.approach_heights:
+                above = self._above(grasp, height)
+                if self._reachable(above):
+                    return grasp, above
+        raise SkillError(f"no top-down grasp of the object at {np.round(g.centre, 2).tolist()} is within reach")
+
+    def _reach_and_close(self, item: str, support: str) -> None:
+        grasp, above = self._grasp_and_approach(self._geometry(item))
         self.robot.arm.open_gripper()
         self._rise_arm()  # reach from above the workspace, elbow up, not sweeping through it
-        self._move_grasp_to(self._above(grasp, self.config.approach_height))
+        self._move_grasp_to(above)
         self._move_grasp_to(grasp)
         if not self.robot.arm.close_gripper().holding:
+            self._move_grasp_to(above)
+            self.robot.arm.open_gripper()
             raise SkillError(f"the gripper closed on nothing at {item}")
 
     def _lift(self, item: str, *rest: str) -> None:
@@ -184,11 +231,17 @@ class HalSkills:
         self._move_grasp_to(self._above(self._current_grasp(), self.config.approach_height))
 
     def _offer(self, item: str, person: str) -> None:
+        """Hold the object out towards the person, at arm's length or short of their extent."""
         g = self._geometry(person)
-        toward = self._base_pose().position[:2] - g.centre[:2]
+        base = self._base_pose().position[:2]
+        self.navigator.turn_to(float(np.arctan2(*(g.middle[:2] - base)[::-1])))
+        toward = g.middle[:2] - base
         toward /= max(1e-6, float(np.linalg.norm(toward)))
-        reach = float(np.abs(toward) @ ((g.high[:2] - g.low[:2]) / 2)) + self.config.handover_reach
-        point = g.centre[:2] + toward * reach
+        inside = np.clip(base + 5.0 * toward, g.low[:2], g.high[:2])  # where the ray meets the extent
+        to_extent = float(np.linalg.norm(np.clip(base, g.low[:2], g.high[:2]) - base))
+        to_extent = min(to_extent, float(np.linalg.norm(inside - base)))
+        reach = min(self.config.handover_reach, max(0.0, to_extent - self.config.handover_clearance))
+        point = base + toward * reach
         grasp = self._current_grasp()
         self._move_grasp_to(Pose([point[0], point[1], self.config.handover_height], grasp.quaternion))
 

@@ -147,7 +147,7 @@ SPECS: dict[str, ObjectSpec] = {
             Part("box", (0.3, 0.6, 0.02), (0, 0, 0.73), WOOD),
             *_legs(0.25, 0.55, 0.71, 0.025, WOOD),
         ),
-        surfaces=(Region((0.05, 0), (0.2, 0.55), 0.75, 0.75),),
+        surfaces=(Region((0.1, 0), (0.19, 0.55), 0.75, 0.75),),
     ),  # the front, within the arm's reach
     "shelf": ObjectSpec(
         "shelf",

@@ -7,6 +7,8 @@ import numpy as np
 
 from ..geometry import Pose
 from ..motions import top_down_grasp_pose
+from .config import LayoutConfig
+from .layout import sample_layout
 from .world import SimWorld
 
 BASE_HALF_LENGTH = 0.225  # m, Pioneer 3-DX footprint
@@ -45,3 +47,12 @@ def look_at(world: SimWorld, point: np.ndarray) -> tuple[float, float]:
     pan = float(np.arctan2(local[1], local[0]))
     tilt = float(np.arctan2(local[2] - 0.13, np.hypot(local[0], local[1])))
     return pan, tilt
+
+
+def seed_with(layout: LayoutConfig, label: str, supports: tuple[str, ...], start: int) -> int:
+    """The first seed from `start` whose layout puts an object of class `label` on one of
+    `supports` ('table_0', 'shelf_0', 'toolbox_0')."""
+    for seed in range(start, start + 10_000):
+        if any(p.label == label and p.support in supports for p in sample_layout(seed, layout).movables):
+            return seed
+    raise ValueError(f"no layout from seed {start} puts a {label} on {' or '.join(supports)}: check sim.layout")

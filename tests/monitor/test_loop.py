@@ -23,7 +23,7 @@ class ScriptedWorld:
         self.stopped = False
 
     # Perception
-    def perceive(self):
+    def perceive(self, attend=()):
         return frozenset(a for a in self.atoms if source_of(a) == "perception")
 
     # Searcher

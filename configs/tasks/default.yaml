@@ -1,0 +1,14 @@
+# A task run in simulation: the robot, perception, the monitor and the faults injected.
+# Every value has a default in monitor/runner.py (RunConfig) and the modules it names.
+robot_config: backend/sim
+perception: perception/monitor
+seed: 0
+robot_overrides:
+  sim.layout.distractors_max: 0   # one object of each class, so names are unambiguous
+world:
+  batch_frames: 10
+monitor:
+  max_replans: 3
+faults:
+  inject: []
+search_steps: 50

@@ -1,0 +1,67 @@
+"""Faults a simulated world can suffer, for the execution monitor's experiments: the held
+object slips, an object is pushed aside, the person walks elsewhere. Ground truth is used to
+make them happen, never to detect them."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+
+from ..geometry import Pose
+from .objects import SPECS
+from .world import SimWorld
+
+
+def slip_after(world: SimWorld, seconds: float) -> Callable[[], bool]:
+    """Arm a slip: `seconds` of simulated time from now, whatever the gripper holds falls.
+    Returns a function telling whether it has fallen yet."""
+    at = world.time + seconds
+    fallen: list[str] = []
+
+    def hook() -> None:
+        if not fallen and world.time >= at and world.grasp.held is not None:
+            fallen.append(world.grasp.held.name)
+            world.grasp.release()
+
+    world.add_pre_step(hook)
+    return lambda: bool(fallen)
+
+
+def push_aside(world: SimWorld, name: str, distance: float, rng: np.random.Generator) -> np.ndarray:
+    """Slide `name` across its support by `distance` (m) in a random direction, staying on
+    the support's footprint where possible; returns the shift."""
+    obj = world.get(name)
+    support = next(p.support for p in world.layout.movables if p.name == name)
+    for _ in range(20):
+        angle = rng.uniform(-np.pi, np.pi)
+        shift = distance * np.array([np.cos(angle), np.sin(angle), 0.0])
+        target = obj.pose.position + shift
+        furniture = world.objects[support]
+        local = furniture.pose.inverse().apply(target)
+        low, high = furniture.spec.bounds()
+        if np.all(local[:2] > low[:2] + 0.05) and np.all(local[:2] < high[:2] - 0.05):
+            obj.set_pose(Pose(target + [0.0, 0.0, 0.005], obj.pose.quaternion))
+            world.step(int(0.2 / world.dt))
+            return shift
+    return np.zeros(3)
+
+
+def move_person(world: SimWorld, distance: float, rng: np.random.Generator) -> Pose:
+    """Walk the person `distance` (m) sideways along the wall it stands by, to a spot clear of
+    the other furniture and the robot; returns the new pose."""
+    person = world.objects["person_0"]
+    start = person.pose
+    radius = SPECS["person"].footprint_radius()
+    half_room = world.config.sim.layout.room_size / 2 - radius
+    for sign in rng.permutation([-1.0, 1.0]):
+        pose = start @ Pose((0.0, sign * distance, 0.0))
+        x, y = pose.position[:2]
+        clear = all(
+            np.hypot(x - p.position[0], y - p.position[1]) > radius + SPECS[n.rsplit("_", 1)[0]].footprint_radius()
+            for n, p in world.layout.furniture.items() if n != "person_0"
+        ) and np.hypot(x - world.base_pose().position[0], y - world.base_pose().position[1]) > radius + 0.5
+        if abs(x) < half_room and abs(y) < half_room and clear:
+            person.set_pose(pose)
+            return pose
+    return start

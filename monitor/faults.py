@@ -1,0 +1,106 @@
+"""Fault injection for simulated runs, from config: each fault is injected once per run, at the
+moment the paper's experiments describe, and logged. Detection and recovery are left to the
+monitor: nothing here tells it what happened."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from vigil.config import check
+from vigil.hal import Robot
+from vigil.perception.localisation import ObjectGeometry
+from vigil.perception.sim_detector import SimDetector
+
+from .events import EventLog
+from .planner import Atom, Step
+from .skills import HalSkills
+from .world_model import PerceivedWorld
+
+FAULTS = ("drop", "grasp_miss", "displace", "person_moves", "detector_miss")
+
+
+@dataclass(frozen=True)
+class FaultConfig:
+    inject: tuple[str, ...] = ()  # any of FAULTS
+    drop_after_s: float = 1.0  # s of carrying before the object slips from the gripper
+    grasp_miss_offset: float = 0.07  # m the first grasp is off (a localisation error)
+    displace_distance: float = 0.12  # m the object is pushed just before the first grasp
+    person_distance: float = 1.2  # m the person walks while the robot fetches
+    detector_miss_rate: float = 0.5  # the detector's miss rate during the first search
+
+    def __post_init__(self) -> None:
+        unknown = sorted(set(self.inject) - set(FAULTS))
+        check(not unknown, f"faults.inject: unknown fault(s) {', '.join(unknown)}; valid: {', '.join(FAULTS)}")
+        check(0.0 <= self.detector_miss_rate <= 1.0, "detector_miss_rate must be in [0, 1]")
+
+
+class FaultInjector:
+    """The monitor's skills, with faults injected around them (simulated robots only)."""
+
+    def __init__(self, config: FaultConfig, robot: Robot, world: PerceivedWorld, skills: HalSkills,
+                 detectors: list[SimDetector], log: EventLog, seed: int) -> None:
+        if config.inject and not hasattr(robot, "world"):
+            raise ValueError("fault injection needs a simulated robot (backend: sim)")
+        self.config, self.robot, self.world, self.skills = config, robot, world, skills
+        self.detectors, self.log = detectors, log
+        self.rng = np.random.default_rng(seed + 7919)
+        self.pending = set(config.inject)
+        self._miss_rates = [d.config.miss_rate for d in detectors]
+        if self._take("detector_miss"):  # the detectors miss more until the robot first acts
+            self._set_miss_rates([config.detector_miss_rate] * len(detectors))
+            self.log.emit("fault", fault="detector_miss", miss_rate=config.detector_miss_rate)
+
+    # -- the Skills protocol -------------------------------------------------------------
+    def execute(self, step: Step) -> None:
+        self._set_miss_rates(self._miss_rates)
+        if self.pending:
+            self._inject(step)
+        self.skills.execute(step)
+
+    def robot_state(self) -> frozenset[Atom]:
+        return self.skills.robot_state()
+
+    def stop(self) -> None:
+        self.skills.stop()
+
+    # -- faults --------------------------------------------------------------------------
+    def _inject(self, step: Step) -> None:
+        from vigil.hal.sim.faults import move_person, push_aside, slip_after
+
+        world = self.robot.world
+        if step.name == "approach" and world.grasp.held is not None and self._take("drop"):
+            self._injected("drop", step, item=world.grasp.held.name)
+            slip_after(world, self.config.drop_after_s)
+        elif step.name == "grasp_end" and self._take("person_moves"):
+            pose = move_person(world, self.config.person_distance, self.rng)
+            self._injected("person_moves", step, to=pose.position[:2].round(2).tolist())
+        elif step.name in ("grasp_start", "grasp_from_inside_start") and self._take("displace"):
+            shift = push_aside(world, step.action[2], self.config.displace_distance, self.rng)
+            self._injected("displace", step, item=step.action[2], shift=shift[:2].round(3).tolist())
+        elif step.name in ("grasp_start", "grasp_from_inside_start") and self._take("grasp_miss"):
+            self._mislocate(step, step.action[2])
+
+    def _mislocate(self, step: Step, item: str) -> None:
+        """Shift the remembered position of `item`, as a localisation error would."""
+        g = self.world.memory.get(item)
+        if g is None:
+            return
+        signs = self.rng.choice([-1.0, 1.0], size=2)
+        offset = np.r_[signs * self.config.grasp_miss_offset / np.sqrt(2), 0.0]
+        self.world.memory[item] = ObjectGeometry(g.centre + offset, g.low + offset, g.high + offset)
+        self._injected("grasp_miss", step, item=item, offset=offset[:2].round(3).tolist())
+
+    def _take(self, fault: str) -> bool:
+        taken = fault in self.pending
+        self.pending.discard(fault)
+        return taken
+
+    def _injected(self, fault: str, step: Step, **fields) -> None:
+        self.log.emit("fault", fault=fault, action=list(step.action), **fields)
+
+    def _set_miss_rates(self, rates: list[float]) -> None:
+        for detector, rate in zip(self.detectors, rates, strict=True):
+            if detector.config.miss_rate != rate:
+                detector.config = replace(detector.config, miss_rate=rate)

@@ -1,0 +1,134 @@
+"""One task, start to finish: build the robot from its config, perception over the camera, the
+visual-search service with the trained policy, the planner and plan selector, the skills and
+(in simulation) the fault injector; run the execution monitor and keep everything it did."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from vigil.checkpoint import load_checkpoint
+from vigil.config import from_dict, load_yaml, replace, resolve_config_path
+from vigil.envs.config import SearchEnvConfig
+from vigil.envs.scene import StaticScene
+from vigil.envs.visual_search import VisualSearchEnv
+from vigil.hal import Robot, load_robot_config, make_robot
+from vigil.perception.pipeline import Perception, load_perception_config
+from vigil.perception.sim_detector import SimDetector, SimDetectorConfig
+from vigil.policies.actor import build_actor
+from vigil.policies.baselines import GreedyQSearcher
+from vigil.policies.config import DEFAULT_POLICY, SearchConfig
+from vigil.policies.searcher import SearchService
+
+from .events import EventLog
+from .faults import FaultConfig, FaultInjector
+from .loop import ExecutionMonitor, MonitorConfig, MonitorResult
+from .planner import Planner
+from .selection import trained_selector
+from .skills import HalSkills, SkillConfig
+from .tasks import Task, parse_task
+from .world_model import PerceivedWorld, WorldModelConfig
+
+DEFAULT_TASK = "collect the spray bottle from the table and hand it to the person"
+
+
+@dataclass(frozen=True)
+class RunConfig:
+    robot_config: str = "backend/sim"  # built-in name or YAML path of the robot
+    seed: int = 0  # world layout (simulation) and detector noise
+    perception: str = "perception/default"
+    detector: SimDetectorConfig = field(default_factory=SimDetectorConfig)
+    world: WorldModelConfig = field(default_factory=WorldModelConfig)
+    skills: SkillConfig = field(default_factory=SkillConfig)
+    monitor: MonitorConfig = field(default_factory=MonitorConfig)
+    faults: FaultConfig = field(default_factory=FaultConfig)
+    policy: str = ""  # search policy checkpoint; empty: the shipped one
+    search_steps: int = 50  # step budget of one visual search
+    robot_overrides: dict[str, Any] = field(default_factory=dict)  # dotted keys for the robot config
+
+
+def load_run_config(name_or_path: str = "tasks/default", overrides: dict | None = None) -> RunConfig:
+    config = from_dict(RunConfig, load_yaml(resolve_config_path(name_or_path)), "run")
+    return replace(config, overrides) if overrides else config
+
+
+@dataclass
+class RunRecord:
+    task: Task
+    result: MonitorResult
+    log: EventLog
+    duration_s: float
+    seed: int
+    snapshots: list[dict] = field(default_factory=list)  # frames and mental maps for the report
+
+
+def search_service(robot: Robot, policy: str, max_steps: int) -> tuple[SearchService, VisualSearchEnv]:
+    """The visual search the policy was trained for, over this robot."""
+    state = load_checkpoint(Path(policy) if policy else DEFAULT_POLICY)
+    config = from_dict(SearchConfig, state["config"])
+    env_config: SearchEnvConfig = replace(config.env, {"mode": "eval"})
+    env = VisualSearchEnv(robot, SimDetector(env_config.detector), StaticScene(env_config.targets), env_config)
+    actor = build_actor(env, config.qnet)
+    actor.load_state_dict(state["actor"])
+    return SearchService(env, GreedyQSearcher(actor.eval()), max_steps), env
+
+
+def run_task(text: str, config: RunConfig, events_path: Path | None = None) -> RunRecord:
+    """Parse `text`, lay the world out (simulation), run the monitor; the robot is left stopped."""
+    task = parse_task(text)
+    robot_config = load_robot_config(config.robot_config, config.robot_overrides)
+    seed = config.seed
+    if robot_config.backend == "sim":
+        from vigil.hal.sim.staging import seed_with
+
+        label = task.item.rsplit("_", 1)[0]
+        supports = (task.source,) if task.source else ("table_0", "shelf_0")
+        seed = seed_with(robot_config.sim.layout, label, supports, config.seed)
+        robot_config = replace(robot_config, {"sim.seed": seed})
+    robot = make_robot(robot_config).connect()
+    try:
+        perception = Perception(SimDetector(replace(config.detector, {"seed": seed})),
+                                load_perception_config(config.perception))
+        world = PerceivedWorld(robot, perception, config.world)
+        searcher, env = search_service(robot, config.policy, config.search_steps)
+        skills = HalSkills(robot, world, config.skills)
+        skills.focus = task.item
+        log = EventLog(events_path)
+        injector = FaultInjector(config.faults, robot, world, skills, [perception.detector, env.detector],
+                                 log, seed)
+        selector, accuracy = trained_selector()
+        log.emit("selector", held_out_accuracy=accuracy)
+        senses = RecordingSenses(world, searcher, env)
+        monitor = ExecutionMonitor(Planner(), selector, senses, senses, injector, log, config.monitor)
+        start = time.perf_counter()
+        result = monitor.run(task)
+        duration = time.perf_counter() - start
+        return RunRecord(task, result, log, duration, seed, senses.snapshots)
+    finally:
+        robot.estop()
+        robot.close()
+
+
+class RecordingSenses:
+    """The monitor's perception and visual search, keeping what each showed for the run
+    report: the frame every perception decision ended on, the mental map of every search."""
+
+    def __init__(self, world: PerceivedWorld, service: SearchService, env: VisualSearchEnv) -> None:
+        self.world, self.service, self.env = world, service, env
+        self.snapshots: list[dict] = []
+
+    def perceive(self, attend: tuple[str, ...] = ()):
+        atoms = self.world.perceive(attend)
+        view = self.world.last_view
+        self.snapshots.append({"kind": "view", "rgb": view.frame.rgb.copy(), "attend": list(attend),
+                               "objects": [o.name for o in view.scene.objects],
+                               "forgotten": list(view.forgotten)})
+        return atoms
+
+    def search(self, name: str) -> bool:
+        found = self.service.search(name)
+        self.snapshots.append({"kind": "search", "object": name, "found": found,
+                               "steps": self.service.last_steps, "mental_map": self.env.mental_map.stack().copy()})
+        return found

@@ -1,0 +1,186 @@
+"""The monitor's world model: what perception has seen, kept between views.
+
+Each `perceive()` points the camera at the objects it is asked to attend to, runs the
+perception pipeline on a batch of frames, and updates a memory of located objects: an object
+seen again is moved to where it is now; an object that should be in view (its remembered
+middle projects into the picture and nothing nearer hides it) but is not detected is
+forgotten; what the robot holds moves with its hand. The atoms of L are then evaluated over
+the memory and named as in the PDDL domain.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from vigil.config import check
+from vigil.hal import Robot
+from vigil.hal.motions import look_at
+from vigil.hal.types import Frame
+from vigil.perception.localisation import ObjectGeometry
+from vigil.perception.pipeline import Perception, PerceivedScene
+from vigil.perception.relations import FLOOR, RelationScene, SceneObject, Viewpoint, gap
+from vigil.perception.state import perceived_state
+
+from .library import kind_of, type_of
+from .planner import Atom
+from .tasks import PERSON, ROBOT, TOOLBOX
+
+# predicates of L (perception's names) -> PDDL predicates; the robot is the agent of unary ones
+BINARY_NAMES = {"On": "on", "Inside": "inside", "InFront": "in_front", "Behind": "behind",
+                "Left": "left_of", "Right": "right_of", "Under": "under"}
+RESTS = {("item", "surface"), ("item", "container")}  # what On and Inside relate in the domain
+UNARY_NAMES = {"Holding": "holding", "Free": "free", "Clear": "clear", "Empty": "empty"}
+
+
+@dataclass(frozen=True)
+class WorldModelConfig:
+    batch_frames: int = 10  # frames per perception decision (the paper's batch)
+    close_distance: float = 0.35  # m between the base's footprint and an extent for CloseTo
+    base_half_size: tuple[float, float] = (0.225, 0.19)  # m, the base's footprint (half length, width)
+    lid_open_height: float = 0.22  # m; a toolbox extent taller than this has its lid up
+    person_holding_distance: float = 0.15  # m between an object and the person for Holding
+    forget_unseen: bool = True
+    visible_margin: int = 10  # pixels from the border within which an object counts as in view
+    occlusion_margin: float = 0.15  # m nearer than an object at which a surface hides it
+
+    def __post_init__(self) -> None:
+        check(self.batch_frames >= 1, f"batch_frames: {self.batch_frames} must be >= 1")
+        check(self.close_distance > 0, "close_distance must be > 0")
+
+
+@dataclass
+class View:
+    """The last batch: its final frame and what perception made of it (for reports)."""
+
+    frame: Frame
+    scene: PerceivedScene
+    forgotten: list[str] = field(default_factory=list)
+
+
+class PerceivedWorld:
+    def __init__(self, robot: Robot, perception: Perception, config: WorldModelConfig | None = None) -> None:
+        self.robot, self.perception = robot, perception
+        self.config = config or WorldModelConfig()
+        self.memory: dict[str, ObjectGeometry] = {}
+        self.last_view: View | None = None
+        self._held: tuple[str, np.ndarray] | None = None  # name, grasp point when last seen held
+
+    # -- what the skills ask -----------------------------------------------------------------
+    def geometry(self, name: str) -> ObjectGeometry | None:
+        self._follow_hand()
+        return self.memory.get(name)
+
+    def forget(self, name: str) -> None:
+        self.memory.pop(name, None)
+
+    # -- what the monitor asks -----------------------------------------------------------------
+    def perceive(self, attend: tuple[str, ...] = ()) -> frozenset[Atom]:
+        """Look at `attend` (object names, ROBOT for the hand), perceive a batch, update the
+        memory and return the atoms of L that hold over it."""
+        self._follow_hand()
+        self._look(attend)
+        frames = [self.robot.camera.read() for _ in range(self.config.batch_frames)]
+        gripper = self._gripper_point()
+        scene = self.perception.perceive(frames, gripper)
+        forgotten = self._update(scene, frames[-1])
+        self.last_view = View(frames[-1], scene, forgotten)
+        return self.atoms(frames[-1], gripper)
+
+    def atoms(self, frame: Frame, gripper: np.ndarray) -> frozenset[Atom]:
+        objects = {n: SceneObject(n, type_of(n), g) for n, g in self.memory.items()}
+        scene = RelationScene(objects, Viewpoint.from_camera(frame.pose), gripper)
+        state = perceived_state(scene, self.perception.relations)
+        atoms: set[Atom] = {("found", ROBOT, n) for n in self.memory}
+        for (predicate, args), _ in state.atoms.items():
+            if predicate in ("On", "Inside") and (kind_of(args[0]), kind_of(args[1])) not in RESTS:
+                continue  # the domain's On and Inside relate things to supports
+            if predicate in BINARY_NAMES:
+                atoms.add((BINARY_NAMES[predicate], *args))
+            elif predicate in UNARY_NAMES:
+                atoms.add((UNARY_NAMES[predicate], ROBOT, *args))
+        if not self.robot.arm.gripper_state().holding:  # the hand must feel what the eye sees in it
+            atoms -= {a for a in atoms if a[0] == "holding"}
+        held_by_robot = {a[2] for a in atoms if a[0] == "holding"}
+        atoms |= self._person_holding(held_by_robot, atoms)
+        atoms |= self._robot_close_to(atoms)
+        toolbox = self.memory.get(TOOLBOX)
+        if toolbox is not None and toolbox.size[2] > self.config.lid_open_height:
+            atoms.add(("lid_open", TOOLBOX))
+        if held_by_robot:
+            self._held = (sorted(held_by_robot)[0], gripper.copy())
+        elif not self.robot.arm.gripper_state().holding:
+            self._held = None
+        return frozenset(atoms)
+
+    # -- helpers -----------------------------------------------------------------------------------
+    def _gripper_point(self) -> np.ndarray:
+        base = self.robot.base.odometry().pose()
+        return (base @ self.robot.arm.end_effector_pose()).position
+
+    def _look(self, attend: tuple[str, ...]) -> None:
+        points = [self._gripper_point() if n == ROBOT else self.memory[n].middle
+                  for n in attend if n == ROBOT or n in self.memory]
+        if points:
+            look_at(self.robot, np.mean(points, axis=0))
+
+    def _follow_hand(self) -> None:
+        """Move the remembered extent of what the hand holds by the hand's motion since."""
+        if self._held is None or not self.robot.arm.gripper_state().holding:
+            return
+        name, then = self._held
+        if name not in self.memory:
+            return
+        now = self._gripper_point()
+        g, shift = self.memory[name], now - then
+        self.memory[name] = ObjectGeometry(g.centre + shift, g.low + shift, g.high + shift)
+        self._held = (name, now)
+
+    def _update(self, scene: PerceivedScene, frame: Frame) -> list[str]:
+        seen = set()
+        for obj in scene.objects:
+            seen.add(obj.name)
+            self.memory[obj.name] = obj.geometry
+        forgotten = []
+        if self.config.forget_unseen:
+            for name in [n for n in self.memory if n not in seen and self._should_see(self.memory[n], frame)]:
+                forgotten.append(name)
+                del self.memory[name]
+        return forgotten
+
+    def _should_see(self, geometry: ObjectGeometry, frame: Frame) -> bool:
+        (u, v), depth = frame.project(geometry.middle)
+        h, w = frame.depth.shape
+        m = self.config.visible_margin
+        if depth <= 0 or not (m <= u < w - m and m <= v < h - m):
+            return False
+        measured = float(frame.depth[int(v), int(u)])
+        return measured <= 0 or measured >= depth - self.config.occlusion_margin
+
+    def _person_holding(self, held_by_robot: set[str], atoms: set[Atom]) -> set[Atom]:
+        person = self.memory.get(PERSON)
+        if person is None:
+            return set()
+        resting = {a[1] for a in atoms if a[0] in ("on", "inside")}
+        return {("holding", PERSON, n) for n, g in self.memory.items()
+                if kind_of(n) == "item" and n not in held_by_robot | resting
+                and gap(g, person) <= self.config.person_holding_distance}
+
+    def _robot_close_to(self, atoms: set[Atom]) -> set[Atom]:
+        o = self.robot.base.odometry()
+        c, s = np.cos(o.yaw), np.sin(o.yaw)
+        hx, hy = self.config.base_half_size
+        corners = np.array([[o.x + c * dx - s * dy, o.y + s * dx + c * dy]
+                            for dx in (-hx, hx) for dy in (-hy, hy)])
+        footprint = ObjectGeometry(np.array([o.x, o.y, 0.2]), np.r_[corners.min(axis=0), 0.0],
+                                   np.r_[corners.max(axis=0), 0.4])
+        close = set()
+        for name, g in self.memory.items():
+            flat = replace(g, low=np.r_[g.low[:2], 0.0], high=np.r_[g.high[:2], 0.4])
+            if gap(footprint, flat) <= self.config.close_distance and kind_of(name) != "robot":
+                close.add(("close_to", ROBOT, name))
+        on_floor = {a[1] for a in atoms if a[0] == "on" and a[2] == FLOOR}
+        if any(("close_to", ROBOT, n) in close for n in on_floor):
+            close.add(("close_to", ROBOT, FLOOR))
+        return close
