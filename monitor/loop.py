@@ -128,7 +128,13 @@ class ExecutionMonitor:
                 return True
             state = self._find_goal_objects(goal, state)
             template = self.selector.select(goal, state)
-            plan = self.planner.solve(*template.problem(goal, state))
+            try:
+                plan = self.planner.solve(*template.problem(goal, state))
+            except PlanningError as exc:  # what is perceived leaves no way to the goal: look again
+                self.log.emit("no_plan", subgoal=index, attempt=attempt, template=template.name, error=str(exc))
+                result.reason = str(exc)
+                self._search_goal_objects(goal)
+                continue
             result.plans.append((template.name, plan.actions))
             self.log.emit(
                 "plan",
@@ -140,13 +146,20 @@ class ExecutionMonitor:
             )
             failure = self._execute(plan.steps)
             if failure is None:
+                result.reason = ""
                 self.log.emit("subgoal_reached", subgoal=index, attempt=attempt)
                 self._mark_recovered(result)
                 return True
             result.failures.append(failure)
             self._recover(failure)
-        result.reason = f"sub-goal {index} not reached after {self.config.max_replans} re-plans"
+        result.reason = f"sub-goal {index} not reached after {self.config.max_replans} re-plans" + (
+            f" (last: {result.reason})" if result.reason else "")
         return False
+
+    def _search_goal_objects(self, goal: frozenset[Atom]) -> None:
+        for name in sorted({a for atom in goal for a in atom[1:] if kind_of(a) != "robot"}):
+            found = self.searcher.search(name)
+            self.log.emit("search", object=name, reason="no_plan", found=found)
 
     def _find_goal_objects(self, goal: frozenset[Atom], state: frozenset[Atom]) -> frozenset[Atom]:
         """Search for the sub-goal's objects that are not Found, so planning starts from where

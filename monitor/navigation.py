@@ -24,6 +24,10 @@ class NavigationConfig:
     timeout: float = 30.0  # s per motion
     base_half_length: float = 0.225  # m, the base's front from its centre
     standoff: float = 0.05  # m between the base's front and the object it approaches
+    room_centre: tuple[float, float] = (0.0, 0.0)  # m; furniture is approached from the room's side
+    entry_distance: float = 0.6  # m out from the stand-off point, driven through square to the face
+    stall_time: float = 3.0  # s without progress after which a motion counts as blocked
+    stall_progress: float = 0.02  # m or rad that count as progress
 
     def __post_init__(self) -> None:
         check(self.speed > 0 and self.turn_rate > 0, "speed and turn_rate must be > 0")
@@ -36,15 +40,28 @@ class Navigator:
         self.config = config or NavigationConfig()
 
     def _loop(self, step, what: str) -> None:
-        """Call `step()` every control period until it returns True; stop the base after."""
-        deadline = self.robot.clock.now() + self.config.timeout
+        """Call `step()` every control period until it returns True; stop the base after. A
+        base that makes no progress for `stall_time` is blocked."""
+        c = self.config
+        now = self.robot.clock.now()
+        deadline, last_move, last_pose = now + c.timeout, now, self._pose()
         try:
             while not step():
-                if self.robot.clock.now() > deadline:
-                    raise DeviceTimeoutError("base", f"{what} not reached within {self.config.timeout:.0f} s")
-                self.robot.sleep(self.config.control_period)
+                now = self.robot.clock.now()
+                if now > deadline:
+                    raise DeviceTimeoutError("base", f"{what} not reached within {c.timeout:.0f} s")
+                pose = self._pose()
+                if np.max(np.abs(pose - last_pose)) > c.stall_progress:
+                    last_move, last_pose = now, pose
+                elif now - last_move > c.stall_time:
+                    raise DeviceTimeoutError("base", f"blocked on the way: {what} not reached")
+                self.robot.sleep(c.control_period)
         finally:
             self.robot.base.stop()
+
+    def _pose(self) -> np.ndarray:
+        o = self.robot.base.odometry()
+        return np.array([o.x, o.y, o.yaw])
 
     def turn_to(self, heading: float) -> None:
         c = self.config
@@ -83,29 +100,34 @@ class Navigator:
 
     def stand_off(self, low: np.ndarray, high: np.ndarray, focus: np.ndarray | None = None,
                   standoff: float | None = None) -> None:
-        """Stop in front of the side of an object's extent (low, high) that faces the robot and
+        """Stop in front of the side of an object's extent (low, high) that faces the room and
         lies nearest `focus` (a point on it to reach, e.g. an item on a table), level with
         `focus`, facing the object."""
         o = self.robot.base.odometry()
         robot = np.array([o.x, o.y])
         centre = (low[:2] + high[:2]) / 2
         focus_xy = centre if focus is None else np.asarray(focus[:2], dtype=np.float64)
+        room = np.asarray(self.config.room_centre, dtype=np.float64)
         faces = []
         for axis in (0, 1):
             for sign, bound in ((-1.0, low[axis]), (1.0, high[axis])):
-                if sign * (robot[axis] - centre[axis]) <= 0:
-                    continue  # this side faces away from the robot
+                if sign * (room[axis] - bound) <= 0:
+                    continue  # this side faces the wall, not the room
                 faces.append((abs(focus_xy[axis] - bound), axis, sign, bound))
-        if not faces:  # the robot stands over the extent: back away along its heading first
-            faces = [
-                (0.0, 0, 1.0 if robot[0] >= centre[0] else -1.0, high[0] if robot[0] >= centre[0] else low[0])
-            ]
+        if not faces:  # the extent spans the room's centre: take the side facing the robot
+            axis = int(np.argmax(np.abs(robot - centre)))
+            sign = 1.0 if robot[axis] >= centre[axis] else -1.0
+            faces = [(0.0, axis, sign, high[axis] if sign > 0 else low[axis])]
         _, axis, sign, bound = min(faces)
         goal = np.array(focus_xy, dtype=np.float64)
         gap = self.config.standoff if standoff is None else standoff
         goal[axis] = bound + sign * (gap + self.config.base_half_length)
         other = 1 - axis
         goal[other] = np.clip(goal[other], low[other], high[other])
+        entry = goal.copy()  # come in square to the face, from the room's side of it
+        entry[axis] += sign * self.config.entry_distance
+        if sign * (robot[axis] - entry[axis]) < 0:  # the robot is nearer the face than the entry point
+            self.drive_to(float(entry[0]), float(entry[1]))
         self.drive_to(float(goal[0]), float(goal[1]))
         facing = np.zeros(2)
         facing[axis] = -sign

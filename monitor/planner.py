@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
-from functools import lru_cache
 from importlib import resources
 from pathlib import Path
 
@@ -84,25 +83,69 @@ def _up():
 
 
 class Planner:
-    def __init__(self, domain: Path = DOMAIN, engine: str = "fast-downward") -> None:
+    """Fast Downward through Unified Planning. The domain is parsed once; each problem is built
+    on it through UP's API (no PDDL parsing per call) and solved once per distinct problem."""
+
+    def __init__(self, domain: Path = DOMAIN, engine: str = "fast-downward", cache_size: int = 256) -> None:
         if not Path(domain).is_file():
             raise PlanningError(f"PDDL domain not found: {domain}")
         self.domain_text = Path(domain).read_text()
         self.engine = engine
+        self.cache_size = cache_size
+        self._domain = None
+        self._solutions: dict[str, tuple[GroundAction, ...]] = {}
+
+    @property
+    def domain(self):
+        """The domain as a UP problem without objects (parsed on first use)."""
+        if self._domain is None:
+            reader, _, _ = _up()
+            try:
+                self._domain = reader().parse_problem_string(self.domain_text)
+            except Exception as exc:  # UP raises SyntaxError, UPException and pyparsing errors
+                raise PlanningError(f"malformed PDDL domain: {exc}") from None
+        return self._domain
 
     def parse(self, problem: str):
+        """A PDDL problem text for this domain, parsed (for problems written by hand)."""
         reader, _, _ = _up()
         try:
             return reader().parse_problem_string(self.domain_text, problem)
-        except Exception as exc:  # UP raises SyntaxError, UPException and pyparsing errors
+        except Exception as exc:
             raise PlanningError(f"malformed PDDL: {exc}") from None
+
+    def build(self, objects: dict[str, str], init: set[Atom], goal: set[Atom]):
+        """The UP problem of `objects`, `init` and `goal` over the domain."""
+        from unified_planning.model import Object
+        from unified_planning.shortcuts import And
+
+        problem = self.domain.clone()
+        try:
+            declared = {n: Object(n, problem.user_type(t)) for n, t in sorted(objects.items())}
+            problem.add_objects(declared.values())
+
+            def atom(a: Atom):
+                return problem.fluent(a[0])(*(declared[x] for x in a[1:]))
+
+            for a in sorted(init):
+                problem.set_initial_value(atom(a), True)
+            problem.add_goal(And(*(atom(a) for a in sorted(goal))))
+        except Exception as exc:  # unknown type or predicate, ill-typed argument
+            raise PlanningError(f"malformed problem: {exc}") from None
+        return problem
 
     def solve(self, objects: dict[str, str], init: set[Atom], goal: set[Atom]) -> Plan:
         _check_objects(objects, init, "initial state")
         _check_objects(objects, goal, "goal")
         start = time.perf_counter()
-        actions = _cached_solve(self.domain_text, self.engine, problem_text(objects, init, goal))
-        steps = ground(self.parse(problem_text(objects, init, goal)), actions)
+        key = problem_text(objects, init, goal)
+        actions = self._solutions.get(key)
+        if actions is None:
+            actions = self._plan(self.build(objects, init, goal))
+            if len(self._solutions) >= self.cache_size:
+                self._solutions.pop(next(iter(self._solutions)))
+            self._solutions[key] = actions
+        steps = ground(self.domain, actions)
         states = progress(frozenset(init), steps)
         missing = sorted(goal - states[-1])
         if missing:
@@ -111,24 +154,14 @@ class Planner:
             )
         return Plan(frozenset(init), steps, states, 1000.0 * (time.perf_counter() - start))
 
-
-@lru_cache(maxsize=256)
-def _cached_solve(domain_text: str, engine: str, problem: str) -> tuple[GroundAction, ...]:
-    """Solve once per distinct problem (planning is deterministic); validate with UP."""
-    reader, oneshot, validator = _up()
-    try:
-        parsed = reader().parse_problem_string(domain_text, problem)
-    except Exception as exc:
-        raise PlanningError(f"malformed PDDL: {exc}") from None
-    with oneshot(name=engine) as planner:
-        result = planner.solve(parsed)
-    if result.plan is None:
-        raise PlanningError(f"no plan reaches the goal from this state ({result.status.name.lower()})")
-    with validator(problem_kind=parsed.kind) as check:
-        verdict = check.validate(parsed, result.plan)
-    if not verdict.status.name == "VALID":
-        raise PlanningError(f"the planner's plan does not validate: {verdict.reason}")
-    return tuple((a.action.name, *(str(p) for p in a.actual_parameters)) for a in result.plan.actions)
+    def _plan(self, problem) -> tuple[GroundAction, ...]:
+        """Solve with the engine; the plan is then checked by progression against the goal."""
+        _, oneshot, _ = _up()
+        with oneshot(name=self.engine) as planner:
+            result = planner.solve(problem)
+        if result.plan is None:
+            raise PlanningError(f"no plan reaches the goal from this state ({result.status.name.lower()})")
+        return tuple((a.action.name, *(str(p) for p in a.actual_parameters)) for a in result.plan.actions)
 
 
 def _literals(node, bindings: dict[str, str]) -> list[tuple[bool, Atom]]:

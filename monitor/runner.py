@@ -132,3 +132,19 @@ class RecordingSenses:
         self.snapshots.append({"kind": "search", "object": name, "found": found,
                                "steps": self.service.last_steps, "mental_map": self.env.mental_map.stack().copy()})
         return found
+
+
+def summary(record: RunRecord) -> dict[str, Any]:
+    """What a run did, for JSON: outcome, failures (action, object, phase, recovered), timing."""
+    result = record.result
+    plans = record.log.of("plan")
+    return {
+        "task": record.task.kind, "item": record.task.item, "seed": record.seed,
+        "success": result.success, "reason": result.reason, "duration_s": round(record.duration_s, 2),
+        "faults": [e["fault"] for e in record.log.of("fault")],
+        "failures": [{"action": f.action[0], "object": f.item, "phase": f.phase, "recovered": f.recovered}
+                     for f in result.failures],
+        "plans": len(plans),
+        "planning_ms": [p["planning_ms"] for p in plans],
+        "searches": len(record.log.of("search")),
+    }

@@ -43,7 +43,7 @@ class SkillConfig:
     handover_reach: float = 0.55  # m from the base's centre towards the person, at most
     handover_clearance: float = 0.05  # m kept between the offered object and the person's extent
     person_standoff: float = 0.3  # m between the base's front and the person (room for the arm)
-    leave_distance: float = 0.4  # m backed off when leaving an object
+    leave_distance: float = 0.6  # m backed off when leaving an object
     open_fraction: float = 0.8  # of the gripper's opening above which the hand counts as open
     navigation: NavigationConfig = field(default_factory=NavigationConfig)
     search_steps: ActionSteps = field(default_factory=ActionSteps)
@@ -174,8 +174,15 @@ class HalSkills:
         return self._top_down_grasp(g)
 
     def _side_grasp(self, g: ObjectGeometry) -> tuple[Pose, Pose]:
+        """Half-way up the object, at its estimated centre: the camera sees only its near side,
+        so the seen extent is deepened to the object's width across the view (round objects)."""
         toward = g.middle[:2] - self._base_pose().position[:2]
-        grasp = side_grasp_pose(g.middle, float(g.low[2] + g.size[2] / 2), toward)
+        toward /= max(1e-6, float(np.linalg.norm(toward)))
+        across = np.array([-toward[1], toward[0]])
+        corners = np.array([[x, y] for x in (g.low[0], g.high[0]) for y in (g.low[1], g.high[1])])
+        depth, width = np.ptp(corners @ toward), np.ptp(corners @ across)
+        centre = g.middle[:2] + toward * max(0.0, width - depth) / 2
+        grasp = side_grasp_pose(np.r_[centre, 0.0], float(g.low[2] + g.size[2] / 2), toward)
         if self._reachable(grasp):
             for back in self.config.approach_heights:
                 before = Pose(grasp.position - back * grasp.rotation[:, 2], grasp.quaternion)
@@ -199,9 +206,11 @@ class HalSkills:
         raise SkillError(f"no top-down grasp of the object at {np.round(g.centre, 2).tolist()} is within reach")
 
     def _reach_and_close(self, item: str, support: str) -> None:
-        grasp, above = self._grasp_and_approach(self._geometry(item))
+        g = self._geometry(item)
+        grasp, above = self._grasp_and_approach(g)
         self.robot.arm.open_gripper()
-        self._rise_arm()  # reach from above the workspace, elbow up, not sweeping through it
+        if g.size[2] < self.config.side_grasp_height:
+            self._rise_arm()  # reach from above the workspace, elbow up, not sweeping through it
         self._move_grasp_to(above)
         self._move_grasp_to(grasp)
         if not self.robot.arm.close_gripper().holding:

@@ -11,6 +11,8 @@ from vigil.config import ConfigError
 # Each module defines `register(subparsers)`, which adds its parser with `func` as default.
 COMMAND_MODULES = (
     "vigil.commands.sim_check",
+    "vigil.commands.run_task",
+    "vigil.commands.experiment",
     "vigil.commands.emulate",
     "vigil.commands.bench_hil",
     "vigil.commands.train_search",

@@ -1,0 +1,11 @@
+# The README's main job: the paper's example task with the spray bottle slipping from the
+# gripper on the way to the person. Other values come from configs/tasks/default.yaml's
+# defaults in monitor/runner.py.
+robot_config: backend/sim
+perception: perception/monitor
+seed: 0
+robot_overrides:
+  sim.layout.distractors_max: 0
+  sim.layout.yaw_jitter_deg: 5.0   # the navigator stands off axis-aligned extents
+faults:
+  inject: [drop]

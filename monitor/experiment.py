@@ -1,0 +1,134 @@
+"""The paper's whole-framework experiment: collect tasks (from the table and from the shelf)
+and put-away tasks, seeded runs of each with one fault injected per run, and the statistics
+the paper reports: task success, failures per action and object, recovery per action type."""
+
+from __future__ import annotations
+
+import json
+from collections import Counter, defaultdict
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from vigil.config import replace
+from vigil.io import write_json_atomic
+
+from .runner import RunConfig, run_task, summary
+
+COLLECT = ("spray_bottle", "screwdriver", "hammer", "cup")
+PUT_AWAY = ("screwdriver", "hammer", "spanner")
+COLLECT_FAULTS = ("drop", "grasp_miss", "displace", "person_moves", "detector_miss")
+PUT_AWAY_FAULTS = ("drop", "grasp_miss", "displace", "detector_miss")
+
+
+@dataclass(frozen=True)
+class Trial:
+    task: str
+    index: int  # run number within the task
+    seed: int  # first layout seed tried
+    fault: str
+
+    @property
+    def key(self) -> str:
+        return f"{self.task}#{self.index}"
+
+
+def protocol_tasks() -> list[tuple[str, tuple[str, ...]]]:
+    """Every task of the protocol in words, with the faults its runs cycle through."""
+    tasks = [(f"collect the {o.replace('_', ' ')} from the {s} and hand it to the person", COLLECT_FAULTS)
+             for o in COLLECT for s in ("table", "shelf")]
+    return tasks + [(f"put away the {o} in the toolbox", PUT_AWAY_FAULTS) for o in PUT_AWAY]
+
+
+def trials(runs: int) -> list[Trial]:
+    return [Trial(text, k, 1000 * j + 7 * k, faults[k % len(faults)])
+            for j, (text, faults) in enumerate(protocol_tasks()) for k in range(runs)]
+
+
+def trial_config(base: RunConfig, trial: Trial) -> RunConfig:
+    overrides: dict[str, Any] = {"seed": trial.seed, "faults.inject": [trial.fault]}
+    if trial.task.startswith("put away"):  # the lid starts open: this version has no lid skill
+        overrides["robot_overrides"] = {**base.robot_overrides, "sim.layout.toolbox_lid_open": True}
+    return replace(base, overrides)
+
+
+def run_protocol(base: RunConfig, runs: int, results_path: Path,
+                 progress: Callable[[Trial, dict], None] | None = None) -> list[dict[str, Any]]:
+    """Run every trial not yet in `results_path` (a JSON list, rewritten atomically after each
+    run, so a killed experiment resumes where it stopped); returns all run summaries."""
+    done = json.loads(results_path.read_text()) if results_path.is_file() else []
+    keys = {r["key"] for r in done}
+    for trial in trials(runs):
+        if trial.key in keys:
+            continue
+        try:
+            record = run_task(trial.task, trial_config(base, trial))
+            row = summary(record)
+        except Exception as exc:  # a run that crashes counts as failed, with its error kept
+            row = {"success": False, "reason": f"{type(exc).__name__}: {exc}", "failures": [], "planning_ms": [],
+                   "duration_s": 0.0, "faults": [trial.fault], "crashed": True}
+        row.update(key=trial.key, text=trial.task, fault=trial.fault)
+        done.append(row)
+        write_json_atomic(results_path, done)
+        if progress:
+            progress(trial, row)
+    return done
+
+
+def statistics(rows: list[dict[str, Any]]) -> dict[str, Any]:
+    """Task success, failures per action and object, recovery rate per action type, timing."""
+    failures: dict[str, Counter] = defaultdict(Counter)
+    recovered: dict[str, list[bool]] = defaultdict(list)
+    for row in rows:
+        for f in row["failures"]:
+            failures[f["action"]][f["object"] or "-"] += 1
+            recovered[f["action"]].append(bool(f["recovered"]))
+    per_task: dict[str, list[bool]] = defaultdict(list)
+    per_fault: dict[str, list[bool]] = defaultdict(list)
+    for row in rows:
+        per_task[row["text"]].append(bool(row["success"]))
+        per_fault[row["fault"]].append(bool(row["success"]))
+    planning = [ms for row in rows for ms in row["planning_ms"]]
+    subgoals = sum(2 if row["text"].startswith("collect") else 3 for row in rows)
+    return {
+        "runs": len(rows),
+        "task_success_rate": float(np.mean([r["success"] for r in rows])) if rows else 0.0,
+        "success_by_task": {t: float(np.mean(v)) for t, v in per_task.items()},
+        "success_by_fault": {t: float(np.mean(v)) for t, v in per_fault.items()},
+        "recovery_rate": {a: float(np.mean(v)) for a, v in sorted(recovered.items())},
+        "failures": {a: dict(c) for a, c in sorted(failures.items())},
+        "planning_ms_per_plan": float(np.mean(planning)) if planning else 0.0,
+        "planning_ms_per_subgoal": float(np.sum(planning) / subgoals) if subgoals else 0.0,
+        "mean_duration_s": float(np.mean([r["duration_s"] for r in rows])) if rows else 0.0,
+        "crashed_runs": sum(bool(r.get("crashed")) for r in rows),
+    }
+
+
+def plot(stats: dict[str, Any], path: Path) -> Path:
+    """Success per task, failures per action, recovery per action type: one PNG."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 3, figsize=(16, 5))
+    tasks = stats["success_by_task"]
+    axes[0].barh([t.replace(" and hand it to the person", "") for t in tasks], list(tasks.values()))
+    axes[0].set_xlim(0, 1)
+    axes[0].set_title("task success rate")
+    actions = stats["failures"]
+    axes[1].bar(list(actions), [sum(c.values()) for c in actions.values()])
+    axes[1].set_title("failures per action")
+    axes[1].tick_params(axis="x", rotation=45)
+    rates = stats["recovery_rate"]
+    axes[2].bar(list(rates), list(rates.values()))
+    axes[2].set_ylim(0, 1)
+    axes[2].set_title("recovery rate per action type")
+    axes[2].tick_params(axis="x", rotation=45)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    return path

@@ -1,0 +1,55 @@
+"""`vigil run-task`: run one task under the execution monitor, in simulation by default, and
+write its event log (JSON lines), its summary (JSON) and its HTML report. The default is the
+paper's example: collect the spray bottle from the table and hand it to the person, with the
+bottle slipping from the gripper on the way."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from .overrides import add_set_argument, parse_overrides
+
+DEFAULT_OUT = Path("outputs/run-task")
+
+
+def register(subparsers) -> None:
+    from vigil.monitor.runner import DEFAULT_TASK
+
+    parser = subparsers.add_parser("run-task", help="run a task under the execution monitor",
+                                   description=__doc__)
+    parser.add_argument("task", nargs="?", default=DEFAULT_TASK, help=f"the task in words (default: {DEFAULT_TASK!r})")
+    parser.add_argument("--config", default="tasks/main", help="run config name or YAML path")
+    parser.add_argument("--seed", type=int, default=None, help="first layout seed to try (default: the config's)")
+    parser.add_argument("--out", type=Path, default=DEFAULT_OUT, help="output folder")
+    add_set_argument(parser)
+    parser.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from vigil.io import write_json_atomic
+    from vigil.monitor.report import write_report
+    from vigil.monitor.runner import load_run_config, run_task, summary
+    from vigil.monitor.tasks import TaskError
+
+    overrides = parse_overrides(args.overrides)
+    if args.seed is not None:
+        overrides["seed"] = args.seed
+    config = load_run_config(args.config, overrides)
+    args.out.mkdir(parents=True, exist_ok=True)
+    try:
+        record = run_task(args.task, config, args.out / "events.jsonl")
+    except TaskError as exc:
+        raise SystemExit(f"vigil run-task: {exc}") from None
+    report = write_report(args.out / "report.html", record)
+    write_json_atomic(args.out / "summary.json", summary(record))
+    result = record.result
+    print(f"task: {args.task}")
+    print(f"{'succeeded' if result.success else 'failed: ' + result.reason} in {record.duration_s:.1f} s "
+          f"(layout seed {record.seed}); {len(result.failures)} failure(s), "
+          f"{sum(f.recovered for f in result.failures)} recovered")
+    for failure in result.failures:
+        print(f"  {failure.phase} failure of {' '.join(failure.action)}: "
+              f"{'recovered' if failure.recovered else 'not recovered'}")
+    print(f"report: {report}")
+    return 0 if result.success else 1
