@@ -10,6 +10,7 @@ from dataclasses import dataclass, field
 from typing import Protocol
 
 from vigil.config import check
+from vigil.perception.relations import FLOOR
 
 from .belief import belief, source_of
 from .events import EventLog
@@ -73,6 +74,11 @@ class MonitorResult:
 
 def _primary_objects(step: Step) -> list[str]:
     return [a for a in step.action[1:] if kind_of(a) != "robot"]
+
+
+def _searchable(names) -> list[str]:
+    """Objects a visual search can look for: not the robot, not the floor (always in view)."""
+    return sorted(n for n in set(names) if kind_of(n) != "robot" and n != FLOOR)
 
 
 def _attention(step: Step) -> tuple[str, ...]:
@@ -157,14 +163,14 @@ class ExecutionMonitor:
         return False
 
     def _search_goal_objects(self, goal: frozenset[Atom]) -> None:
-        for name in sorted({a for atom in goal for a in atom[1:] if kind_of(a) != "robot"}):
+        for name in _searchable(a for atom in goal for a in atom[1:]):
             found = self.searcher.search(name)
             self.log.emit("search", object=name, reason="no_plan", found=found)
 
     def _find_goal_objects(self, goal: frozenset[Atom], state: frozenset[Atom]) -> frozenset[Atom]:
         """Search for the sub-goal's objects that are not Found, so planning starts from where
         they are."""
-        names = sorted({a for atom in goal for a in atom[1:] if kind_of(a) not in ("robot", "person")})
+        names = [n for n in _searchable(a for atom in goal for a in atom[1:]) if kind_of(n) != "person"]
         missing = [n for n in names if ("found", ROBOT, n) not in state]
         for name in missing:
             found = self.searcher.search(name)
@@ -248,7 +254,7 @@ class ExecutionMonitor:
         """Forget the interrupted action, then look for the objects it involved."""
         self.in_progress = frozenset()
         if self.config.search_on_failure:
-            for name in (a for a in failure.action[1:] if kind_of(a) != "robot"):
+            for name in _searchable(failure.action[1:]):
                 found = self.searcher.search(name)
                 self.log.emit("search", object=name, reason="recovery", found=found)
 

@@ -19,7 +19,7 @@ from vigil.perception.localisation import ObjectGeometry
 
 from .loop import SkillError
 from .navigation import NavigationConfig, Navigator
-from .library import kind_of
+from .library import kind_of, type_of
 from .planner import Atom, Step
 from .tasks import ROBOT
 
@@ -42,6 +42,7 @@ class SkillConfig:
     handover_height: float = 1.05  # m, the person's hand
     handover_reach: float = 0.55  # m from the base's centre towards the person, at most
     handover_clearance: float = 0.05  # m kept between the offered object and the person's extent
+    floor_standoff: float = 0.12  # m between the base's front and an object on the floor
     person_standoff: float = 0.3  # m between the base's front and the person (room for the arm)
     leave_distance: float = 0.6  # m backed off when leaving an object
     open_fraction: float = 0.8  # of the gripper's opening above which the hand counts as open
@@ -134,7 +135,14 @@ class HalSkills:
 
     # -- skills ------------------------------------------------------------------------------
     def _approach(self, name: str) -> None:
-        """Stand off `name`, level with the object of the task resting on it if there is one."""
+        """Stand off `name`, level with the object of the task resting on it if there is one;
+        for the floor, stand off the object of the task lying on it."""
+        if type_of(name) == "floor":
+            g = self._geometry(self.focus) if self.focus else None
+            if g is None:
+                raise SkillError("approaching the floor needs the object of the task located on it")
+            self.navigator.stand_off(g.low, g.high, None, self.config.floor_standoff)
+            return
         g = self._geometry(name)
         focus = self.world.geometry(self.focus) if self.focus else None
         on_it = focus is not None and bool(
@@ -169,9 +177,13 @@ class HalSkills:
     def _grasp_and_approach(self, g: ObjectGeometry) -> tuple[Pose, Pose]:
         """A grasp of the extent `g` and a pose to come onto it from, both within reach: from
         the side, half-way up, for objects taller than `side_grasp_height`; else from above."""
-        if g.size[2] >= self.config.side_grasp_height:
+        if self._upright(g):
             return self._side_grasp(g)
         return self._top_down_grasp(g)
+
+    def _upright(self, g: ObjectGeometry) -> bool:
+        """Tall enough and standing (not lying on its side) for a grasp from the side."""
+        return bool(g.size[2] >= self.config.side_grasp_height and g.size[2] >= 0.8 * max(g.size[:2]))
 
     def _side_grasp(self, g: ObjectGeometry) -> tuple[Pose, Pose]:
         """Half-way up the object, at its estimated centre: the camera sees only its near side,
@@ -209,7 +221,7 @@ class HalSkills:
         g = self._geometry(item)
         grasp, above = self._grasp_and_approach(g)
         self.robot.arm.open_gripper()
-        if g.size[2] < self.config.side_grasp_height:
+        if not self._upright(g):
             self._rise_arm()  # reach from above the workspace, elbow up, not sweeping through it
         self._move_grasp_to(above)
         self._move_grasp_to(grasp)

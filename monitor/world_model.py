@@ -92,7 +92,7 @@ class PerceivedWorld:
         objects = {n: SceneObject(n, type_of(n), g) for n, g in self.memory.items()}
         scene = RelationScene(objects, Viewpoint.from_camera(frame.pose), gripper)
         state = perceived_state(scene, self.perception.relations)
-        atoms: set[Atom] = {("found", ROBOT, n) for n in self.memory}
+        atoms: set[Atom] = {("found", ROBOT, n) for n in [*self.memory, FLOOR]}  # the floor is always there
         for (predicate, args), _ in state.atoms.items():
             if predicate in ("On", "Inside") and (kind_of(args[0]), kind_of(args[1])) not in RESTS:
                 continue  # the domain's On and Inside relate things to supports
