@@ -179,9 +179,15 @@ class ExecutionMonitor:
 
     def _execute(self, steps: tuple[Step, ...]) -> Failure | None:
         for step in steps:
-            # the end of a durable action does not re-verify what it is about to undo (the object
-            # it grasps is in the hand, hidden by it): that was verified when the action started
-            requires = step.requires - step.deletes if step.name.endswith("_end") else step.requires
+            if self._already_done(step):
+                self.log.emit("skip", action=list(step.action), reason="its effects already hold")
+                continue
+            # the end of a durable action completes a motion its start began: the world around it
+            # was verified then (and the object is now in the hand, hidden by it); only the
+            # robot's own state is checked again
+            requires = step.requires
+            if step.name.endswith("_end"):
+                requires = frozenset(a for a in requires if source_of(a) == "robot")
             failure = self._check(step, requires, "precondition", search=True)
             if failure:
                 return failure
@@ -209,6 +215,17 @@ class ExecutionMonitor:
             if failure:
                 return failure
         return None
+
+    def _already_done(self, step: Step) -> bool:
+        """An ecological action whose perceived effects hold already (a `leave` from something
+        the robot is no longer close to); derived atoms are left to the next precondition check."""
+        if step.name.endswith(("_start", "_end")) or step.name == "localize":
+            return False
+        state = self.belief()
+        perceived = {a for a in step.adds | step.deletes if source_of(a) in ("perception", "robot")}
+        if not perceived:
+            return False
+        return {a for a in step.adds if a in perceived} <= state and not (step.deletes & perceived & state)
 
     def _check(
         self,

@@ -24,6 +24,7 @@ from .planner import Atom, Step
 from .tasks import ROBOT
 
 SEARCH_ACTIONS = {a.name.lower(): a for a in SearchAction}
+HALF_TURN = Pose.from_xyz_rpy((0.0, 0.0, 0.0), (0.0, 0.0, np.pi))  # about the hand's approach axis
 
 
 class WorldModel(Protocol):
@@ -35,14 +36,21 @@ class WorldModel(Protocol):
 class SkillConfig:
     carry_joints: tuple[float, ...] = (0.0, -0.2, 1.6, 0.0, 1.2, 0.0)  # arm raised, object up front
     approach_height: float = 0.10  # m above a release point before moving onto it
-    approach_heights: tuple[float, ...] = (0.10, 0.06, 0.03)  # m before a grasp, tried in order
+    approach_heights: tuple[float, ...] = (0.10, 0.06, 0.03)  # m above a top-down grasp, tried in order
+    side_approach_distances: tuple[float, ...] = (0.15, 0.10, 0.06)  # m back from a side grasp
+    retract: float = 0.15  # m the hand draws back along its approach after letting go
+    reach_tolerance: float = 0.01  # m between the grasp centre and its world target
+    reach_corrections: int = 2  # re-commands when the base moved under the arm
+    slide_step: float = 0.03  # m between the waypoints of a straight-line hand motion
+    side_entry_height: float = 0.15  # m above the side grasp's start, passed through on the way
     side_grasp_height: float = 0.08  # m; objects at least this tall are grasped from the side
+    side_grasp_min_bottom: float = 0.3  # m; lower objects (on the floor) are grasped from above
     lift: float = 0.10  # m
     release_clearance: float = 0.02  # m between an object's bottom and its support when released
     handover_height: float = 1.05  # m, the person's hand
     handover_reach: float = 0.55  # m from the base's centre towards the person, at most
     handover_clearance: float = 0.05  # m kept between the offered object and the person's extent
-    floor_standoff: float = 0.12  # m between the base's front and an object on the floor
+    floor_standoff: float = 0.22  # m between the base front and an object on the floor (arm room)
     person_standoff: float = 0.3  # m between the base's front and the person (room for the arm)
     leave_distance: float = 0.6  # m backed off when leaving an object
     open_fraction: float = 0.8  # of the gripper's opening above which the hand counts as open
@@ -78,7 +86,7 @@ class HalSkills:
             "put_inside_end": self._lower_and_release,
             "dispose_end": self._lower_and_release,
             "hand_over_start": self._offer,
-            "hand_over_end": self._release,
+            "hand_over_end": self._release_and_retract,
         }
 
     # -- the Skills protocol -------------------------------------------------------------
@@ -123,8 +131,35 @@ class HalSkills:
         return self.robot.base.odometry().pose()
 
     def _move_grasp_to(self, world_pose: Pose) -> None:
-        base = self._base_pose()
-        self.robot.arm.move_to_pose(base.inverse() @ world_pose)
+        """Move the grasp centre to `world_pose`, correcting for the base turning under the
+        arm's motion (closed on odometry)."""
+        for _ in range(self.config.reach_corrections + 1):
+            self.robot.arm.move_joints(self._nearest_solution(self._base_pose().inverse() @ world_pose))
+            if np.linalg.norm(self._current_grasp().position - world_pose.position) < self.config.reach_tolerance:
+                return
+
+    def _nearest_solution(self, pose: Pose) -> np.ndarray:
+        """Joints for `pose` (base frame) or for its twin turned half a turn about the approach
+        axis (the two-finger hand is symmetric), whichever is nearer the arm's joints now: a
+        flipped wrist would sweep the hand through the workspace."""
+        now = self.robot.arm.joint_positions()
+        solutions = []
+        for twin in (pose, pose @ HALF_TURN):
+            try:
+                solutions.append(self.robot.arm.inverse_kinematics(twin, now))
+            except UnreachablePoseError as exc:
+                error = exc
+        if not solutions:
+            raise error
+        return min(solutions, key=lambda q: float(np.max(np.abs(q - now))))
+
+    def _slide_to(self, world_pose: Pose) -> None:
+        """Move the grasp centre to `world_pose` along a straight line (short joint moves), so
+        the hand does not swing through what it is about to grasp or release."""
+        start = self._current_grasp().position
+        steps = max(1, int(np.ceil(np.linalg.norm(world_pose.position - start) / self.config.slide_step)))
+        for f in np.linspace(0.0, 1.0, steps + 1)[1:]:
+            self._move_grasp_to(Pose(start + f * (world_pose.position - start), world_pose.quaternion))
 
     @staticmethod
     def _above(world_pose: Pose, height: float) -> Pose:
@@ -182,8 +217,11 @@ class HalSkills:
         return self._top_down_grasp(g)
 
     def _upright(self, g: ObjectGeometry) -> bool:
-        """Tall enough and standing (not lying on its side) for a grasp from the side."""
-        return bool(g.size[2] >= self.config.side_grasp_height and g.size[2] >= 0.8 * max(g.size[:2]))
+        """Tall enough, standing (not lying on its side) and raised (a horizontal hand cannot
+        come down to the floor) for a grasp from the side."""
+        c = self.config
+        return bool(g.size[2] >= c.side_grasp_height and g.size[2] >= 0.8 * max(g.size[:2])
+                    and g.low[2] >= c.side_grasp_min_bottom)
 
     def _side_grasp(self, g: ObjectGeometry) -> tuple[Pose, Pose]:
         """Half-way up the object, at its estimated centre: the camera sees only its near side,
@@ -196,7 +234,7 @@ class HalSkills:
         centre = g.middle[:2] + toward * max(0.0, width - depth) / 2
         grasp = side_grasp_pose(np.r_[centre, 0.0], float(g.low[2] + g.size[2] / 2), toward)
         if self._reachable(grasp):
-            for back in self.config.approach_heights:
+            for back in self.config.side_approach_distances:
                 before = Pose(grasp.position - back * grasp.rotation[:, 2], grasp.quaternion)
                 if self._reachable(before):
                     return grasp, before
@@ -221,17 +259,21 @@ class HalSkills:
         g = self._geometry(item)
         grasp, above = self._grasp_and_approach(g)
         self.robot.arm.open_gripper()
-        if not self._upright(g):
+        entry = self._above(above, self.config.side_entry_height)
+        if self._upright(g):  # come down to the side of the object, away from it, then in
+            if self._reachable(entry):
+                self._move_grasp_to(entry)
+        else:
             self._rise_arm()  # reach from above the workspace, elbow up, not sweeping through it
         self._move_grasp_to(above)
-        self._move_grasp_to(grasp)
+        self._slide_to(grasp)
         if not self.robot.arm.close_gripper().holding:
-            self._move_grasp_to(above)
+            self._slide_to(above)
             self.robot.arm.open_gripper()
             raise SkillError(f"the gripper closed on nothing at {item}")
 
     def _lift(self, item: str, *rest: str) -> None:
-        self._move_grasp_to(self._above(self._current_grasp(), self.config.lift))
+        self._slide_to(self._above(self._current_grasp(), self.config.lift))
 
     def _release_pose(self, item: str, support: str) -> Pose:
         target = self._geometry(support)
@@ -268,3 +310,12 @@ class HalSkills:
 
     def _release(self, *args: str) -> None:
         self.robot.arm.open_gripper()
+
+    def _release_and_retract(self, *args: str) -> None:
+        """Let go, then draw the hand back so the camera sees what it left behind."""
+        self._release()
+        grasp = self._current_grasp()
+        back = Pose(grasp.position - self.config.retract * grasp.rotation[:, 2], grasp.quaternion)
+        if self._reachable(back):
+            self._slide_to(back)
+        self._rise_arm()

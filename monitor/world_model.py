@@ -104,7 +104,7 @@ class PerceivedWorld:
             atoms -= {a for a in atoms if a[0] == "holding"}
         held_by_robot = {a[2] for a in atoms if a[0] == "holding"}
         atoms |= self._person_holding(held_by_robot, atoms)
-        atoms |= self._robot_close_to(atoms)
+        atoms |= {a for a in self._robot_close_to(atoms) if a[2] not in held_by_robot}  # in the hand, not nearby
         toolbox = self.memory.get(TOOLBOX)
         if toolbox is not None and toolbox.size[2] > self.config.lid_open_height:
             atoms.add(("lid_open", TOOLBOX))

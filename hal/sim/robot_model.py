@@ -26,7 +26,7 @@ class DriveGains:
     force_limit: float
 
 
-BASE_GAINS = DriveGains(0.0, 400.0, 1e5)
+BASE_GAINS = DriveGains(0.0, 4000.0, 1e6)  # damping high enough that arm motions barely turn the base
 ARM_GAINS = DriveGains(2000.0, 120.0, 1e4)
 FINGER_GAINS = DriveGains(500.0, 40.0, 200.0)
 HEAD_GAINS = DriveGains(800.0, 60.0, 1e3)
