@@ -60,7 +60,7 @@ class ArmConfig:
 class GripperConfig:
     """Two-finger gripper: opening between the pads in m."""
 
-    max_opening: float = 0.12
+    max_opening: float = 0.16  # Kinova KG-3 class (0.175 m)
     timeout: float = 3.0  # s
 
     def __post_init__(self) -> None:

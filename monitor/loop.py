@@ -137,7 +137,9 @@ class ExecutionMonitor:
             try:
                 plan = self.planner.solve(*template.problem(goal, state))
             except PlanningError as exc:  # what is perceived leaves no way to the goal: look again
-                self.log.emit("no_plan", subgoal=index, attempt=attempt, template=template.name, error=str(exc))
+                names = {a for atom in goal for a in atom[1:]}
+                self.log.emit("no_plan", subgoal=index, attempt=attempt, template=template.name, error=str(exc),
+                              state=sorted(a for a in state if names & set(a[1:])))
                 result.reason = str(exc)
                 self._search_goal_objects(goal)
                 continue

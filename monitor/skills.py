@@ -260,17 +260,28 @@ class HalSkills:
         grasp, above = self._grasp_and_approach(g)
         self.robot.arm.open_gripper()
         entry = self._above(above, self.config.side_entry_height)
-        if self._upright(g):  # come down to the side of the object, away from it, then in
-            if self._reachable(entry):
-                self._move_grasp_to(entry)
-        else:
-            self._rise_arm()  # reach from above the workspace, elbow up, not sweeping through it
-        self._move_grasp_to(above)
-        self._slide_to(grasp)
+        try:
+            if self._upright(g):  # come down to the side of the object, away from it, then in
+                if self._reachable(entry):
+                    self._move_grasp_to(entry)
+            else:
+                self._rise_arm()  # reach from above the workspace, elbow up, not sweeping through it
+            self._move_grasp_to(above)
+            self._slide_to(grasp)
+        except HardwareError as exc:  # blocked on the way in: draw back before reporting it
+            self._retreat(above)
+            raise SkillError(f"the hand was blocked reaching {item}: {exc}") from exc
         if not self.robot.arm.close_gripper().holding:
-            self._slide_to(above)
-            self.robot.arm.open_gripper()
+            self._retreat(above)
             raise SkillError(f"the gripper closed on nothing at {item}")
+
+    def _retreat(self, pose: Pose) -> None:
+        """Open the hand and draw it back to `pose`, as far as the arm gets."""
+        self.robot.arm.open_gripper()
+        try:
+            self._slide_to(pose)
+        except HardwareError:
+            self._lower_arm()
 
     def _lift(self, item: str, *rest: str) -> None:
         self._slide_to(self._above(self._current_grasp(), self.config.lift))
@@ -312,10 +323,10 @@ class HalSkills:
         self.robot.arm.open_gripper()
 
     def _release_and_retract(self, *args: str) -> None:
-        """Let go, then draw the hand back so the camera sees what it left behind."""
+        """Let go, then draw the hand back and down so the camera sees what it left behind."""
         self._release()
         grasp = self._current_grasp()
         back = Pose(grasp.position - self.config.retract * grasp.rotation[:, 2], grasp.quaternion)
         if self._reachable(back):
             self._slide_to(back)
-        self._rise_arm()
+        self._lower_arm()  # out of the camera's view (the carry pose holds the hand in front of it)

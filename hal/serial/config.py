@@ -123,7 +123,7 @@ class EmulatorConfig:
     pan_tilt_speed: float = 2.0  # rad/s slew rate of each axis
     joint_speed: float = 1.0  # rad/s of each arm joint when a target gives no speed
     gripper_speed: float = 0.2  # m/s of the finger opening
-    max_opening: float = 0.12  # m between the finger pads when open
+    max_opening: float = 0.16  # m between the finger pads when open
 
     def __post_init__(self) -> None:
         check(self.tick_hz > 0, "tick_hz must be > 0")

@@ -148,7 +148,7 @@
   </link>
   <joint name="finger_left_joint" type="prismatic">
     <parent link="hand_link"/><child link="finger_left_link"/><origin xyz="0 0 0.05"/>
-    <axis xyz="0 1 0"/><limit lower="0" upper="0.06" effort="50" velocity="0.2"/>
+    <axis xyz="0 1 0"/><limit lower="0" upper="0.08" effort="50" velocity="0.2"/>
   </joint>
   <link name="finger_right_link">
     <inertial><origin xyz="0 0 0.05"/><mass value="0.05"/><inertia ixx="0.0001" iyy="0.0001" izz="0.0001" ixy="0" ixz="0" iyz="0"/></inertial>
@@ -156,7 +156,7 @@
   </link>
   <joint name="finger_right_joint" type="prismatic">
     <parent link="hand_link"/><child link="finger_right_link"/><origin xyz="0 0 0.05"/>
-    <axis xyz="0 -1 0"/><limit lower="0" upper="0.06" effort="50" velocity="0.2"/>
+    <axis xyz="0 -1 0"/><limit lower="0" upper="0.08" effort="50" velocity="0.2"/>
   </joint>
   <!-- grasp centre: between the finger pads, 0.90 m from the shoulder when the arm is straight -->
   <link name="grasp_link">
