@@ -5,6 +5,7 @@ the paper reports: task success, failures per action and object, recovery per ac
 from __future__ import annotations
 
 import json
+import multiprocessing
 from collections import Counter, defaultdict
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -35,6 +36,11 @@ class Trial:
     def key(self) -> str:
         return f"{self.task}#{self.index}"
 
+    @property
+    def slug(self) -> str:
+        words = self.task.replace(" and hand it to the person", "").replace(" in the toolbox", "")
+        return "_".join(w for w in words.split() if w != "the") + f"_{self.index:03d}"
+
 
 def protocol_tasks() -> list[tuple[str, tuple[str, ...]]]:
     """Every task of the protocol in words, with the faults its runs cycle through."""
@@ -55,26 +61,47 @@ def trial_config(base: RunConfig, trial: Trial) -> RunConfig:
     return replace(base, overrides)
 
 
-def run_protocol(base: RunConfig, runs: int, results_path: Path,
-                 progress: Callable[[Trial, dict], None] | None = None) -> list[dict[str, Any]]:
+def run_trial(base: RunConfig, trial: Trial, events_dir: Path | None = None) -> dict[str, Any]:
+    """One run's summary (its event log under `events_dir`); a run that crashes counts as
+    failed, with its error kept."""
+    events = events_dir / f"{trial.slug}.jsonl" if events_dir else None
+    try:
+        row = summary(run_task(trial.task, trial_config(base, trial), events))
+    except Exception as exc:
+        row = {"success": False, "reason": f"{type(exc).__name__}: {exc}", "failures": [], "planning_ms": [],
+               "duration_s": 0.0, "faults": [trial.fault], "crashed": True}
+    return {**row, "key": trial.key, "text": trial.task, "fault": trial.fault}
+
+
+def _run_trial_args(args: tuple[RunConfig, Trial, Path]) -> dict[str, Any]:
+    return run_trial(*args)
+
+
+def run_protocol(base: RunConfig, runs: int, results_path: Path, workers: int = 1,
+                 progress: Callable[[dict], None] | None = None) -> list[dict[str, Any]]:
     """Run every trial not yet in `results_path` (a JSON list, rewritten atomically after each
-    run, so a killed experiment resumes where it stopped); returns all run summaries."""
+    run, so a killed experiment resumes where it stopped) on `workers` processes; returns all
+    run summaries. Each run's event log goes to a folder beside `results_path`."""
     done = json.loads(results_path.read_text()) if results_path.is_file() else []
     keys = {r["key"] for r in done}
-    for trial in trials(runs):
-        if trial.key in keys:
-            continue
-        try:
-            record = run_task(trial.task, trial_config(base, trial))
-            row = summary(record)
-        except Exception as exc:  # a run that crashes counts as failed, with its error kept
-            row = {"success": False, "reason": f"{type(exc).__name__}: {exc}", "failures": [], "planning_ms": [],
-                   "duration_s": 0.0, "faults": [trial.fault], "crashed": True}
-        row.update(key=trial.key, text=trial.task, fault=trial.fault)
-        done.append(row)
+    events_dir = results_path.with_suffix("")
+    events_dir.mkdir(parents=True, exist_ok=True)
+    pending = [(base, t, events_dir) for t in trials(runs) if t.key not in keys]
+    if workers > 1:
+        context = multiprocessing.get_context("spawn")  # SAPIEN's renderer does not survive fork
+        with context.Pool(workers) as pool:
+            rows = pool.imap_unordered(_run_trial_args, pending)
+            for row in rows:
+                done.append(row)
+                write_json_atomic(results_path, done)
+                if progress:
+                    progress(row)
+        return done
+    for args in pending:
+        done.append(run_trial(*args))
         write_json_atomic(results_path, done)
         if progress:
-            progress(trial, row)
+            progress(done[-1])
     return done
 
 

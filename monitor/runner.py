@@ -18,7 +18,7 @@ from vigil.hal import Robot, load_robot_config, make_robot
 from vigil.perception.pipeline import Perception, load_perception_config
 from vigil.perception.sim_detector import SimDetector, SimDetectorConfig
 from vigil.policies.actor import build_actor
-from vigil.policies.baselines import GreedyQSearcher
+from vigil.policies.baselines import GreedyQSearcher, SweepSearcher
 from vigil.policies.config import DEFAULT_POLICY, SearchConfig
 from vigil.policies.searcher import SearchService
 
@@ -45,7 +45,8 @@ class RunConfig:
     monitor: MonitorConfig = field(default_factory=MonitorConfig)
     faults: FaultConfig = field(default_factory=FaultConfig)
     policy: str = ""  # search policy checkpoint; empty: the shipped one
-    search_steps: int = 50  # step budget of one visual search
+    search_steps: int = 50  # step budget of one visual search (per searcher)
+    search_fallback: bool = True  # a pan-tilt sweep searches on when the policy has not found it
     robot_overrides: dict[str, Any] = field(default_factory=dict)  # dotted keys for the robot config
 
 
@@ -64,15 +65,17 @@ class RunRecord:
     snapshots: list[dict] = field(default_factory=list)  # frames and mental maps for the report
 
 
-def search_service(robot: Robot, policy: str, max_steps: int) -> tuple[SearchService, VisualSearchEnv]:
-    """The visual search the policy was trained for, over this robot."""
+def search_service(robot: Robot, policy: str, max_steps: int, fallback: bool) -> tuple[SearchService, VisualSearchEnv]:
+    """The visual search the policy was trained for, over this robot; with `fallback`, a
+    pan-tilt sweep takes over when the policy spends its budget."""
     state = load_checkpoint(Path(policy) if policy else DEFAULT_POLICY)
     config = from_dict(SearchConfig, state["config"])
     env_config: SearchEnvConfig = replace(config.env, {"mode": "eval"})
     env = VisualSearchEnv(robot, SimDetector(env_config.detector), StaticScene(env_config.targets), env_config)
     actor = build_actor(env, config.qnet)
     actor.load_state_dict(state["actor"])
-    return SearchService(env, GreedyQSearcher(actor.eval()), max_steps), env
+    searchers = [GreedyQSearcher(actor.eval()), *([SweepSearcher()] if fallback else [])]
+    return SearchService(env, searchers, max_steps), env
 
 
 def run_task(text: str, config: RunConfig, events_path: Path | None = None) -> RunRecord:
@@ -92,7 +95,7 @@ def run_task(text: str, config: RunConfig, events_path: Path | None = None) -> R
         perception = Perception(SimDetector(replace(config.detector, {"seed": seed})),
                                 load_perception_config(config.perception))
         world = PerceivedWorld(robot, perception, config.world)
-        searcher, env = search_service(robot, config.policy, config.search_steps)
+        searcher, env = search_service(robot, config.policy, config.search_steps, config.search_fallback)
         skills = HalSkills(robot, world, config.skills)
         skills.focus = task.item
         log = EventLog(events_path)
@@ -129,7 +132,7 @@ class RecordingSenses:
 
     def search(self, name: str) -> bool:
         found = self.service.search(name)
-        self.snapshots.append({"kind": "search", "object": name, "found": found,
+        self.snapshots.append({"kind": "search", "object": name, "found": found, "by": self.service.last_searcher,
                                "steps": self.service.last_steps, "mental_map": self.env.mental_map.stack().copy()})
         return found
 

@@ -42,8 +42,12 @@ class PlanSelector:
         return dict(zip(self.model.classes_, self.model.predict_proba(row)[0].tolist(), strict=True))
 
     def select(self, goal: frozenset[Atom], state: frozenset[Atom]) -> PlanTemplate:
+        """The most probable template among those that achieve the sub-goal's predicates."""
         probabilities = self.probabilities(goal, state)
-        return TEMPLATES[max(probabilities, key=probabilities.get)]
+        predicates = {atom[0] for atom in goal}
+        fitting = {n: p for n, p in probabilities.items() if TEMPLATES[n].goal_predicate in predicates}
+        chosen = fitting or probabilities
+        return TEMPLATES[max(chosen, key=chosen.get)]
 
     def accuracy(self, examples: Iterable[tuple[str, frozenset[Atom], frozenset[Atom]]]) -> float:
         hits = [self.select(goal, state).name == template for template, goal, state in examples]

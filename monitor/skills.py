@@ -34,7 +34,9 @@ class WorldModel(Protocol):
 
 @dataclass(frozen=True)
 class SkillConfig:
-    carry_joints: tuple[float, ...] = (0.0, -0.2, 1.6, 0.0, 1.2, 0.0)  # arm raised, object up front
+    carry_position: tuple[float, float, float] = (0.35, 0.0, 1.0)  # m, base frame: the raised hand
+    carry_tolerance: float = 0.03  # m from carry_position within which the arm counts as raised
+    ik_seed: tuple[float, ...] = (0.0, -0.2, 1.6, 0.0, 1.2, 0.0)  # joints, elbow up, for reach checks
     approach_height: float = 0.10  # m above a release point before moving onto it
     approach_heights: tuple[float, ...] = (0.10, 0.06, 0.03)  # m above a top-down grasp, tried in order
     side_approach_distances: tuple[float, ...] = (0.15, 0.10, 0.06)  # m back from a side grasp
@@ -58,7 +60,7 @@ class SkillConfig:
     search_steps: ActionSteps = field(default_factory=ActionSteps)
 
     def __post_init__(self) -> None:
-        check(len(self.carry_joints) == 6, "carry_joints: need 6 values")
+        check(len(self.ik_seed) == 6, "ik_seed: need 6 values")
 
 
 class HalSkills:
@@ -76,8 +78,8 @@ class HalSkills:
             "close_hand": self._close_hand,
             "grasp_start": self._reach_and_close,
             "grasp_from_inside_start": self._reach_and_close,
-            "grasp_end": self._lift,
-            "grasp_from_inside_end": self._lift,
+            "grasp_end": self._lift_and_carry,
+            "grasp_from_inside_end": self._lift_and_carry,
             "lift_start": self._lift,
             "place_start": self._hover_over,
             "put_inside_start": self._hover_over,
@@ -112,8 +114,8 @@ class HalSkills:
         wide = gripper.opening >= self.config.open_fraction * self.robot.arm.gripper_config.max_opening
         if wide and not gripper.holding:
             atoms.add(("hand_open", ROBOT))
-        carry = np.asarray(self.config.carry_joints)
-        if np.max(np.abs(self.robot.arm.joint_positions() - carry)) < 0.05:
+        hand = self.robot.arm.end_effector_pose().position
+        if np.linalg.norm(hand - np.asarray(self.config.carry_position)) < self.config.carry_tolerance:
             atoms.add(("arm_raised", ROBOT))
         return frozenset(atoms)
 
@@ -190,7 +192,9 @@ class HalSkills:
         self.navigator.back_off(self.config.leave_distance)
 
     def _rise_arm(self) -> None:
-        self.robot.arm.move_joints(self.config.carry_joints)
+        """Bring the hand up in front of the camera, keeping its orientation (and what it holds)."""
+        hand = self.robot.arm.end_effector_pose()
+        self._move_grasp_to(self._base_pose() @ Pose(self.config.carry_position, hand.quaternion))
 
     def _lower_arm(self) -> None:
         self.robot.arm.move_joints(self.robot.arm.config.home)
@@ -204,7 +208,7 @@ class HalSkills:
     def _reachable(self, world_pose: Pose) -> bool:
         try:
             self.robot.arm.inverse_kinematics(self._base_pose().inverse() @ world_pose,
-                                              np.asarray(self.config.carry_joints))
+                                              np.asarray(self.config.ik_seed))
         except UnreachablePoseError:
             return False
         return True
@@ -286,6 +290,10 @@ class HalSkills:
     def _lift(self, item: str, *rest: str) -> None:
         self._slide_to(self._above(self._current_grasp(), self.config.lift))
 
+    def _lift_and_carry(self, item: str, *rest: str) -> None:
+        self._lift(item)
+        self._rise_arm()
+
     def _release_pose(self, item: str, support: str) -> Pose:
         target = self._geometry(support)
         carried = self._geometry(item)
@@ -314,10 +322,15 @@ class HalSkills:
         inside = np.clip(base + 5.0 * toward, g.low[:2], g.high[:2])  # where the ray meets the extent
         to_extent = float(np.linalg.norm(np.clip(base, g.low[:2], g.high[:2]) - base))
         to_extent = min(to_extent, float(np.linalg.norm(inside - base)))
-        reach = min(self.config.handover_reach, max(0.0, to_extent - self.config.handover_clearance))
-        point = base + toward * reach
+        longest = min(self.config.handover_reach, max(0.0, to_extent - self.config.handover_clearance))
         grasp = self._current_grasp()
-        self._move_grasp_to(Pose([point[0], point[1], self.config.handover_height], grasp.quaternion))
+        for reach in np.arange(longest, 0.25, -0.05):  # as far out as the arm gets with this grasp
+            point = base + toward * reach
+            offer = Pose([point[0], point[1], self.config.handover_height], grasp.quaternion)
+            if self._reachable(offer):
+                self._move_grasp_to(offer)
+                return
+        raise SkillError(f"cannot hold the object out towards {person} with this grasp")
 
     def _release(self, *args: str) -> None:
         self.robot.arm.open_gripper()

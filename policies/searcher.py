@@ -1,5 +1,6 @@
-"""Visual search as a service for the execution monitor: run a searcher (the trained policy
-by default) on the robot as it stands until the object is seen or the step budget is spent."""
+"""Visual search as a service for the execution monitor: run searchers in turn (the trained
+policy first, by default; then a systematic sweep) on the robot as it stands, each until the
+object is seen or its step budget is spent."""
 
 from __future__ import annotations
 
@@ -11,26 +12,37 @@ from .baselines import Searcher
 
 
 class SearchService:
-    def __init__(self, env: VisualSearchEnv, searcher: Searcher, max_steps: int = 50) -> None:
-        self.env, self.searcher, self.max_steps = env, searcher, max_steps
+    def __init__(self, env: VisualSearchEnv, searchers: list[Searcher], max_steps: int = 50) -> None:
+        if not searchers:
+            raise ValueError("SearchService needs at least one searcher")
+        self.env, self.searchers, self.max_steps = env, searchers, max_steps
         self.last_steps = 0
+        self.last_searcher = ""
 
     def search(self, name: str) -> bool:
         """True when an object of `name`'s class ('cup_0' -> 'cup') is detected above the
-        decision threshold within the budget."""
+        decision threshold within the budget of one of the searchers."""
         label = name.rsplit("_", 1)[0] if name.rsplit("_", 1)[-1].isdigit() else name
+        self.last_steps = 0
+        for searcher in self.searchers:
+            self.last_searcher = searcher.name
+            found, steps = self._run(searcher, label)
+            self.last_steps += steps
+            if found:
+                return True
+        return False
+
+    def _run(self, searcher: Searcher, label: str) -> tuple[bool, int]:
         observation = self.env.begin_search(label)
-        self.searcher.reset(self.env, 0)
+        searcher.reset(self.env, 0)
         for step in range(self.max_steps + 1):
             if bool(observation["success"]):
-                self.last_steps = step
-                return True
+                return True, step
             if step == self.max_steps:
                 break
-            action = self.searcher.act(self.env, observation)
+            action = searcher.act(self.env, observation)
             observation["action"] = torch.nn.functional.one_hot(
                 torch.tensor(int(action)), self.env.action_spec.shape[-1]
             )
             observation = self.env.step(observation)["next"]
-        self.last_steps = self.max_steps
-        return False
+        return False, self.max_steps

@@ -95,26 +95,27 @@
     :effect (not (hand_open ?r)))
 
   ; ------------------------------------------------------- transformation actions (durable)
+  ; a grasp reaches down to the object (the arm is no longer raised) and ends carrying it
   (:action grasp_start
     :parameters (?r - robot ?t - thing ?s - support)
     :precondition (and (found ?r ?t) (close_to ?r ?s) (on ?t ?s) (hand_free ?r) (hand_open ?r)
                        (free ?r ?t))
-    :effect (grasping ?r ?t))
+    :effect (and (grasping ?r ?t) (not (arm_raised ?r))))
   (:action grasp_end
     :parameters (?r - robot ?t - thing ?s - support)
     :precondition (and (grasping ?r ?t) (on ?t ?s) (close_to ?r ?s))
     :effect (and (holding ?r ?t) (not (grasping ?r ?t)) (not (on ?t ?s)) (not (hand_free ?r))
-                 (not (hand_open ?r))))
+                 (not (hand_open ?r)) (arm_raised ?r)))
   (:action grasp_from_inside_start
     :parameters (?r - robot ?t - thing ?c - container)
     :precondition (and (found ?r ?t) (close_to ?r ?c) (inside ?t ?c) (lid_open ?c) (hand_free ?r)
                        (hand_open ?r))
-    :effect (grasping ?r ?t))
+    :effect (and (grasping ?r ?t) (not (arm_raised ?r))))
   (:action grasp_from_inside_end
     :parameters (?r - robot ?t - thing ?c - container)
     :precondition (and (grasping ?r ?t) (inside ?t ?c) (close_to ?r ?c))
     :effect (and (holding ?r ?t) (not (grasping ?r ?t)) (not (inside ?t ?c)) (not (hand_free ?r))
-                 (not (hand_open ?r))))
+                 (not (hand_open ?r)) (arm_raised ?r)))
   (:action place_start
     :parameters (?r - robot ?t - thing ?s - support)
     :precondition (and (holding ?r ?t) (found ?r ?s) (close_to ?r ?s) (clear ?r ?s))

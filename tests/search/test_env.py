@@ -92,7 +92,7 @@ def test_search_service_finds_an_object_from_where_the_robot_stands():
     env = make_search_env(config, seed=0)
     env.reset(env.reset_input(eval_seed(3)))
     layout_before = env.scene.world.layout
-    service = SearchService(env, OracleSearcher(), max_steps=50)
+    service = SearchService(env, [OracleSearcher()], max_steps=50)
     assert service.search("table_0") and env.target == "table"
     assert env.scene.world.layout is layout_before  # the scene was not laid out again
     with pytest.raises(ValueError, match="cannot search for 'unicorn'"):

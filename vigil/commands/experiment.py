@@ -6,6 +6,7 @@ benchmarks/results/tasks.json and tasks.png; per-run rows go to a resumable runs
 from __future__ import annotations
 
 import argparse
+import json
 from pathlib import Path
 
 from .overrides import add_set_argument, parse_overrides
@@ -17,6 +18,7 @@ def register(subparsers) -> None:
     tasks = kinds.add_parser("tasks", help="the paper's task protocol with faults injected", description=__doc__)
     tasks.add_argument("--runs", type=int, default=35, help="seeded runs per task (the paper: 35)")
     tasks.add_argument("--config", default="tasks/default", help="run config name or YAML path")
+    tasks.add_argument("--workers", type=int, default=1, help="runs in parallel, one process each")
     tasks.add_argument("--out", type=Path, default=None, help="results folder (default benchmarks/results)")
     add_set_argument(tasks)
     tasks.set_defaults(func=run)
@@ -30,18 +32,20 @@ def run(args: argparse.Namespace) -> int:
     from vigil.monitor.experiment import plot, protocol_tasks, run_protocol, statistics
     from vigil.monitor.runner import load_run_config
 
-    if args.runs < 1:
-        raise ConfigError(f"--runs: {args.runs} must be >= 1")
+    if args.runs < 1 or args.workers < 1:
+        raise ConfigError(f"--runs ({args.runs}) and --workers ({args.workers}) must be >= 1")
     out = args.out or RESULTS_DIR
     out.mkdir(parents=True, exist_ok=True)
     config = load_run_config(args.config, parse_overrides(args.overrides))
     bar = tqdm(total=args.runs * len(protocol_tasks()), desc="task runs", unit="run")
 
-    def progress(trial, row) -> None:
+    def progress(row) -> None:
         bar.update(1)
-        bar.set_postfix_str(f"{trial.key.split(' from')[0][:30]}: {'ok' if row['success'] else 'failed'}")
+        bar.set_postfix_str(f"{row['key'][:40]}: {'ok' if row['success'] else 'failed'}")
 
-    rows = run_protocol(config, args.runs, out / f"tasks_runs_{args.runs}.json", progress)
+    done_file = out / f"tasks_runs_{args.runs}.json"
+    bar.update(len(json.loads(done_file.read_text())) if done_file.is_file() else 0)
+    rows = run_protocol(config, args.runs, done_file, args.workers, progress)
     bar.close()
     stats = statistics(rows)
     write_result("tasks", {**stats, "runs_per_task": args.runs, "config": args.config}, out)

@@ -1,0 +1,63 @@
+"""The task experiment's protocol, statistics and resume, without running the simulator."""
+
+from __future__ import annotations
+
+import json
+
+from vigil.monitor import experiment
+from vigil.monitor.experiment import COLLECT_FAULTS, PUT_AWAY_FAULTS, protocol_tasks, statistics, trials
+from vigil.monitor.runner import RunConfig
+
+
+def _row(text, success, failures, fault="drop", planning=(40.0, 60.0)):
+    return {"key": f"{text}#0", "text": text, "success": success, "fault": fault, "duration_s": 10.0,
+            "planning_ms": list(planning), "failures": failures}
+
+
+def test_protocol_covers_the_papers_tasks_and_cycles_faults():
+    tasks = [t for t, _ in protocol_tasks()]
+    assert len(tasks) == 11 and sum(t.startswith("collect") for t in tasks) == 8
+    runs = trials(35)
+    assert len(runs) == 11 * 35 and len({(t.task, t.seed) for t in runs}) == len(runs)
+    collect = [t.fault for t in runs if t.task == tasks[0]]
+    assert collect[: len(COLLECT_FAULTS)] == list(COLLECT_FAULTS)
+    put_away = [t.fault for t in runs if t.task == tasks[-1]]
+    assert set(put_away) == set(PUT_AWAY_FAULTS)  # the person does not move in a put-away task
+
+
+def test_statistics_count_failures_and_recoveries():
+    rows = [
+        _row("collect the cup from the table and hand it to the person", True,
+             [{"action": "grasp_start", "object": "cup_0", "phase": "skill", "recovered": True}]),
+        _row("collect the cup from the table and hand it to the person", False,
+             [{"action": "grasp_start", "object": "cup_0", "phase": "skill", "recovered": False},
+              {"action": "hand_over_start", "object": "cup_0", "phase": "precondition", "recovered": False}]),
+        _row("put away the hammer in the toolbox", True, []),
+    ]
+    stats = statistics(rows)
+    assert stats["runs"] == 3 and abs(stats["task_success_rate"] - 2 / 3) < 1e-9
+    assert stats["failures"] == {"grasp_start": {"cup_0": 2}, "hand_over_start": {"cup_0": 1}}
+    assert stats["recovery_rate"] == {"grasp_start": 0.5, "hand_over_start": 0.0}
+    assert stats["planning_ms_per_subgoal"] == (6 * 50.0) / (2 + 2 + 3)
+
+
+def test_a_killed_experiment_resumes_where_it_stopped(tmp_path, monkeypatch):
+    calls, killed = [], []
+
+    def fake_trial(base, trial, events_dir):
+        calls.append(trial.key)
+        if len(calls) == 3 and not killed:
+            killed.append(trial.key)
+            raise RuntimeError("killed")  # the process dies during the third run
+        return _row(trial.task, True, []) | {"key": trial.key, "fault": trial.fault}
+
+    monkeypatch.setattr(experiment, "run_trial", fake_trial)
+    path = tmp_path / "runs.json"
+    try:
+        experiment.run_protocol(RunConfig(), 1, path)
+    except RuntimeError:
+        pass
+    assert len(json.loads(path.read_text())) == 2
+    calls.clear()
+    rows = experiment.run_protocol(RunConfig(), 1, path)
+    assert len(rows) == 11 and len(calls) == 9 and len({r["key"] for r in rows}) == 11

@@ -1,0 +1,57 @@
+"""The perceived world model in simulation: atoms of L over what the camera has seen, objects
+forgotten when they should be in view and are not, the robot's CloseTo from its footprint."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from vigil.hal import Pose, load_robot_config, make_robot
+from vigil.hal.motions import look_at
+from vigil.hal.sim.staging import approach_pose
+from vigil.monitor.tasks import ROBOT
+from vigil.monitor.world_model import PerceivedWorld
+from vigil.perception.pipeline import Perception, load_perception_config
+from vigil.perception.sim_detector import SimDetector
+
+ITEM = "cup_0"
+
+
+@pytest.fixture(scope="module")
+def scene():
+    config = load_robot_config("backend/sim", {"sim.seed": 4, "sim.layout.require": ["cup"],
+                                               "sim.layout.distractors_max": 0})
+    robot = make_robot(config).connect()
+    world = PerceivedWorld(robot, Perception(SimDetector(), load_perception_config("perception/monitor")))
+    yield robot, world
+    robot.close()
+
+
+def test_atoms_name_the_domain_and_forget_what_is_gone(scene):
+    robot, world = scene
+    sim = robot.world
+    support = next(p.support for p in sim.layout.movables if p.name == ITEM)
+    sim.set_base_pose(*approach_pose(sim, ITEM))
+    sim.step(5)
+    look_at(robot, sim.get(ITEM).pose.position)
+    atoms = world.perceive()
+    assert ("found", ROBOT, ITEM) in atoms and ("on", ITEM, support) in atoms
+    assert ("close_to", ROBOT, support) in atoms and ("found", ROBOT, "floor_0") in atoms
+    assert all(not (a[0] == "on" and a[1] == support) for a in atoms)  # furniture rests on nothing in L
+    cup = sim.get(ITEM)
+    cup.set_pose(Pose(cup.pose.position + [20.0, 0.0, 0.0]))  # gone from the table
+    atoms = world.perceive((ITEM,))
+    assert ("found", ROBOT, ITEM) not in atoms and ITEM in world.last_view.forgotten
+    assert world.geometry(ITEM) is None
+
+
+def test_close_to_needs_the_base_near_the_extent(scene):
+    robot, world = scene
+    sim = robot.world
+    x, y, yaw = approach_pose(sim, ITEM)
+    sim.set_base_pose(x + 1.5 * np.cos(yaw + np.pi), y + 1.5 * np.sin(yaw + np.pi), yaw)
+    sim.step(5)
+    frame = robot.camera.read()
+    atoms = world.atoms(frame, world._gripper_point())
+    assert not any(a[0] == "close_to" and a[1] == ROBOT for a in atoms)
+    assert ("away", ROBOT) not in atoms  # derived by the monitor's belief, not perceived
