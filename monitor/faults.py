@@ -10,7 +10,6 @@ import numpy as np
 
 from vigil.config import check
 from vigil.hal import Robot
-from vigil.perception.localisation import ObjectGeometry
 from vigil.perception.sim_detector import SimDetector
 
 from .events import EventLog
@@ -89,7 +88,7 @@ class FaultInjector:
             return
         signs = self.rng.choice([-1.0, 1.0], size=2)
         offset = np.r_[signs * self.config.grasp_miss_offset / np.sqrt(2), 0.0]
-        self.world.memory[item] = ObjectGeometry(g.centre + offset, g.low + offset, g.high + offset)
+        self.world.memory[item] = g.shifted(offset)
         self._injected("grasp_miss", step, item=item, offset=offset[:2].round(3).tolist())
 
     def _take(self, fault: str) -> bool:

@@ -15,6 +15,7 @@ from .planner import Atom
 from .tasks import PERSON, ROBOT, TOOLBOX
 
 SURFACES = ("table_0", "shelf_0")
+MOVABLE = ("cup", "spray_bottle", "hammer", "screwdriver", "spanner", "brush")
 ITEMS = ("cup_0", "spray_bottle_0", "hammer_0", "screwdriver_0", "spanner_0", "brush_0")
 
 
@@ -25,13 +26,15 @@ def type_of(name: str) -> str:
 
 
 def kind_of(name: str) -> str:
-    """Coarse role of an instance for plan selection: robot, person, item, surface, container."""
+    """Coarse role of an instance: robot, person, item (movable), surface, container, fixture."""
     label = type_of(name)
     if label in ("robot", "person"):
         return label
     if label == "toolbox":
         return "container"
-    return "surface" if label in ("table", "shelf", "floor", "chair") else "item"
+    if label in ("table", "shelf", "floor", "chair"):
+        return "surface"
+    return "item" if label in MOVABLE else "fixture"
 
 
 @dataclass(frozen=True)

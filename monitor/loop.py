@@ -17,7 +17,7 @@ from .events import EventLog
 from .library import kind_of
 from .planner import Atom, Planner, PlanningError, Step
 from .selection import PlanSelector
-from .tasks import ROBOT, Task
+from .tasks import PERSON, ROBOT, Task
 
 
 class Perception(Protocol):
@@ -160,6 +160,11 @@ class ExecutionMonitor:
                 return True
             result.failures.append(failure)
             self._recover(failure)
+        if goal <= self.belief():  # the last recovery may have shown the goal reached after all
+            self.log.emit("subgoal_reached", subgoal=index, attempt=self.config.max_replans + 1)
+            self._mark_recovered(result)
+            result.reason = ""
+            return True
         result.reason = f"sub-goal {index} not reached after {self.config.max_replans} re-plans" + (
             f" (last: {result.reason})" if result.reason else "")
         return False
@@ -240,7 +245,8 @@ class ExecutionMonitor:
         checked = ("perception", "robot")
         wanted = {a for a in expected if source_of(a) in checked}
         gone = {a for a in absent if source_of(a) in checked}
-        perceived = self.perception.perceive(_attention(step)) | self.skills.robot_state()
+        given = any(a[0] == "holding" and a[1] == PERSON for a in wanted)  # the person took it: look at them
+        perceived = self.perception.perceive((PERSON,) if given else _attention(step)) | self.skills.robot_state()
         if search:
             for atom in sorted(a for a in wanted - perceived if a[0] == "found"):
                 found = self.searcher.search(atom[2])

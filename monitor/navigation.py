@@ -26,6 +26,8 @@ class NavigationConfig:
     standoff: float = 0.05  # m between the base's front and the object it approaches
     room_centre: tuple[float, float] = (0.0, 0.0)  # m; furniture is approached from the room's side
     entry_distance: float = 0.6  # m out from the stand-off point, driven through square to the face
+    detour_back: float = 0.3  # m backed up when blocked, before going round
+    detour_offset: float = 0.8  # m to the side of the straight line at the detour's waypoint
     stall_time: float = 3.0  # s without progress after which a motion counts as blocked
     stall_progress: float = 0.02  # m or rad that count as progress
 
@@ -76,6 +78,28 @@ class Navigator:
         self._loop(step, "heading")
 
     def drive_to(self, x: float, y: float) -> None:
+        """Drive to the point; when something blocks the way, back up and go round it by a
+        waypoint to one side of the straight line, then the other."""
+        try:
+            self._drive_straight(x, y)
+            return
+        except DeviceTimeoutError as blocked:
+            error = blocked
+        for side in (1.0, -1.0):
+            o = self.robot.base.odometry()
+            self.back_off(self.config.detour_back)
+            line = np.array([x - o.x, y - o.y])
+            normal = np.array([-line[1], line[0]]) / max(1e-6, float(np.linalg.norm(line)))
+            waypoint = np.array([o.x, o.y]) + 0.5 * line + side * self.config.detour_offset * normal
+            try:
+                self._drive_straight(*waypoint)
+                self._drive_straight(x, y)
+                return
+            except DeviceTimeoutError as blocked:
+                error = blocked
+        raise error
+
+    def _drive_straight(self, x: float, y: float) -> None:
         """Face the point, then drive to it, steering on the way."""
         c = self.config
         odometry = self.robot.base.odometry()

@@ -40,6 +40,7 @@ class SkillConfig:
     approach_height: float = 0.10  # m above a release point before moving onto it
     approach_heights: tuple[float, ...] = (0.10, 0.06, 0.03)  # m above a top-down grasp, tried in order
     side_approach_distances: tuple[float, ...] = (0.15, 0.10, 0.06)  # m back from a side grasp
+    handover_step_back: float = 0.4  # m the base backs off after a hand-over
     retract: float = 0.15  # m the hand draws back along its approach after letting go
     reach_tolerance: float = 0.01  # m between the grasp centre and its world target
     reach_corrections: int = 2  # re-commands when the base moved under the arm
@@ -189,7 +190,18 @@ class HalSkills:
         self.navigator.stand_off(g.low, g.high, focus.centre if on_it else None, standoff)
 
     def _leave(self, name: str) -> None:
-        self.navigator.back_off(self.config.leave_distance)
+        """Move `leave_distance` away from the nearest point of `name`'s extent."""
+        g = self.world.geometry(name) if type_of(name) != "floor" else None
+        if g is None:
+            self.navigator.back_off(self.config.leave_distance)
+            return
+        robot = self._base_pose().position[:2]
+        away = robot - np.clip(robot, g.low[:2], g.high[:2])
+        if np.linalg.norm(away) < 1e-3:
+            self.navigator.back_off(self.config.leave_distance)
+            return
+        target = robot + away / np.linalg.norm(away) * self.config.leave_distance
+        self.navigator.drive_to(float(target[0]), float(target[1]))
 
     def _rise_arm(self) -> None:
         """Bring the hand up in front of the camera, keeping its orientation (and what it holds)."""
@@ -246,7 +258,10 @@ class HalSkills:
 
     def _top_down_grasp(self, g: ObjectGeometry) -> tuple[Pose, Pose]:
         """As high on the object as the arm allows, approached from as high as it allows."""
-        closing = np.array([1.0, 0.0]) if g.size[0] <= g.size[1] else np.array([0.0, 1.0])
+        if g.axis is not None:  # close across the object's long side
+            closing = np.array([-g.axis[1], g.axis[0]])
+        else:
+            closing = np.array([1.0, 0.0]) if g.size[0] <= g.size[1] else np.array([0.0, 1.0])
         top = top_down_grasp_pose(g.centre, float(g.low[2]), float(g.high[2]), closing)
         lowest = float(g.low[2] + g.size[2] / 2)
         for drop in np.arange(0.0, max(0.0, float(top.position[2]) - lowest) + 1e-6, 0.02):
@@ -259,9 +274,18 @@ class HalSkills:
                     return grasp, above
         raise SkillError(f"no top-down grasp of the object at {np.round(g.centre, 2).tolist()} is within reach")
 
+    def _within_reach(self, plan, support: str):
+        """`plan()` (a grasp or release pose search), after standing off `support` again when
+        what it needs is out of the arm's reach from where the base is."""
+        try:
+            return plan()
+        except SkillError:
+            self._approach(support)
+            return plan()
+
     def _reach_and_close(self, item: str, support: str) -> None:
+        grasp, above = self._within_reach(lambda: self._grasp_and_approach(self._geometry(item)), support)
         g = self._geometry(item)
-        grasp, above = self._grasp_and_approach(g)
         self.robot.arm.open_gripper()
         entry = self._above(above, self.config.side_entry_height)
         try:
@@ -314,6 +338,10 @@ class HalSkills:
 
     def _offer(self, item: str, person: str) -> None:
         """Hold the object out towards the person, at arm's length or short of their extent."""
+        offer = self._within_reach(lambda: self._offer_pose(person), person)
+        self._move_grasp_to(offer)
+
+    def _offer_pose(self, person: str) -> Pose:
         g = self._geometry(person)
         base = self._base_pose().position[:2]
         self.navigator.turn_to(float(np.arctan2(*(g.middle[:2] - base)[::-1])))
@@ -328,8 +356,7 @@ class HalSkills:
             point = base + toward * reach
             offer = Pose([point[0], point[1], self.config.handover_height], grasp.quaternion)
             if self._reachable(offer):
-                self._move_grasp_to(offer)
-                return
+                return offer
         raise SkillError(f"cannot hold the object out towards {person} with this grasp")
 
     def _release(self, *args: str) -> None:
@@ -343,3 +370,4 @@ class HalSkills:
         if self._reachable(back):
             self._slide_to(back)
         self._lower_arm()  # out of the camera's view (the carry pose holds the hand in front of it)
+        self.navigator.back_off(self.config.handover_step_back)  # room to see the person whole

@@ -133,8 +133,7 @@ class PerceivedWorld:
         if name not in self.memory:
             return
         now = self._gripper_point()
-        g, shift = self.memory[name], now - then
-        self.memory[name] = ObjectGeometry(g.centre + shift, g.low + shift, g.high + shift)
+        self.memory[name] = self.memory[name].shifted(now - then)
         self._held = (name, now)
 
     def _update(self, scene: PerceivedScene, frame: Frame) -> list[str]:

@@ -29,6 +29,7 @@ class ObjectGeometry:
     centre: np.ndarray
     low: np.ndarray
     high: np.ndarray
+    axis: np.ndarray | None = None  # unit horizontal direction the points spread most along
 
     @property
     def middle(self) -> np.ndarray:
@@ -41,7 +42,22 @@ class ObjectGeometry:
 
     @classmethod
     def from_points(cls, points: np.ndarray) -> ObjectGeometry:
-        return cls(points.mean(axis=0), points.min(axis=0), points.max(axis=0))
+        return cls(points.mean(axis=0), points.min(axis=0), points.max(axis=0), principal_axis(points))
+
+    def shifted(self, offset: np.ndarray) -> ObjectGeometry:
+        """The same object moved by `offset` (m, world frame)."""
+        return ObjectGeometry(self.centre + offset, self.low + offset, self.high + offset, self.axis)
+
+
+def principal_axis(points: np.ndarray) -> np.ndarray | None:
+    """The horizontal direction of largest spread of `points` (first principal component of
+    their x, y), or None for fewer than three points."""
+    if len(points) < 3:
+        return None
+    xy = points[:, :2] - points[:, :2].mean(axis=0)
+    _, vectors = np.linalg.eigh(xy.T @ xy)
+    axis = vectors[:, -1]
+    return np.r_[axis, 0.0] / np.linalg.norm(axis)
 
 
 def require_depth(frame: Frame) -> None:

@@ -6,16 +6,18 @@ from __future__ import annotations
 
 import torch
 
-from vigil.envs.visual_search import VisualSearchEnv
+from vigil.envs.visual_search import VisualSearchEnv, target_score
 
 from .baselines import Searcher
 
 
 class SearchService:
-    def __init__(self, env: VisualSearchEnv, searchers: list[Searcher], max_steps: int = 50) -> None:
+    def __init__(self, env: VisualSearchEnv, searchers: list[Searcher], max_steps: int = 50,
+                 confirm_frames: int = 3) -> None:
         if not searchers:
             raise ValueError("SearchService needs at least one searcher")
         self.env, self.searchers, self.max_steps = env, searchers, max_steps
+        self.confirm_frames = confirm_frames
         self.last_steps = 0
         self.last_searcher = ""
 
@@ -36,7 +38,7 @@ class SearchService:
         observation = self.env.begin_search(label)
         searcher.reset(self.env, 0)
         for step in range(self.max_steps + 1):
-            if bool(observation["success"]):
+            if bool(observation["success"]) and self._confirmed(label):
                 return True, step
             if step == self.max_steps:
                 break
@@ -46,3 +48,13 @@ class SearchService:
             )
             observation = self.env.step(observation)["next"]
         return False, self.max_steps
+
+    def _confirmed(self, label: str) -> bool:
+        """A detection that holds in most of a few more frames from the same view (a single
+        frame may be a false positive)."""
+        if self.confirm_frames == 0:
+            return True
+        threshold = self.env.config.success_threshold
+        hits = sum(target_score(self.env.detector.detect(self.env.robot.camera.read()), label) > threshold
+                   for _ in range(self.confirm_frames))
+        return 2 * hits > self.confirm_frames

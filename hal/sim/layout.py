@@ -101,6 +101,15 @@ def _region(support: str, index: int) -> Region:
     return region
 
 
+def _aligned(spec: ObjectSpec, region: Region) -> tuple[float, np.ndarray]:
+    """The yaw (up to a half turn) that lays the object's long side along the region's long
+    side, and the slack left for its centre."""
+    low, high = spec.bounds()
+    half = np.maximum(np.abs(low[:2]), np.abs(high[:2]))
+    along = (region.half_xy[0] >= region.half_xy[1]) == (half[0] >= half[1])
+    return (0.0 if along else np.pi / 2), np.asarray(region.half_xy) - (half if along else half[::-1])
+
+
 def _place_movable(
     rng: np.random.Generator, name: str, label: str, furniture: dict[str, Pose], placed: list[Placement]
 ) -> Placement | None:
@@ -110,14 +119,14 @@ def _place_movable(
     for _ in range(PLACEMENT_TRIES):
         support, index = supports[rng.integers(len(supports))]
         region = _region(support, index)
-        slack = np.asarray(region.half_xy) - (radius if index >= 0 else 0.0)
-        if index < 0:  # inside the toolbox: align with its long side so the tool fits
-            low, high = spec.bounds()
-            slack = np.asarray(region.half_xy) - np.maximum(np.abs(low[:2]), np.abs(high[:2]))
+        slack = np.asarray(region.half_xy) - radius
+        aligned = index < 0 or bool(np.any(slack <= 0))  # too long to turn freely: lay it lengthwise
+        if aligned:
+            base_yaw, slack = _aligned(spec, region)
         if np.any(slack <= 0):
             continue
         local_xy = np.asarray(region.center_xy) + rng.uniform(-slack, slack)
-        local_yaw = rng.choice([0.0, np.pi]) if index < 0 else rng.uniform(-np.pi, np.pi)
+        local_yaw = base_yaw + rng.choice([0.0, np.pi]) if aligned else rng.uniform(-np.pi, np.pi)
         local = Pose.from_xyz_rpy((*local_xy, region.bottom + 0.001), (0, 0, local_yaw))
         pose = furniture[support] @ local
         clear = all(
