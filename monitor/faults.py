@@ -31,7 +31,8 @@ class FaultConfig:
 
     def __post_init__(self) -> None:
         unknown = sorted(set(self.inject) - set(FAULTS))
-        check(not unknown, f"faults.inject: unknown fault(s) {', '.join(unknown)}; valid: {', '.join(FAULTS)}")
+        check(not unknown,
+              f"faults.inject: unknown fault(s) {', '.join(unknown)}; valid: {', '.join(FAULTS)}")
         check(0.0 <= self.detector_miss_rate <= 1.0, "detector_miss_rate must be in [0, 1]")
 
 

@@ -138,7 +138,8 @@ class ExecutionMonitor:
                 plan = self.planner.solve(*template.problem(goal, state))
             except PlanningError as exc:  # what is perceived leaves no way to the goal: look again
                 names = {a for atom in goal for a in atom[1:]}
-                self.log.emit("no_plan", subgoal=index, attempt=attempt, template=template.name, error=str(exc),
+                self.log.emit("no_plan", subgoal=index, attempt=attempt, template=template.name,
+                              error=str(exc),
                               state=sorted(a for a in state if names & set(a[1:])))
                 result.reason = str(exc)
                 self._search_goal_objects(goal)
@@ -246,7 +247,8 @@ class ExecutionMonitor:
         wanted = {a for a in expected if source_of(a) in checked}
         gone = {a for a in absent if source_of(a) in checked}
         given = any(a[0] == "holding" and a[1] == PERSON for a in wanted)  # the person took it: look at them
-        perceived = self.perception.perceive((PERSON,) if given else _attention(step)) | self.skills.robot_state()
+        attend = (PERSON,) if given else _attention(step)
+        perceived = self.perception.perceive(attend) | self.skills.robot_state()
         if search:
             for atom in sorted(a for a in wanted - perceived if a[0] == "found"):
                 found = self.searcher.search(atom[2])

@@ -51,7 +51,8 @@ def _event_rows(events: list[dict[str, Any]]) -> list[str]:
                         f"{verdict}</td><td>{detail}</td></tr>")
         elif kind in ("fault", "failure", "skill_error", "give_up"):
             text = {k: v for k, v in e.items() if k not in ("t", "event", "perceived")}
-            rows.append(f'<tr class="fault"><td>{kind}</td><td colspan="2">{html.escape(str(text))}</td></tr>')
+            rows.append(f'<tr class="fault"><td>{kind}</td>'
+                        f'<td colspan="2">{html.escape(str(text))}</td></tr>')
         elif kind in ("search", "subgoal_reached", "done"):
             text = {k: v for k, v in e.items() if k not in ("t", "event")}
             rows.append(f"<tr><td>{kind}</td><td colspan='2'>{html.escape(str(text))}</td></tr>")
@@ -62,7 +63,8 @@ def _snapshots(snapshots: list[dict[str, Any]], limit: int) -> list[str]:
     parts = []
     for snap in snapshots[:limit]:
         if snap["kind"] == "view":
-            caption = f"looking at {', '.join(snap['attend']) or 'ahead'}; saw {', '.join(snap['objects']) or '-'}"
+            caption = (f"looking at {', '.join(snap['attend']) or 'ahead'}; "
+                       f"saw {', '.join(snap['objects']) or '-'}")
             if snap["forgotten"]:
                 caption += f"; no longer there: {', '.join(snap['forgotten'])}"
             parts.append(f"<div>{_png(snap['rgb'], 240)}<br><small>{html.escape(caption)}</small></div>")
@@ -81,20 +83,24 @@ def _snapshots(snapshots: list[dict[str, Any]], limit: int) -> list[str]:
 def write_report(path: Path, record, max_images: int = 60) -> Path:
     """Write the HTML report of one run (a `RunRecord`)."""
     task, result = record.task, record.result
-    outcome = '<span class="ok">succeeded</span>' if result.success else f'<span class="bad">failed</span>: {html.escape(result.reason)}'
+    outcome = ('<span class="ok">succeeded</span>' if result.success
+               else f'<span class="bad">failed</span>: {html.escape(result.reason)}')
     goals = "".join(f"<li>{_atoms(sorted(g))}</li>" for g in task.subgoals)
     failures = "".join(
         f"<tr><td>{html.escape(' '.join(f.action))}</td><td>{f.phase}</td><td>{f.item or '-'}</td>"
         f"<td>{_atoms(sorted(f.expected))}</td><td>{'yes' if f.recovered else 'no'}</td></tr>"
         for f in result.failures
     )
-    page = f"""<!doctype html><html><head><meta charset="utf-8"><title>vigil run: {html.escape(task.kind)} {task.item}</title>
+    title = f"vigil run: {html.escape(task.kind)} {task.item}"
+    no_failures = "<tr><td colspan=5>none</td></tr>"
+    page = f"""<!doctype html><html><head><meta charset="utf-8"><title>{title}</title>
 <style>{STYLE}</style></head><body>
 <h1>{html.escape(task.kind.replace('_', ' '))} {html.escape(task.item)}</h1>
 <p>Seed {record.seed}; {record.duration_s:.1f} s; the task {outcome}.</p>
 <h2>Sub-goals</h2><ol>{goals}</ol>
 <h2>Failures and recoveries</h2>
-<table><tr><th>action</th><th>phase</th><th>object</th><th>expected</th><th>recovered</th></tr>{failures or '<tr><td colspan=5>none</td></tr>'}</table>
+<table><tr><th>action</th><th>phase</th><th>object</th><th>expected</th><th>recovered</th></tr>
+{failures or no_failures}</table>
 <h2>Execution</h2><table><tr><th>what</th><th>step</th><th>atoms</th></tr>{''.join(_event_rows(record.log.events))}</table>
 <h2>What the robot saw</h2>{''.join(_snapshots(record.snapshots, max_images))}
 </body></html>"""

@@ -65,13 +65,15 @@ class RunRecord:
     snapshots: list[dict] = field(default_factory=list)  # frames and mental maps for the report
 
 
-def search_service(robot: Robot, policy: str, max_steps: int, fallback: bool) -> tuple[SearchService, VisualSearchEnv]:
+def search_service(robot: Robot, policy: str, max_steps: int,
+                   fallback: bool) -> tuple[SearchService, VisualSearchEnv]:
     """The visual search the policy was trained for, over this robot; with `fallback`, a
     pan-tilt sweep takes over when the policy spends its budget."""
     state = load_checkpoint(Path(policy) if policy else DEFAULT_POLICY)
     config = from_dict(SearchConfig, state["config"])
     env_config: SearchEnvConfig = replace(config.env, {"mode": "eval"})
-    env = VisualSearchEnv(robot, SimDetector(env_config.detector), StaticScene(env_config.targets), env_config)
+    scene = StaticScene(env_config.targets)  # the monitor's searches leave the world as it is
+    env = VisualSearchEnv(robot, SimDetector(env_config.detector), scene, env_config)
     actor = build_actor(env, config.qnet)
     actor.load_state_dict(state["actor"])
     searchers = [GreedyQSearcher(actor.eval()), *([SweepSearcher()] if fallback else [])]
@@ -132,8 +134,9 @@ class RecordingSenses:
 
     def search(self, name: str) -> bool:
         found = self.service.search(name)
-        self.snapshots.append({"kind": "search", "object": name, "found": found, "by": self.service.last_searcher,
-                               "steps": self.service.last_steps, "mental_map": self.env.mental_map.stack().copy()})
+        self.snapshots.append({"kind": "search", "object": name, "found": found,
+                               "by": self.service.last_searcher, "steps": self.service.last_steps,
+                               "mental_map": self.env.mental_map.stack().copy()})
         return found
 
 

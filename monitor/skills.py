@@ -17,9 +17,9 @@ from vigil.hal.errors import UnreachablePoseError
 from vigil.hal.motions import side_grasp_pose, top_down_grasp_pose
 from vigil.perception.localisation import ObjectGeometry
 
+from .library import kind_of, type_of
 from .loop import SkillError
 from .navigation import NavigationConfig, Navigator
-from .library import kind_of, type_of
 from .planner import Atom, Step
 from .tasks import ROBOT
 
@@ -35,7 +35,7 @@ class WorldModel(Protocol):
 @dataclass(frozen=True)
 class SkillConfig:
     carry_position: tuple[float, float, float] = (0.35, 0.0, 1.0)  # m, base frame: the raised hand
-    carry_tolerance: float = 0.03  # m from carry_position within which the arm counts as raised
+    carry_tolerance: float = 0.05  # m from carry_position within which the arm counts as raised
     ik_seed: tuple[float, ...] = (0.0, -0.2, 1.6, 0.0, 1.2, 0.0)  # joints, elbow up, for reach checks
     approach_height: float = 0.10  # m above a release point before moving onto it
     approach_heights: tuple[float, ...] = (0.10, 0.06, 0.03)  # m above a top-down grasp, tried in order
@@ -43,7 +43,7 @@ class SkillConfig:
     handover_step_back: float = 0.4  # m the base backs off after a hand-over
     retract: float = 0.15  # m the hand draws back along its approach after letting go
     reach_tolerance: float = 0.01  # m between the grasp centre and its world target
-    reach_corrections: int = 2  # re-commands when the base moved under the arm
+    reach_corrections: int = 4  # re-commands when the base moved under the arm
     slide_step: float = 0.03  # m between the waypoints of a straight-line hand motion
     side_entry_height: float = 0.15  # m above the side grasp's start, passed through on the way
     side_grasp_height: float = 0.08  # m; objects at least this tall are grasped from the side
@@ -53,9 +53,10 @@ class SkillConfig:
     handover_height: float = 1.05  # m, the person's hand
     handover_reach: float = 0.55  # m from the base's centre towards the person, at most
     handover_clearance: float = 0.05  # m kept between the offered object and the person's extent
-    floor_standoff: float = 0.22  # m between the base front and an object on the floor (arm room)
+    floor_standoff: float = 0.33  # m from the base front to an object on the floor: in view, in reach
     person_standoff: float = 0.3  # m between the base's front and the person (room for the arm)
-    leave_distance: float = 0.6  # m backed off when leaving an object
+    leave_distance: float = 0.6  # m backed off when leaving an object of unknown extent
+    leave_clearance: float = 0.85  # m from the base's centre to what it leaves (beyond CloseTo)
     open_fraction: float = 0.8  # of the gripper's opening above which the hand counts as open
     navigation: NavigationConfig = field(default_factory=NavigationConfig)
     search_steps: ActionSteps = field(default_factory=ActionSteps)
@@ -138,7 +139,8 @@ class HalSkills:
         arm's motion (closed on odometry)."""
         for _ in range(self.config.reach_corrections + 1):
             self.robot.arm.move_joints(self._nearest_solution(self._base_pose().inverse() @ world_pose))
-            if np.linalg.norm(self._current_grasp().position - world_pose.position) < self.config.reach_tolerance:
+            error = np.linalg.norm(self._current_grasp().position - world_pose.position)
+            if error < self.config.reach_tolerance:
                 return
 
     def _nearest_solution(self, pose: Pose) -> np.ndarray:
@@ -190,17 +192,19 @@ class HalSkills:
         self.navigator.stand_off(g.low, g.high, focus.centre if on_it else None, standoff)
 
     def _leave(self, name: str) -> None:
-        """Move `leave_distance` away from the nearest point of `name`'s extent."""
+        """Move out to `leave_clearance` from the nearest point of `name`'s extent (backing off
+        `leave_distance` when there is no extent to move away from)."""
         g = self.world.geometry(name) if type_of(name) != "floor" else None
         if g is None:
             self.navigator.back_off(self.config.leave_distance)
             return
         robot = self._base_pose().position[:2]
-        away = robot - np.clip(robot, g.low[:2], g.high[:2])
+        nearest = np.clip(robot, g.low[:2], g.high[:2])
+        away = robot - nearest
         if np.linalg.norm(away) < 1e-3:
             self.navigator.back_off(self.config.leave_distance)
             return
-        target = robot + away / np.linalg.norm(away) * self.config.leave_distance
+        target = nearest + away / np.linalg.norm(away) * self.config.leave_clearance
         self.navigator.drive_to(float(target[0]), float(target[1]))
 
     def _rise_arm(self) -> None:
@@ -272,7 +276,8 @@ class HalSkills:
                 above = self._above(grasp, height)
                 if self._reachable(above):
                     return grasp, above
-        raise SkillError(f"no top-down grasp of the object at {np.round(g.centre, 2).tolist()} is within reach")
+        where = np.round(g.centre, 2).tolist()
+        raise SkillError(f"no top-down grasp of the object at {where} is within reach")
 
     def _within_reach(self, plan, support: str):
         """`plan()` (a grasp or release pose search), after standing off `support` again when

@@ -19,7 +19,7 @@ from vigil.hal import Robot
 from vigil.hal.motions import look_at
 from vigil.hal.types import Frame
 from vigil.perception.localisation import ObjectGeometry
-from vigil.perception.pipeline import Perception, PerceivedScene
+from vigil.perception.pipeline import PerceivedScene, Perception
 from vigil.perception.relations import FLOOR, RelationScene, SceneObject, Viewpoint, gap
 from vigil.perception.state import perceived_state
 
@@ -40,7 +40,9 @@ class WorldModelConfig:
     close_distance: float = 0.35  # m between the base's footprint and an extent for CloseTo
     base_half_size: tuple[float, float] = (0.225, 0.19)  # m, the base's footprint (half length, width)
     lid_open_height: float = 0.22  # m; a toolbox extent taller than this has its lid up
-    person_holding_distance: float = 0.15  # m between an object and the person for Holding
+    floor_inference_height: float = 0.3  # m; a free object lower than this lies on the floor
+    person_holding_distance: float = 0.45  # m from the person's seen extent (their arm's reach) to
+    # an object in mid-air, resting on nothing and not in the robot's hand, for Holding
     forget_unseen: bool = True
     visible_margin: int = 10  # pixels from the border within which an object counts as in view
     occlusion_margin: float = 0.15  # m nearer than an object at which a surface hides it
@@ -103,8 +105,9 @@ class PerceivedWorld:
         if not self.robot.arm.gripper_state().holding:  # the hand must feel what the eye sees in it
             atoms -= {a for a in atoms if a[0] == "holding"}
         held_by_robot = {a[2] for a in atoms if a[0] == "holding"}
+        atoms |= self._on_floor_by_elimination(held_by_robot, atoms)
         atoms |= self._person_holding(held_by_robot, atoms)
-        atoms |= {a for a in self._robot_close_to(atoms) if a[2] not in held_by_robot}  # in the hand, not nearby
+        atoms |= {a for a in self._robot_close_to(atoms) if a[2] not in held_by_robot}  # in hand, not near
         toolbox = self.memory.get(TOOLBOX)
         if toolbox is not None and toolbox.size[2] > self.config.lid_open_height:
             atoms.add(("lid_open", TOOLBOX))
@@ -157,6 +160,14 @@ class PerceivedWorld:
         measured = float(frame.depth[int(v), int(u)])
         return measured <= 0 or measured >= depth - self.config.occlusion_margin
 
+    def _on_floor_by_elimination(self, held_by_robot: set[str], atoms: set[Atom]) -> set[Atom]:
+        """An object low in the room that rests on nothing perceived lies on the floor (its
+        bottom is often out of view when it lies near the base)."""
+        resting = {a[1] for a in atoms if a[0] in ("on", "inside")} | held_by_robot
+        return {("on", n, FLOOR) for n, g in self.memory.items()
+                if kind_of(n) == "item" and n not in resting
+                and g.low[2] < self.config.floor_inference_height}
+
     def _person_holding(self, held_by_robot: set[str], atoms: set[Atom]) -> set[Atom]:
         person = self.memory.get(PERSON)
         if person is None:
@@ -164,6 +175,7 @@ class PerceivedWorld:
         resting = {a[1] for a in atoms if a[0] in ("on", "inside")}
         return {("holding", PERSON, n) for n, g in self.memory.items()
                 if kind_of(n) == "item" and n not in held_by_robot | resting
+                and g.low[2] >= self.config.floor_inference_height
                 and gap(g, person) <= self.config.person_holding_distance}
 
     def _robot_close_to(self, atoms: set[Atom]) -> set[Atom]:

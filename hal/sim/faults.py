@@ -58,7 +58,8 @@ def move_person(world: SimWorld, distance: float, rng: np.random.Generator) -> P
         pose = start @ Pose((0.0, sign * distance, 0.0))
         x, y = pose.position[:2]
         clear = all(
-            np.hypot(x - p.position[0], y - p.position[1]) > radius + SPECS[n.rsplit("_", 1)[0]].footprint_radius()
+            np.hypot(x - p.position[0], y - p.position[1])
+            > radius + SPECS[n.rsplit("_", 1)[0]].footprint_radius()
             for n, p in world.layout.furniture.items() if n != "person_0"
         ) and np.hypot(x - world.base_pose().position[0], y - world.base_pose().position[1]) > radius + 0.5
         if abs(x) < half_room and abs(y) < half_room and clear:

@@ -55,4 +55,5 @@ def seed_with(layout: LayoutConfig, label: str, supports: tuple[str, ...], start
     for seed in range(start, start + 10_000):
         if any(p.label == label and p.support in supports for p in sample_layout(seed, layout).movables):
             return seed
-    raise ValueError(f"no layout from seed {start} puts a {label} on {' or '.join(supports)}: check sim.layout")
+    places = " or ".join(supports)
+    raise ValueError(f"no layout from seed {start} puts a {label} on {places}: check sim.layout")

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
 
 from vigil.monitor import experiment
@@ -53,10 +54,8 @@ def test_a_killed_experiment_resumes_where_it_stopped(tmp_path, monkeypatch):
 
     monkeypatch.setattr(experiment, "run_trial", fake_trial)
     path = tmp_path / "runs.json"
-    try:
+    with contextlib.suppress(RuntimeError):
         experiment.run_protocol(RunConfig(), 1, path)
-    except RuntimeError:
-        pass
     assert len(json.loads(path.read_text())) == 2
     calls.clear()
     rows = experiment.run_protocol(RunConfig(), 1, path)

@@ -18,7 +18,8 @@ def test_report_shows_plans_checks_failures_and_images(tmp_path):
     log.emit("plan", subgoal=0, attempt=0, template="fetch_from_surface",
              actions=[["approach", ROBOT, "table_0"]], planning_ms=12.5)
     log.emit("postcondition_check", action=["approach", ROBOT, "table_0"],
-             expected=[("close_to", ROBOT, "table_0")], missing=[("close_to", ROBOT, "table_0")], lingering=[])
+             expected=[("close_to", ROBOT, "table_0")], missing=[("close_to", ROBOT, "table_0")],
+             lingering=[])
     log.emit("fault", fault="drop", item="cup_0")
     failure = Failure(("approach", ROBOT, "table_0"), None, "postcondition",
                       frozenset({("close_to", ROBOT, "table_0")}), frozenset(), recovered=True)

@@ -15,7 +15,8 @@ from .overrides import add_set_argument, parse_overrides
 def register(subparsers) -> None:
     parser = subparsers.add_parser("experiment", help="whole-framework experiments", description=__doc__)
     kinds = parser.add_subparsers(dest="experiment", metavar="EXPERIMENT", required=True)
-    tasks = kinds.add_parser("tasks", help="the paper's task protocol with faults injected", description=__doc__)
+    tasks = kinds.add_parser("tasks", help="the paper's task protocol with faults injected",
+                             description=__doc__)
     tasks.add_argument("--runs", type=int, default=35, help="seeded runs per task (the paper: 35)")
     tasks.add_argument("--config", default="tasks/default", help="run config name or YAML path")
     tasks.add_argument("--workers", type=int, default=1, help="runs in parallel, one process each")

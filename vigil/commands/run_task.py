@@ -18,9 +18,11 @@ def register(subparsers) -> None:
 
     parser = subparsers.add_parser("run-task", help="run a task under the execution monitor",
                                    description=__doc__)
-    parser.add_argument("task", nargs="?", default=DEFAULT_TASK, help=f"the task in words (default: {DEFAULT_TASK!r})")
+    parser.add_argument("task", nargs="?", default=DEFAULT_TASK,
+                        help=f"the task in words (default: {DEFAULT_TASK!r})")
     parser.add_argument("--config", default="tasks/main", help="run config name or YAML path")
-    parser.add_argument("--seed", type=int, default=None, help="first layout seed to try (default: the config's)")
+    parser.add_argument("--seed", type=int, default=None,
+                        help="first layout seed to try (default: the config's)")
     parser.add_argument("--out", type=Path, default=DEFAULT_OUT, help="output folder")
     add_set_argument(parser)
     parser.set_defaults(func=run)
