@@ -10,6 +10,7 @@ from dataclasses import dataclass, field
 from typing import Protocol
 
 from vigil.config import check
+from vigil.hal.errors import HardwareError
 from vigil.perception.relations import FLOOR
 
 from .belief import belief, source_of
@@ -117,7 +118,7 @@ class ExecutionMonitor:
                     self.skills.stop()
                     self.log.emit("give_up", subgoal=index, reason=result.reason)
                     return result
-        except PlanningError as exc:
+        except (PlanningError, HardwareError) as exc:  # nothing left to plan with, or a device fault
             self.skills.stop()
             result.reason = str(exc)
             self.log.emit("give_up", reason=result.reason)
@@ -172,8 +173,7 @@ class ExecutionMonitor:
 
     def _search_goal_objects(self, goal: frozenset[Atom]) -> None:
         for name in _searchable(a for atom in goal for a in atom[1:]):
-            found = self.searcher.search(name)
-            self.log.emit("search", object=name, reason="no_plan", found=found)
+            self._search(name, "no_plan")
 
     def _find_goal_objects(self, goal: frozenset[Atom], state: frozenset[Atom]) -> frozenset[Atom]:
         """Search for the sub-goal's objects that are not Found, so planning starts from where
@@ -181,8 +181,7 @@ class ExecutionMonitor:
         names = [n for n in _searchable(a for atom in goal for a in atom[1:]) if kind_of(n) != "person"]
         missing = [n for n in names if ("found", ROBOT, n) not in state]
         for name in missing:
-            found = self.searcher.search(name)
-            self.log.emit("search", object=name, reason="subgoal", found=found)
+            self._search(name, "subgoal")
         return self.belief() if missing else state
 
     def _execute(self, steps: tuple[Step, ...]) -> Failure | None:
@@ -201,7 +200,7 @@ class ExecutionMonitor:
                 return failure
             self.log.emit("action", action=list(step.action))
             if step.name == "localize":  # finding an object is the visual search's job
-                self.searcher.search(step.action[2])
+                self._search(step.action[2], "localize")
                 failure = self._check(step, step.adds, "postcondition", search=False)
                 if failure:
                     return failure
@@ -251,8 +250,7 @@ class ExecutionMonitor:
         perceived = self.perception.perceive(attend) | self.skills.robot_state()
         if search:
             for atom in sorted(a for a in wanted - perceived if a[0] == "found"):
-                found = self.searcher.search(atom[2])
-                self.log.emit("search", object=atom[2], reason=phase, found=found)
+                self._search(atom[2], phase)
                 perceived = self.perception.perceive() | self.skills.robot_state()
         missing, lingering = wanted - perceived, gone & perceived
         self.log.emit(
@@ -282,8 +280,17 @@ class ExecutionMonitor:
         self.in_progress = frozenset()
         if self.config.search_on_failure:
             for name in _searchable(failure.action[1:]):
-                found = self.searcher.search(name)
-                self.log.emit("search", object=name, reason="recovery", found=found)
+                self._search(name, "recovery")
+
+    def _search(self, name: str, reason: str) -> bool:
+        """Run the visual search for `name`; a device fault during it counts as not found."""
+        try:
+            found = self.searcher.search(name)
+        except HardwareError as exc:
+            self.log.emit("search", object=name, reason=reason, found=False, error=str(exc))
+            return False
+        self.log.emit("search", object=name, reason=reason, found=found)
+        return found
 
     def _mark_recovered(self, result: MonitorResult) -> None:
         for failure in result.failures:

@@ -1,5 +1,6 @@
-"""Classical planning for sub-goals: a real PDDL planner (Fast Downward through Unified
-Planning), then progression of the plan to get the intermediate states S_P, and validation."""
+"""Classical planning for sub-goals: a real PDDL planner (Fast Downward, called directly or
+through Unified Planning), then progression of the plan to get the intermediate states S_P,
+and validation that they reach the goal."""
 
 from __future__ import annotations
 
@@ -7,6 +8,8 @@ import time
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
+
+from .fast_downward import FastDownward, FastDownwardError
 
 Atom = tuple[str, ...]  # ("on", "cup_0", "table_0"): predicate, then arguments
 GroundAction = tuple[str, ...]  # ("grasp_start", "robot", "cup_0", "table_0")
@@ -83,13 +86,16 @@ def _up():
 
 
 class Planner:
-    """Fast Downward through Unified Planning. The domain is parsed once; each problem is built
-    on it through UP's API (no PDDL parsing per call) and solved once per distinct problem."""
+    """A PDDL planner for sub-goals. `engine` "downward" (the default) calls Fast Downward
+    directly; any other name is a Unified Planning engine ("fast-downward", "pyperplan", ...),
+    to which each problem is given built through UP's API on the domain parsed once. Each
+    distinct problem is solved once."""
 
-    def __init__(self, domain: Path = DOMAIN, engine: str = "fast-downward", cache_size: int = 256) -> None:
+    def __init__(self, domain: Path = DOMAIN, engine: str = "downward", cache_size: int = 256) -> None:
         if not Path(domain).is_file():
             raise PlanningError(f"PDDL domain not found: {domain}")
-        self.domain_text = Path(domain).read_text()
+        self.domain_path = Path(domain)
+        self.domain_text = self.domain_path.read_text()
         self.engine = engine
         self.cache_size = cache_size
         self._domain = None
@@ -141,10 +147,14 @@ class Planner:
         key = problem_text(objects, init, goal)
         actions = self._solutions.get(key)
         if actions is None:
-            actions = self._plan(self.build(objects, init, goal))
-            if len(self._solutions) >= self.cache_size:
-                self._solutions.pop(next(iter(self._solutions)))
-            self._solutions[key] = actions
+            if self.engine == "downward":
+                actions = self._plan(key)
+            else:
+                actions = self._plan_up(self.build(objects, init, goal))
+            if self.cache_size > 0:
+                if len(self._solutions) >= self.cache_size:
+                    self._solutions.pop(next(iter(self._solutions)))
+                self._solutions[key] = actions
         steps = ground(self.domain, actions)
         states = progress(frozenset(init), steps)
         missing = sorted(goal - states[-1])
@@ -154,8 +164,21 @@ class Planner:
             )
         return Plan(frozenset(init), steps, states, 1000.0 * (time.perf_counter() - start))
 
-    def _plan(self, problem) -> tuple[GroundAction, ...]:
-        """Solve with the engine; the plan is then checked by progression against the goal."""
+    def _plan(self, problem: str) -> tuple[GroundAction, ...]:
+        """Solve the PDDL text with Fast Downward; the plan is then checked by progression."""
+        _ = self.domain  # a malformed domain is reported as such, not as a planner failure
+        try:
+            actions = FastDownward().solve(self.domain_path, problem)
+        except FastDownwardError as exc:
+            raise PlanningError(f"the planner failed: {exc}") from None
+        except Exception as exc:  # the translator's parser on a malformed problem
+            raise PlanningError(f"malformed problem: {exc}") from None
+        if actions is None:
+            raise PlanningError("no plan reaches the goal from this state (unsolvable)")
+        return actions
+
+    def _plan_up(self, problem) -> tuple[GroundAction, ...]:
+        """Solve with the UP engine; the plan is then checked by progression against the goal."""
         _, oneshot, _ = _up()
         with oneshot(name=self.engine) as planner:
             result = planner.solve(problem)

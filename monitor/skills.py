@@ -34,9 +34,10 @@ class WorldModel(Protocol):
 
 @dataclass(frozen=True)
 class SkillConfig:
-    carry_position: tuple[float, float, float] = (0.35, 0.0, 1.0)  # m, base frame: the raised hand
-    carry_tolerance: float = 0.05  # m from carry_position within which the arm counts as raised
-    ik_seed: tuple[float, ...] = (0.0, -0.2, 1.6, 0.0, 1.2, 0.0)  # joints, elbow up, for reach checks
+    carry_position: tuple[float, float, float] = (0.35, 0.0, 1.0)  # m, base frame: a raised holding hand
+    carry_tolerance: float = 0.05  # m from carry_position within which a holding arm counts as raised
+    carry_joint_tolerance: float = 0.05  # rad from carry_joints within which an empty arm counts as raised
+    carry_joints: tuple[float, ...] = (0.0, -0.2, 1.6, 0.0, 1.2, 0.0)  # raised empty arm; reach checks' seed
     approach_height: float = 0.10  # m above a release point before moving onto it
     approach_heights: tuple[float, ...] = (0.10, 0.06, 0.03)  # m above a top-down grasp, tried in order
     side_approach_distances: tuple[float, ...] = (0.15, 0.10, 0.06)  # m back from a side grasp
@@ -45,10 +46,13 @@ class SkillConfig:
     reach_tolerance: float = 0.01  # m between the grasp centre and its world target
     reach_corrections: int = 4  # re-commands when the base moved under the arm
     slide_step: float = 0.03  # m between the waypoints of a straight-line hand motion
-    side_entry_height: float = 0.15  # m above the side grasp's start, passed through on the way
+    side_entry_back: float = 0.15  # m behind the side grasp's start, passed through on the way
     side_grasp_height: float = 0.08  # m; objects at least this tall are grasped from the side
     side_grasp_min_bottom: float = 0.3  # m; lower objects (on the floor) are grasped from above
-    lift: float = 0.10  # m
+    lift: float = 0.10  # m (the lift action)
+    lift_clearance: float = 0.04  # m lifted off the support at the end of a grasp
+    withdraw: float = 0.2  # m the object is drawn back towards the base after a grasp
+    reposition_steps: tuple[float, ...] = (0.0,)  # m further back, per re-approach when out of reach
     release_clearance: float = 0.02  # m between an object's bottom and its support when released
     handover_height: float = 1.05  # m, the person's hand
     handover_reach: float = 0.55  # m from the base's centre towards the person, at most
@@ -62,7 +66,7 @@ class SkillConfig:
     search_steps: ActionSteps = field(default_factory=ActionSteps)
 
     def __post_init__(self) -> None:
-        check(len(self.ik_seed) == 6, "ik_seed: need 6 values")
+        check(len(self.carry_joints) == 6, "carry_joints: need 6 values")
 
 
 class HalSkills:
@@ -116,13 +120,21 @@ class HalSkills:
         wide = gripper.opening >= self.config.open_fraction * self.robot.arm.gripper_config.max_opening
         if wide and not gripper.holding:
             atoms.add(("hand_open", ROBOT))
-        hand = self.robot.arm.end_effector_pose().position
-        if np.linalg.norm(hand - np.asarray(self.config.carry_position)) < self.config.carry_tolerance:
+        if self._raised(gripper.holding):
             atoms.add(("arm_raised", ROBOT))
         return frozenset(atoms)
 
     def stop(self) -> None:
         self.robot.estop()
+
+    def _raised(self, holding: bool) -> bool:
+        """An empty arm in the raised joint pose, or a holding hand up at the carry position."""
+        c = self.config
+        if holding:
+            hand = self.robot.arm.end_effector_pose().position
+            return bool(np.linalg.norm(hand - np.asarray(self.config.carry_position)) < c.carry_tolerance)
+        joints = self.robot.arm.joint_positions()
+        return bool(np.max(np.abs(joints - np.asarray(c.carry_joints))) < c.carry_joint_tolerance)
 
     # -- helpers ---------------------------------------------------------------------------
     def _geometry(self, name: str) -> ObjectGeometry:
@@ -174,22 +186,23 @@ class HalSkills:
         return self._base_pose() @ self.robot.arm.end_effector_pose()
 
     # -- skills ------------------------------------------------------------------------------
-    def _approach(self, name: str) -> None:
+    def _approach(self, name: str, extra: float = 0.0) -> None:
         """Stand off `name`, level with the object of the task resting on it if there is one;
         for the floor, stand off the object of the task lying on it."""
         if type_of(name) == "floor":
             g = self._geometry(self.focus) if self.focus else None
             if g is None:
                 raise SkillError("approaching the floor needs the object of the task located on it")
-            self.navigator.stand_off(g.low, g.high, None, self.config.floor_standoff)
+            self.navigator.stand_off(g.low, g.high, None, self.config.floor_standoff + extra)
             return
         g = self._geometry(name)
         focus = self.world.geometry(self.focus) if self.focus else None
         on_it = focus is not None and bool(
             np.all(focus.centre[:2] >= g.low[:2]) and np.all(focus.centre[:2] <= g.high[:2])
         )
-        standoff = self.config.person_standoff if kind_of(name) == "person" else None
-        self.navigator.stand_off(g.low, g.high, focus.centre if on_it else None, standoff)
+        person = kind_of(name) == "person"
+        standoff = self.config.person_standoff if person else self.navigator.config.standoff
+        self.navigator.stand_off(g.low, g.high, focus.centre if on_it else None, standoff + extra)
 
     def _leave(self, name: str) -> None:
         """Move out to `leave_clearance` from the nearest point of `name`'s extent (backing off
@@ -208,7 +221,11 @@ class HalSkills:
         self.navigator.drive_to(float(target[0]), float(target[1]))
 
     def _rise_arm(self) -> None:
-        """Bring the hand up in front of the camera, keeping its orientation (and what it holds)."""
+        """Raise the arm: an empty hand to the raised joint pose (elbow up, clear of the
+        workspace); a holding hand up in front of the camera, keeping its orientation."""
+        if not self.robot.arm.gripper_state().holding:
+            self.robot.arm.move_joints(self.config.carry_joints)
+            return
         hand = self.robot.arm.end_effector_pose()
         self._move_grasp_to(self._base_pose() @ Pose(self.config.carry_position, hand.quaternion))
 
@@ -224,7 +241,7 @@ class HalSkills:
     def _reachable(self, world_pose: Pose) -> bool:
         try:
             self.robot.arm.inverse_kinematics(self._base_pose().inverse() @ world_pose,
-                                              np.asarray(self.config.ik_seed))
+                                              np.asarray(self.config.carry_joints))
         except UnreachablePoseError:
             return False
         return True
@@ -246,12 +263,7 @@ class HalSkills:
     def _side_grasp(self, g: ObjectGeometry) -> tuple[Pose, Pose]:
         """Half-way up the object, at its estimated centre: the camera sees only its near side,
         so the seen extent is deepened to the object's width across the view (round objects)."""
-        toward = g.middle[:2] - self._base_pose().position[:2]
-        toward /= max(1e-6, float(np.linalg.norm(toward)))
-        across = np.array([-toward[1], toward[0]])
-        corners = np.array([[x, y] for x in (g.low[0], g.high[0]) for y in (g.low[1], g.high[1])])
-        depth, width = np.ptp(corners @ toward), np.ptp(corners @ across)
-        centre = g.middle[:2] + toward * max(0.0, width - depth) / 2
+        centre, toward = self._seen_centre(g)
         grasp = side_grasp_pose(np.r_[centre, 0.0], float(g.low[2] + g.size[2] / 2), toward)
         if self._reachable(grasp):
             for back in self.config.side_approach_distances:
@@ -260,13 +272,26 @@ class HalSkills:
                     return grasp, before
         raise SkillError(f"no side grasp of the object at {np.round(g.middle, 2).tolist()} is within reach")
 
+    def _seen_centre(self, g: ObjectGeometry) -> tuple[np.ndarray, np.ndarray]:
+        """The centre (x, y) of a round object seen from the base, and the direction towards
+        it: the camera sees only the near side, so the seen extent is deepened to the
+        object's width across the view."""
+        toward = g.middle[:2] - self._base_pose().position[:2]
+        toward /= max(1e-6, float(np.linalg.norm(toward)))
+        across = np.array([-toward[1], toward[0]])
+        corners = np.array([[x, y] for x in (g.low[0], g.high[0]) for y in (g.low[1], g.high[1])])
+        depth, width = np.ptp(corners @ toward), np.ptp(corners @ across)
+        return g.middle[:2] + toward * max(0.0, width - depth) / 2, toward
+
     def _top_down_grasp(self, g: ObjectGeometry) -> tuple[Pose, Pose]:
         """As high on the object as the arm allows, approached from as high as it allows."""
         if g.axis is not None:  # close across the object's long side
             closing = np.array([-g.axis[1], g.axis[0]])
         else:
             closing = np.array([1.0, 0.0]) if g.size[0] <= g.size[1] else np.array([0.0, 1.0])
-        top = top_down_grasp_pose(g.centre, float(g.low[2]), float(g.high[2]), closing)
+        standing = g.size[2] >= self.config.side_grasp_height and g.size[2] >= 0.8 * max(g.size[:2])
+        centre = np.r_[self._seen_centre(g)[0], g.centre[2]] if standing else g.centre
+        top = top_down_grasp_pose(centre, float(g.low[2]), float(g.high[2]), closing)
         lowest = float(g.low[2] + g.size[2] / 2)
         for drop in np.arange(0.0, max(0.0, float(top.position[2]) - lowest) + 1e-6, 0.02):
             grasp = self._above(top, -float(drop))
@@ -280,21 +305,27 @@ class HalSkills:
         raise SkillError(f"no top-down grasp of the object at {where} is within reach")
 
     def _within_reach(self, plan, support: str):
-        """`plan()` (a grasp or release pose search), after standing off `support` again when
-        what it needs is out of the arm's reach from where the base is."""
+        """`plan()` (a grasp or release pose search), after standing off `support` again, each
+        time a little further back, when what it needs is out of the arm's reach."""
         try:
             return plan()
-        except SkillError:
-            self._approach(support)
-            return plan()
+        except SkillError as exc:
+            error = exc
+        for extra in self.config.reposition_steps:
+            self._approach(support, extra)
+            try:
+                return plan()
+            except SkillError as exc:
+                error = exc
+        raise error
 
     def _reach_and_close(self, item: str, support: str) -> None:
         grasp, above = self._within_reach(lambda: self._grasp_and_approach(self._geometry(item)), support)
         g = self._geometry(item)
         self.robot.arm.open_gripper()
-        entry = self._above(above, self.config.side_entry_height)
+        entry = Pose(above.position - self.config.side_entry_back * above.rotation[:, 2], above.quaternion)
         try:
-            if self._upright(g):  # come down to the side of the object, away from it, then in
+            if self._upright(g):  # line up level with the object, further out, then come in
                 if self._reachable(entry):
                     self._move_grasp_to(entry)
             else:
@@ -320,7 +351,17 @@ class HalSkills:
         self._slide_to(self._above(self._current_grasp(), self.config.lift))
 
     def _lift_and_carry(self, item: str, *rest: str) -> None:
-        self._lift(item)
+        """Lift the object clear of its support, draw it back towards the base (out of a shelf)
+        and bring it up in front of the camera."""
+        self._slide_to(self._above(self._current_grasp(), self.config.lift_clearance))
+        grasp = self._current_grasp()
+        back = self._base_pose().position - grasp.position
+        back[2] = 0.0
+        distance = min(self.config.withdraw, max(0.0, float(np.linalg.norm(back)) - 0.3))
+        if distance > 0:
+            withdrawn = Pose(grasp.position + distance * back / np.linalg.norm(back), grasp.quaternion)
+            if self._reachable(withdrawn):
+                self._slide_to(withdrawn)
         self._rise_arm()
 
     def _release_pose(self, item: str, support: str) -> Pose:

@@ -10,12 +10,14 @@ the memory and named as in the PDDL domain.
 
 from __future__ import annotations
 
+import contextlib
 from dataclasses import dataclass, field, replace
 
 import numpy as np
 
 from vigil.config import check
 from vigil.hal import Robot
+from vigil.hal.errors import DeviceTimeoutError
 from vigil.hal.motions import look_at
 from vigil.hal.types import Frame
 from vigil.perception.localisation import ObjectGeometry
@@ -126,7 +128,8 @@ class PerceivedWorld:
         points = [self._gripper_point() if n == ROBOT else self.memory[n].middle
                   for n in attend if n == ROBOT or n in self.memory]
         if points:
-            look_at(self.robot, np.mean(points, axis=0))
+            with contextlib.suppress(DeviceTimeoutError):  # a blocked head looks from where it is
+                look_at(self.robot, np.mean(points, axis=0))
 
     def _follow_hand(self) -> None:
         """Move the remembered extent of what the hand holds by the hand's motion since."""

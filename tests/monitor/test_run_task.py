@@ -18,7 +18,9 @@ def test_main_job_recovers_from_the_drop_and_writes_its_report(tmp_path, capsys)
     assert detected and all(f["recovered"] for f in summary["failures"])
     events = [json.loads(line) for line in (tmp_path / "events.jsonl").read_text().splitlines()]
     kinds = [e["event"] for e in events]
-    assert kinds.index("fault") < kinds.index("failure") < len(kinds) - 1 and kinds[-1] == "done"
+    dropped = kinds.index("fault")
+    noticed = [e for e in events[dropped:] if e["event"] == "failure" and e["item"] == "spray_bottle_0"]
+    assert noticed and kinds[-1] == "done"  # the monitor saw the bottle was gone, and finished
     assert any(e["event"] == "search" and e["reason"] == "recovery" for e in events)
     page = (tmp_path / "report.html").read_text()
     assert "spray_bottle_0" in page and "data:image/png;base64," in page

@@ -27,7 +27,9 @@ class GroundTruthGeometry:
             [[x, y, z] for x in (low[0], high[0]) for y in (low[1], high[1]) for z in (low[2], high[2])]
         )
         points = obj.pose.apply(corners)
-        return ObjectGeometry(points.mean(axis=0), points.min(axis=0), points.max(axis=0))
+        long_side = obj.pose.rotation[:, int(np.argmax((high - low)[:2]))]
+        axis = np.r_[long_side[:2], 0.0] / np.linalg.norm(long_side[:2])
+        return ObjectGeometry(points.mean(axis=0), points.min(axis=0), points.max(axis=0), axis)
 
 
 def _step(name: str, *args: str) -> Step:

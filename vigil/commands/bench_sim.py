@@ -1,4 +1,5 @@
-"""`vigil bench hal-sim` and `vigil bench search-env`: simulation throughput benchmarks."""
+"""`vigil bench hal-sim`, `vigil bench search-env` and `vigil bench planning`: throughput and
+timing benchmarks."""
 
 from __future__ import annotations
 
@@ -10,6 +11,7 @@ from .bench import bench_subparsers
 BENCHMARKS = {
     "hal-sim": ("hal_sim", "HAL step rate and frame capture time per resolution"),
     "search-env": ("search_env", "visual-search environment steps per second"),
+    "planning": ("planning", "planning time per sub-goal, Fast Downward direct and through UP"),
 }
 
 
