@@ -77,6 +77,11 @@ def _primary_objects(step: Step) -> list[str]:
     return [a for a in step.action[1:] if kind_of(a) != "robot"]
 
 
+def _objects_of(atoms: frozenset[Atom]) -> set[str]:
+    """Every object the atoms name."""
+    return {a for atom in atoms for a in atom[1:]}
+
+
 def _searchable(names) -> list[str]:
     """Objects a visual search can look for: not the robot, not the floor (always in view)."""
     return sorted(n for n in set(names) if kind_of(n) != "robot" and n != FLOOR)
@@ -138,7 +143,7 @@ class ExecutionMonitor:
             try:
                 plan = self.planner.solve(*template.problem(goal, state))
             except PlanningError as exc:  # what is perceived leaves no way to the goal: look again
-                names = {a for atom in goal for a in atom[1:]}
+                names = _objects_of(goal)
                 self.log.emit("no_plan", subgoal=index, attempt=attempt, template=template.name,
                               error=str(exc),
                               state=sorted(a for a in state if names & set(a[1:])))
@@ -172,13 +177,13 @@ class ExecutionMonitor:
         return False
 
     def _search_goal_objects(self, goal: frozenset[Atom]) -> None:
-        for name in _searchable(a for atom in goal for a in atom[1:]):
+        for name in _searchable(_objects_of(goal)):
             self._search(name, "no_plan")
 
     def _find_goal_objects(self, goal: frozenset[Atom], state: frozenset[Atom]) -> frozenset[Atom]:
         """Search for the sub-goal's objects that are not Found, so planning starts from where
         they are."""
-        names = [n for n in _searchable(a for atom in goal for a in atom[1:]) if kind_of(n) != "person"]
+        names = [n for n in _searchable(_objects_of(goal)) if kind_of(n) != "person"]
         missing = [n for n in names if ("found", ROBOT, n) not in state]
         for name in missing:
             self._search(name, "subgoal")

@@ -80,9 +80,9 @@ def _up():
 
     get_environment().credits_stream = None
     from unified_planning.io import PDDLReader
-    from unified_planning.shortcuts import OneshotPlanner, PlanValidator
+    from unified_planning.shortcuts import OneshotPlanner
 
-    return PDDLReader, OneshotPlanner, PlanValidator
+    return PDDLReader, OneshotPlanner
 
 
 class Planner:
@@ -105,7 +105,7 @@ class Planner:
     def domain(self):
         """The domain as a UP problem without objects (parsed on first use)."""
         if self._domain is None:
-            reader, _, _ = _up()
+            reader, _ = _up()
             try:
                 self._domain = reader().parse_problem_string(self.domain_text)
             except Exception as exc:  # UP raises SyntaxError, UPException and pyparsing errors
@@ -114,7 +114,7 @@ class Planner:
 
     def parse(self, problem: str):
         """A PDDL problem text for this domain, parsed (for problems written by hand)."""
-        reader, _, _ = _up()
+        reader, _ = _up()
         try:
             return reader().parse_problem_string(self.domain_text, problem)
         except Exception as exc:
@@ -179,7 +179,7 @@ class Planner:
 
     def _plan_up(self, problem) -> tuple[GroundAction, ...]:
         """Solve with the UP engine; the plan is then checked by progression against the goal."""
-        _, oneshot, _ = _up()
+        _, oneshot = _up()
         with oneshot(name=self.engine) as planner:
             result = planner.solve(problem)
         if result.plan is None:

@@ -24,6 +24,7 @@ from vigil.policies.searcher import SearchService
 
 from .events import EventLog
 from .faults import FaultConfig, FaultInjector
+from .library import type_of
 from .loop import ExecutionMonitor, MonitorConfig, MonitorResult
 from .planner import Planner
 from .selection import trained_selector
@@ -88,9 +89,8 @@ def run_task(text: str, config: RunConfig, events_path: Path | None = None) -> R
     if robot_config.backend == "sim":
         from vigil.hal.sim.staging import seed_with
 
-        label = task.item.rsplit("_", 1)[0]
         supports = (task.source,) if task.source else ("table_0", "shelf_0")
-        seed = seed_with(robot_config.sim.layout, label, supports, config.seed)
+        seed = seed_with(robot_config.sim.layout, type_of(task.item), supports, config.seed)
         robot_config = replace(robot_config, {"sim.seed": seed})
     robot = make_robot(robot_config).connect()
     try:

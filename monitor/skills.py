@@ -208,13 +208,10 @@ class HalSkills:
         """Move out to `leave_clearance` from the nearest point of `name`'s extent (backing off
         `leave_distance` when there is no extent to move away from)."""
         g = self.world.geometry(name) if type_of(name) != "floor" else None
-        if g is None:
-            self.navigator.back_off(self.config.leave_distance)
-            return
         robot = self._base_pose().position[:2]
-        nearest = np.clip(robot, g.low[:2], g.high[:2])
+        nearest = robot if g is None else np.clip(robot, g.low[:2], g.high[:2])
         away = robot - nearest
-        if np.linalg.norm(away) < 1e-3:
+        if np.linalg.norm(away) < 1e-3:  # no extent, or the robot stands over it
             self.navigator.back_off(self.config.leave_distance)
             return
         target = nearest + away / np.linalg.norm(away) * self.config.leave_clearance
@@ -253,12 +250,14 @@ class HalSkills:
             return self._side_grasp(g)
         return self._top_down_grasp(g)
 
+    def _standing(self, g: ObjectGeometry) -> bool:
+        """Tall enough and standing, not lying on its side."""
+        return bool(g.size[2] >= self.config.side_grasp_height and g.size[2] >= 0.8 * max(g.size[:2]))
+
     def _upright(self, g: ObjectGeometry) -> bool:
-        """Tall enough, standing (not lying on its side) and raised (a horizontal hand cannot
-        come down to the floor) for a grasp from the side."""
-        c = self.config
-        return bool(g.size[2] >= c.side_grasp_height and g.size[2] >= 0.8 * max(g.size[:2])
-                    and g.low[2] >= c.side_grasp_min_bottom)
+        """Standing and raised (a horizontal hand cannot come down to the floor): grasped from
+        the side."""
+        return self._standing(g) and bool(g.low[2] >= self.config.side_grasp_min_bottom)
 
     def _side_grasp(self, g: ObjectGeometry) -> tuple[Pose, Pose]:
         """Half-way up the object, at its estimated centre: the camera sees only its near side,
@@ -289,8 +288,7 @@ class HalSkills:
             closing = np.array([-g.axis[1], g.axis[0]])
         else:
             closing = np.array([1.0, 0.0]) if g.size[0] <= g.size[1] else np.array([0.0, 1.0])
-        standing = g.size[2] >= self.config.side_grasp_height and g.size[2] >= 0.8 * max(g.size[:2])
-        centre = np.r_[self._seen_centre(g)[0], g.centre[2]] if standing else g.centre
+        centre = np.r_[self._seen_centre(g)[0], g.centre[2]] if self._standing(g) else g.centre
         top = top_down_grasp_pose(centre, float(g.low[2]), float(g.high[2]), closing)
         lowest = float(g.low[2] + g.size[2] / 2)
         for drop in np.arange(0.0, max(0.0, float(top.position[2]) - lowest) + 1e-6, 0.02):

@@ -76,9 +76,6 @@ class PerceivedWorld:
         self._follow_hand()
         return self.memory.get(name)
 
-    def forget(self, name: str) -> None:
-        self.memory.pop(name, None)
-
     # -- what the monitor asks -----------------------------------------------------------------
     def perceive(self, attend: tuple[str, ...] = ()) -> frozenset[Atom]:
         """Look at `attend` (object names, ROBOT for the hand), perceive a batch, update the
@@ -104,7 +101,8 @@ class PerceivedWorld:
                 atoms.add((BINARY_NAMES[predicate], *args))
             elif predicate in UNARY_NAMES:
                 atoms.add((UNARY_NAMES[predicate], ROBOT, *args))
-        if not self.robot.arm.gripper_state().holding:  # the hand must feel what the eye sees in it
+        feels = self.robot.arm.gripper_state().holding
+        if not feels:  # the hand must feel what the eye sees in it
             atoms -= {a for a in atoms if a[0] == "holding"}
         held_by_robot = {a[2] for a in atoms if a[0] == "holding"}
         atoms |= self._on_floor_by_elimination(held_by_robot, atoms)
@@ -115,7 +113,7 @@ class PerceivedWorld:
             atoms.add(("lid_open", TOOLBOX))
         if held_by_robot:
             self._held = (sorted(held_by_robot)[0], gripper.copy())
-        elif not self.robot.arm.gripper_state().holding:
+        elif not feels:
             self._held = None
         return frozenset(atoms)
 
