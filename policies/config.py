@@ -36,7 +36,9 @@ class TrainConfig:
     eps_end: float = 0.1
     eps_fraction: float = 0.5  # of total_steps over which epsilon anneals linearly
     random_shift: int = 0  # pixels of random-shift augmentation (0: off)
-    workers: int = 1  # >1: MultiSyncCollector over that many processes
+    workers: int = 1  # collectors: >1 runs a MultiSyncCollector over that many processes
+    collector: Literal["local", "ray"] = "local"  # ray: one Ray actor per worker (the `distributed` extra)
+    ray_address: str = ""  # "" starts a Ray instance on this machine; "auto" or an address joins a cluster
     checkpoint_every: int = 10_000  # environment steps
     seed: int = 0
     logger: Literal["csv", "tensorboard"] = "csv"  # tensorboard needs the `tensorboard` extra
@@ -50,6 +52,10 @@ class TrainConfig:
         check(self.n_steps >= 1, "n_steps must be >= 1")
         check(0.0 < self.eps_fraction <= 1.0, "eps_fraction must be in (0, 1]")
         check(self.workers >= 1, "workers must be >= 1")
+        check(self.collector in ("local", "ray"), f"collector: {self.collector!r} is not 'local' or 'ray'")
+        check(self.collector == "local" or self.frames_per_batch % self.workers == 0,
+              f"frames_per_batch: {self.frames_per_batch} does not split evenly over {self.workers} "
+              "Ray workers")
         check(self.updates_per_step > 0, "updates_per_step must be > 0")
 
 

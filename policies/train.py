@@ -3,7 +3,6 @@ resume. A run folder holds `checkpoint.pt` (latest), `policy.pt` (weights only),
 
 from __future__ import annotations
 
-import functools
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -11,26 +10,20 @@ from pathlib import Path
 import numpy as np
 import torch
 from tensordict.nn import TensorDictSequential
-from torchrl.collectors import Collector, MultiSyncCollector
 from torchrl.modules import EGreedyModule
 from torchrl.objectives import DQNLoss, HardUpdate, SoftUpdate
 from torchrl.record.loggers.csv import CSVLogger
 from tqdm import tqdm
 
 from vigil.checkpoint import load_checkpoint, save_checkpoint
-from vigil.config import ConfigError, from_dict, to_dict
-from vigil.envs.config import SearchEnvConfig
+from vigil.config import ConfigError, to_dict
 from vigil.envs.factory import make_search_env
 
 from .actor import build_actor
 from .augment import random_shift
+from .collectors import make_collector
 from .config import SearchConfig
 from .replay import COLLECTOR_TRAJ, FrameStackReplay
-
-
-def _env_from_dict(env_config: dict, seed: int):
-    """Module-level factory so worker processes can rebuild the environment."""
-    return make_search_env(from_dict(SearchEnvConfig, env_config), seed=seed)
 
 
 def make_logger(kind: str, run_dir: Path):
@@ -145,18 +138,6 @@ class SearchTrainer:
         self.steps, self.updates, self.history = state["steps"], state["updates"], state["history"]
         torch.set_rng_state(state["torch_rng"])
 
-    def _collector(self, remaining: int):
-        t = self.config.train
-        if t.workers == 1:
-            return Collector(
-                self.env, self.policy, frames_per_batch=t.frames_per_batch, total_frames=remaining
-            )
-        factory = functools.partial(_env_from_dict, to_dict(self.config.env))
-        makers = [functools.partial(factory, t.seed * 1000 + self.steps + k) for k in range(t.workers)]
-        return MultiSyncCollector(
-            makers, self.policy, frames_per_batch=t.frames_per_batch, total_frames=remaining
-        )
-
     def _learn(self, frames: int) -> float | None:
         t = self.config.train
         if len(self.replay) < max(t.learning_starts, t.batch_size):
@@ -176,7 +157,7 @@ class SearchTrainer:
             self.optimizer.step()
             self.target_updater.step()
             self.updates += 1
-            losses.append(float(loss))
+            losses.append(loss.item())
         return float(np.mean(losses)) if losses else None
 
     def train(self, progress: bool = True) -> Path:
@@ -184,7 +165,8 @@ class SearchTrainer:
         remaining = t.total_steps - self.steps
         if remaining <= 0:
             return self.run_dir / "policy.pt"
-        collector = self._collector(remaining)
+        collector = make_collector(t, self.config.env, self.env, self.policy, remaining,
+                                   first_seed=t.seed * 1000 + self.steps)
         tracker = EpisodeTracker()
         start, next_checkpoint = time.time(), self.steps + t.checkpoint_every
         bar = tqdm(
@@ -198,7 +180,7 @@ class SearchTrainer:
                 self.steps += frames
                 tracker.update(batch)
                 loss = self._learn(frames)
-                if t.workers > 1:
+                if t.workers > 1 or t.collector != "local":
                     collector.update_policy_weights_()
                 record = {
                     "step": self.steps,

@@ -25,7 +25,7 @@ ensure_venv() {
   if [[ "$(cat "$STAMP" 2>/dev/null || true)" != "$(want_stamp)" ]]; then
     log "installing pinned packages (first run takes a few minutes)"
     "$VENV/bin/python" -m pip install --quiet --upgrade pip
-    "$VENV/bin/python" -m pip install --quiet -e "$ROOT[dev]"
+    "$VENV/bin/python" -m pip install --quiet -e "$ROOT[dev,distributed]"
     want_stamp > "$STAMP"
   fi
 }

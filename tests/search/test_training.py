@@ -4,7 +4,10 @@ from __future__ import annotations
 
 import math
 
+import pytest
+
 from vigil.checkpoint import load_checkpoint
+from vigil.config import ConfigError
 from vigil.policies.config import load_search_config
 from vigil.policies.train import SearchTrainer
 
@@ -44,3 +47,24 @@ def test_two_worker_processes_collect_for_training(tmp_path):
     trainer = SearchTrainer(config, tmp_path)
     trainer.train(progress=False)
     assert trainer.steps == 100 and len(trainer.replay) == 100 and trainer.updates > 0
+
+
+def test_ray_actors_collect_for_training_on_a_local_instance(tmp_path):
+    pytest.importorskip("ray")
+    config = load_search_config(
+        "search/fast", {**SHORT, "train.workers": 2, "train.collector": "ray", "train.total_steps": 100}
+    )
+    trainer = SearchTrainer(config, tmp_path)
+    trainer.train(progress=False)
+    assert trainer.steps == 100 and len(trainer.replay) == 100 and trainer.updates > 0
+    # the two actors' episodes stay apart: each step's predecessor ended on the frame it starts from
+    stored = trainer.replay.buffer[:]
+    linked = stored["prev_index"] >= 0
+    assert linked.sum() >= 90
+    assert (stored["next_frame"][stored["prev_index"][linked]] == stored["frame"][linked]).all()
+
+
+def test_ray_workers_must_split_the_batch_evenly():
+    with pytest.raises(ConfigError, match="split evenly"):
+        load_search_config("search/fast", {"train.workers": 3, "train.collector": "ray",
+                                           "train.frames_per_batch": 100})
