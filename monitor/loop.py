@@ -50,6 +50,9 @@ class Skills(Protocol):
 class MonitorConfig:
     max_replans: int = 3  # per sub-goal
     search_on_failure: bool = True
+    # where an item not found from where the robot stands is looked for next, after the task's
+    # own source: small objects are detected only from close by
+    item_places: tuple[str, ...] = ("table_0", "shelf_0")
 
     def __post_init__(self) -> None:
         check(self.max_replans >= 0, "max_replans must be >= 0")
@@ -87,11 +90,12 @@ def _searchable(names) -> list[str]:
     return sorted(n for n in set(names) if kind_of(n) != "robot" and n != FLOOR)
 
 
-def _attention(step: Step) -> tuple[str, ...]:
-    """What to look at to check a step: its item if it has one, else its first object."""
+def _views(step: Step) -> list[tuple[str, ...]]:
+    """What to look at, view after view, to check a step: its item first (what the hand
+    holds must be seen there), then each other object it names (a destination's state)."""
     objects = _primary_objects(step)
     items = [a for a in objects if kind_of(a) == "item"]
-    return tuple((items or objects)[:1])
+    return [(name,) for name in items + [o for o in objects if o not in items]] or [()]
 
 
 class ExecutionMonitor:
@@ -110,6 +114,7 @@ class ExecutionMonitor:
         self.log = log or EventLog()
         self.config = config or MonitorConfig()
         self.in_progress: frozenset[Atom] = frozenset()  # durable actions started, not ended
+        self.places: tuple[str, ...] = self.config.item_places  # searched from, in this order
 
     def belief(self) -> frozenset[Atom]:
         return belief(self.perception.perceive(), self.skills.robot_state(), self.in_progress, ROBOT)
@@ -117,6 +122,8 @@ class ExecutionMonitor:
     def run(self, task: Task) -> MonitorResult:
         result = MonitorResult(success=False)
         self.log.emit("task", kind=task.kind, item=task.item, subgoals=[sorted(g) for g in task.subgoals])
+        first = (task.source,) if task.source else ()
+        self.places = first + tuple(p for p in self.config.item_places if p not in first)
         try:
             for index, goal in enumerate(task.subgoals):
                 if not self._achieve(index, goal, result):
@@ -251,8 +258,9 @@ class ExecutionMonitor:
         wanted = {a for a in expected if source_of(a) in checked}
         gone = {a for a in absent if source_of(a) in checked}
         given = any(a[0] == "holding" and a[1] == PERSON for a in wanted)  # the person took it: look at them
-        attend = (PERSON,) if given else _attention(step)
-        perceived = self.perception.perceive(attend) | self.skills.robot_state()
+        for attend in [(PERSON,)] if given else _views(step):  # the memory keeps what each view showed
+            perceived = self.perception.perceive(attend)
+        perceived |= self.skills.robot_state()
         if search:
             for atom in sorted(a for a in wanted - perceived if a[0] == "found"):
                 self._search(atom[2], phase)
@@ -288,7 +296,33 @@ class ExecutionMonitor:
                 self._search(name, "recovery")
 
     def _search(self, name: str, reason: str) -> bool:
-        """Run the visual search for `name`; a device fault during it counts as not found."""
+        """Search for `name` from here; an item not seen is then looked for from each place
+        it may lie on (approached once the place itself is found)."""
+        if self._search_here(name, reason):
+            return True
+        if kind_of(name) != "item":
+            return False
+        for place in self.places:
+            if not self._located(place):
+                continue
+            try:
+                self.skills.execute(Step(("approach", ROBOT, place), *(frozenset(),) * 4))
+            except SkillError as exc:
+                self.log.emit("skill_error", action=["approach", ROBOT, place], error=str(exc))
+                continue
+            if self._search_here(name, f"{reason} near {place}"):
+                return True
+        return False
+
+    def _located(self, name: str) -> bool:
+        """`name` is in the perceived world, searched for first if it is not."""
+        if ("found", ROBOT, name) in self.belief():
+            return True
+        return self._search_here(name, "place") and ("found", ROBOT, name) in self.belief()
+
+    def _search_here(self, name: str, reason: str) -> bool:
+        """Run the visual search for `name` where the robot stands; a device fault during it
+        counts as not found."""
         try:
             found = self.searcher.search(name)
         except HardwareError as exc:
