@@ -30,8 +30,12 @@ class DetectorModelConfig:
     min_size: int = 240  # images are not rescaled at 320x240
     max_size: int = 320
     anchor_sizes: tuple[int, ...] = (16, 32, 64, 128, 256)
+    # backbone stages the FPN reads, from the last: 2 (torchvision's choice) reads two stride-32
+    # stages, 3 adds stride 16, 4 adds stride 8 (the small tools of L are 10-20 pixels wide)
+    fpn_levels: int = 2
     representation: int = 256  # width of the box head
     proposals_train: int = 300  # region proposals kept per image after NMS while training
+    proposals_test: int = 150  # and while detecting
     sampled_rois: int = 128  # proposals per image the box head learns from
     score_threshold: float = 0.3  # weaker detections are not reported
     threads: int = 2
@@ -42,28 +46,32 @@ class DetectorModelConfig:
               f"{', '.join(LANGUAGE_OBJECTS)}")
         check(len(self.classes) == len(set(self.classes)) > 0, "classes: need distinct class names")
         check(len(self.anchor_sizes) == 5, "anchor_sizes: need 5 sizes (one per anchor of the FPN head)")
+        check(2 <= self.fpn_levels <= 4, f"fpn_levels: {self.fpn_levels} not in [2, 4]")
         check(0.0 <= self.score_threshold <= 1.0, f"score_threshold: {self.score_threshold} not in [0, 1]")
 
 
 def build_model(config: DetectorModelConfig) -> torch.nn.Module:
     """Faster R-CNN, MobileNetV3-Large FPN backbone, random initial weights."""
-    from torchvision.models.detection import fasterrcnn_mobilenet_v3_large_320_fpn
+    from torchvision.models.detection import FasterRCNN
     from torchvision.models.detection.anchor_utils import AnchorGenerator
+    from torchvision.models.detection.backbone_utils import mobilenet_backbone
     from torchvision.models.detection.faster_rcnn import FastRCNNPredictor, TwoMLPHead
 
-    model = fasterrcnn_mobilenet_v3_large_320_fpn(
-        weights=None, weights_backbone=None, num_classes=len(config.classes) + 1,
-        min_size=config.min_size, max_size=config.max_size,
+    stages = 6  # of MobileNetV3-Large's features
+    backbone = mobilenet_backbone(backbone_name="mobilenet_v3_large", weights=None, fpn=True,
+                                  norm_layer=torch.nn.BatchNorm2d, trainable_layers=stages,
+                                  returned_layers=list(range(stages - config.fpn_levels, stages)))
+    levels = config.fpn_levels + 1  # and the FPN's max-pooled level
+    anchors = AnchorGenerator((tuple(config.anchor_sizes),) * levels, ((0.5, 1.0, 2.0),) * levels)
+    pooled = 7  # FasterRCNN's default RoI pooling size
+    return FasterRCNN(
+        backbone, num_classes=None, min_size=config.min_size, max_size=config.max_size,
+        rpn_anchor_generator=anchors, rpn_score_thresh=0.05,
         rpn_pre_nms_top_n_train=2 * config.proposals_train, rpn_post_nms_top_n_train=config.proposals_train,
-        box_batch_size_per_image=config.sampled_rois)
-    levels = len(model.rpn.anchor_generator.sizes)
-    sizes = (tuple(config.anchor_sizes),) * levels
-    model.rpn.anchor_generator = AnchorGenerator(sizes, ((0.5, 1.0, 2.0),) * levels)
-    channels = model.backbone.out_channels
-    resolution = model.roi_heads.box_roi_pool.output_size[0]
-    model.roi_heads.box_head = TwoMLPHead(channels * resolution**2, config.representation)
-    model.roi_heads.box_predictor = FastRCNNPredictor(config.representation, len(config.classes) + 1)
-    return model
+        rpn_pre_nms_top_n_test=config.proposals_test, rpn_post_nms_top_n_test=config.proposals_test,
+        box_batch_size_per_image=config.sampled_rois,
+        box_head=TwoMLPHead(backbone.out_channels * pooled**2, config.representation),
+        box_predictor=FastRCNNPredictor(config.representation, len(config.classes) + 1))
 
 
 def to_tensor(rgb: np.ndarray) -> torch.Tensor:

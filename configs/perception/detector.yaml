@@ -3,6 +3,7 @@
 backend: backend/sim
 model:
   score_threshold: 0.3
+  fpn_levels: 4       # stride-8 features for the small tools (the shipped weights were trained with 2)
 renders:            # training layouts; 20% of them (whole layouts) are the validation split
   first_seed: 1000
   layouts: 250

@@ -77,3 +77,16 @@ def test_missing_weights_and_unknown_classes_are_clear_errors(tmp_path):
         LearnedDetector(tmp_path / "none.pt")
     with pytest.raises(ConfigError, match="unknown class\\(es\\) unicorn; the objects of L"):
         DetectorModelConfig(classes=("cup", "unicorn"))
+
+
+@pytest.mark.parametrize("levels, strides", [(2, {32}), (3, {16, 32}), (4, {8, 16, 32})])
+def test_fpn_levels_choose_the_backbone_strides(levels, strides):
+    import torch
+
+    from vigil.perception.learned_detector import build_model
+
+    model = build_model(DetectorModelConfig(fpn_levels=levels)).eval()
+    with torch.no_grad():
+        features = model.backbone(torch.zeros(1, 3, 240, 320))
+    found = {320 // f.shape[-1] for name, f in features.items() if name != "pool"}
+    assert found == strides
