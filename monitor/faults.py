@@ -65,6 +65,10 @@ class FaultInjector:
     def stop(self) -> None:
         self.skills.stop()
 
+    def go_to(self, x: float, y: float) -> None:
+        self._set_miss_rates(self._miss_rates)
+        self.skills.go_to(x, y)
+
     # -- faults --------------------------------------------------------------------------
     def _inject(self, step: Step) -> None:
         from vigil.hal.sim.faults import move_person, push_aside, slip_after

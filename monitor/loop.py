@@ -45,14 +45,20 @@ class Skills(Protocol):
     def stop(self) -> None:
         """Bring the robot to a safe stop."""
 
+    def go_to(self, x: float, y: float) -> None:
+        """Drive to the world point (x, y), to search from there; raises SkillError."""
+
 
 @dataclass(frozen=True)
 class MonitorConfig:
-    max_replans: int = 3  # per sub-goal
+    max_replans: int = 5  # per sub-goal
     search_on_failure: bool = True
     # where an item not found from where the robot stands is looked for next, after the task's
     # own source: small objects are detected only from close by
     item_places: tuple[str, ...] = ("table_0", "shelf_0")
+    # world (x, y) points searched from when nothing else found the object: far objects are
+    # detected only from nearer (here, the room's middle)
+    vantage_points: tuple[tuple[float, float], ...] = ((0.0, 0.0),)
 
     def __post_init__(self) -> None:
         check(self.max_replans >= 0, "max_replans must be >= 0")
@@ -240,11 +246,18 @@ class ExecutionMonitor:
         the robot is no longer close to); derived atoms are left to the next precondition check."""
         if step.name.endswith(("_start", "_end")) or step.name == "localize":
             return False
-        state = self.belief()
+        state = self._perceive_for(step)
         perceived = {a for a in step.adds | step.deletes if source_of(a) in ("perception", "robot")}
         if not perceived:
             return False
         return {a for a in step.adds if a in perceived} <= state and not (step.deletes & perceived & state)
+
+    def _perceive_for(self, step: Step, views: list[tuple[str, ...]] | None = None) -> frozenset[Atom]:
+        """The perceived state after looking, view after view, at what `step` is about (the
+        memory keeps what each view showed), with the robot's own atoms."""
+        for attend in views or _views(step):
+            perceived = self.perception.perceive(attend)
+        return perceived | self.skills.robot_state()
 
     def _check(
         self,
@@ -258,9 +271,7 @@ class ExecutionMonitor:
         wanted = {a for a in expected if source_of(a) in checked}
         gone = {a for a in absent if source_of(a) in checked}
         given = any(a[0] == "holding" and a[1] == PERSON for a in wanted)  # the person took it: look at them
-        for attend in [(PERSON,)] if given else _views(step):  # the memory keeps what each view showed
-            perceived = self.perception.perceive(attend)
-        perceived |= self.skills.robot_state()
+        perceived = self._perceive_for(step, [(PERSON,)] if given else None)
         if search:
             for atom in sorted(a for a in wanted - perceived if a[0] == "found"):
                 self._search(atom[2], phase)
@@ -296,12 +307,14 @@ class ExecutionMonitor:
                 self._search(name, "recovery")
 
     def _search(self, name: str, reason: str) -> bool:
-        """Search for `name` from here; an item not seen is then looked for from each place
-        it may lie on (approached once the place itself is found)."""
-        if self._search_here(name, reason):
-            return True
-        if kind_of(name) != "item":
-            return False
+        """Search for `name` from here; then, for an item, from each place it may lie on; then
+        from each vantage point."""
+        return (self._search_here(name, reason)
+                or (kind_of(name) == "item" and self._search_from_places(name, reason))
+                or self._search_from_vantage_points(name, reason))
+
+    def _search_from_places(self, name: str, reason: str) -> bool:
+        """Approach each place (located first) and search for `name` there."""
         for place in self.places:
             if not self._located(place):
                 continue
@@ -311,6 +324,17 @@ class ExecutionMonitor:
                 self.log.emit("skill_error", action=["approach", ROBOT, place], error=str(exc))
                 continue
             if self._search_here(name, f"{reason} near {place}"):
+                return True
+        return False
+
+    def _search_from_vantage_points(self, name: str, reason: str) -> bool:
+        for x, y in self.config.vantage_points:
+            try:
+                self.skills.go_to(x, y)
+            except SkillError as exc:
+                self.log.emit("skill_error", action=["go_to", f"{x:.2f}", f"{y:.2f}"], error=str(exc))
+                continue
+            if self._search_here(name, f"{reason} from ({x:.2f}, {y:.2f})"):
                 return True
         return False
 

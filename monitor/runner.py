@@ -48,6 +48,7 @@ class RunConfig:
     policy: str = ""  # search policy checkpoint; empty: the shipped one
     search_steps: int = 50  # step budget of one visual search (per searcher)
     search_fallback: bool = True  # a pan-tilt sweep searches on when the policy has not found it
+    sweep_tilts_deg: tuple[float, ...] = (-40.0, -20.0, 0.0)  # the sweep's passes, lowest first (drops)
     robot_overrides: dict[str, Any] = field(default_factory=dict)  # dotted keys for the robot config
 
 
@@ -66,8 +67,8 @@ class RunRecord:
     snapshots: list[dict] = field(default_factory=list)  # frames and mental maps for the report
 
 
-def search_service(robot: Robot, policy: str, max_steps: int,
-                   fallback: bool) -> tuple[SearchService, VisualSearchEnv]:
+def search_service(robot: Robot, policy: str, max_steps: int, fallback: bool,
+                   sweep_tilts_deg: tuple[float, ...]) -> tuple[SearchService, VisualSearchEnv]:
     """The visual search the policy was trained for, over this robot; with `fallback`, a
     pan-tilt sweep takes over when the policy spends its budget."""
     state = load_checkpoint(Path(policy) if policy else DEFAULT_POLICY)
@@ -77,7 +78,7 @@ def search_service(robot: Robot, policy: str, max_steps: int,
     env = VisualSearchEnv(robot, SimDetector(env_config.detector), scene, env_config)
     actor = build_actor(env, config.qnet)
     actor.load_state_dict(state["actor"])
-    searchers = [GreedyQSearcher(actor.eval()), *([SweepSearcher()] if fallback else [])]
+    searchers = [GreedyQSearcher(actor.eval()), *([SweepSearcher(sweep_tilts_deg)] if fallback else [])]
     return SearchService(env, searchers, max_steps), env
 
 
@@ -97,7 +98,8 @@ def run_task(text: str, config: RunConfig, events_path: Path | None = None) -> R
         perception = Perception(SimDetector(replace(config.detector, {"seed": seed})),
                                 load_perception_config(config.perception))
         world = PerceivedWorld(robot, perception, config.world)
-        searcher, env = search_service(robot, config.policy, config.search_steps, config.search_fallback)
+        searcher, env = search_service(robot, config.policy, config.search_steps, config.search_fallback,
+                                        config.sweep_tilts_deg)
         skills = HalSkills(robot, world, config.skills)
         skills.focus = task.item
         log = EventLog(events_path)

@@ -48,11 +48,18 @@ class SkillConfig:
     slide_step: float = 0.03  # m between the waypoints of a straight-line hand motion
     side_entry_back: float = 0.15  # m behind the side grasp's start, passed through on the way
     side_grasp_height: float = 0.08  # m; objects at least this tall are grasped from the side
-    side_grasp_min_bottom: float = 0.3  # m; lower objects (on the floor) are grasped from above
+    side_grasp_min_bottom: float = 0.3  # m; lower objects (on the floor) are grasped from above,
+    # higher ones from the side (standing) or pitched from the front (lying)
+    overhang_clearance: float = 0.2  # m; a support rising this far above a lying object covers it
+    pitched_grasp_deg: float = 50.0  # below the horizontal: the hand's approach to a lying object
+    fingertip_clearance: float = 0.005  # m kept between a pitched hand's fingertips and the support
+    finger_reach: float = 0.05  # m from the grasp centre to the fingertips
+    covered_standoff: float = 0.15  # m further back from a covering support: room for the pitched hand
+    entry_margin: float = 0.05  # m outside a covering support's extent where the hand lines up
     lift: float = 0.10  # m (the lift action)
     lift_clearance: float = 0.04  # m lifted off the support at the end of a grasp
     withdraw: float = 0.2  # m the object is drawn back towards the base after a grasp
-    reposition_steps: tuple[float, ...] = (0.0,)  # m further back, per re-approach when out of reach
+    reposition_steps: tuple[float, ...] = (0.0, 0.15)  # m further back, per re-approach when out of reach
     release_clearance: float = 0.02  # m between an object's bottom and its support when released
     handover_height: float = 1.05  # m, the person's hand
     handover_reach: float = 0.55  # m from the base's centre towards the person, at most
@@ -120,14 +127,20 @@ class HalSkills:
         wide = gripper.opening >= self.config.open_fraction * self.robot.arm.gripper_config.max_opening
         if wide and not gripper.holding:
             atoms.add(("hand_open", ROBOT))
-        if self._raised(gripper.holding):
+        if self._arm_raised(gripper.holding):
             atoms.add(("arm_raised", ROBOT))
         return frozenset(atoms)
 
     def stop(self) -> None:
         self.robot.estop()
 
-    def _raised(self, holding: bool) -> bool:
+    def go_to(self, x: float, y: float) -> None:
+        try:
+            self.navigator.drive_to(x, y)
+        except HardwareError as exc:
+            raise SkillError(f"go_to({x:.2f}, {y:.2f}): {exc}") from exc
+
+    def _arm_raised(self, holding: bool) -> bool:
         """An empty arm in the raised joint pose, or a holding hand up at the carry position."""
         c = self.config
         if holding:
@@ -202,6 +215,8 @@ class HalSkills:
         )
         person = kind_of(name) == "person"
         standoff = self.config.person_standoff if person else self.navigator.config.standoff
+        if on_it and not self._upright(focus) and self._covered(focus, name):
+            standoff += self.config.covered_standoff
         self.navigator.stand_off(g.low, g.high, focus.centre if on_it else None, standoff + extra)
 
     def _leave(self, name: str) -> None:
@@ -219,12 +234,23 @@ class HalSkills:
 
     def _rise_arm(self) -> None:
         """Raise the arm: an empty hand to the raised joint pose (elbow up, clear of the
-        workspace); a holding hand up in front of the camera, keeping its orientation."""
+        workspace); a holding hand up in front of the camera."""
         if not self.robot.arm.gripper_state().holding:
             self.robot.arm.move_joints(self.config.carry_joints)
             return
-        hand = self.robot.arm.end_effector_pose()
-        self._move_grasp_to(self._base_pose() @ Pose(self.config.carry_position, hand.quaternion))
+        self._move_grasp_to(self._base_pose() @ self._carry_pose())
+
+    def _carry_pose(self) -> Pose:
+        """The carry position (base frame), the hand turned about the vertical to point
+        forward: what it holds stays as upright as it was."""
+        hand = self.robot.arm.end_effector_pose().rotation
+        ahead = hand[:2, 2]
+        turn = -float(np.arctan2(ahead[1], ahead[0])) if np.linalg.norm(ahead) > 0.3 else 0.0
+        about_vertical = np.array([[np.cos(turn), -np.sin(turn), 0.0], [np.sin(turn), np.cos(turn), 0.0],
+                                   [0.0, 0.0, 1.0]])
+        pose = np.eye(4)
+        pose[:3, :3], pose[:3, 3] = about_vertical @ hand, self.config.carry_position
+        return Pose.from_matrix(pose)
 
     def _lower_arm(self) -> None:
         self.robot.arm.move_joints(self.robot.arm.config.home)
@@ -243,12 +269,38 @@ class HalSkills:
             return False
         return True
 
-    def _grasp_and_approach(self, g: ObjectGeometry) -> tuple[Pose, Pose]:
+    def _grasp_and_approach(self, g: ObjectGeometry, support: str) -> tuple[Pose, Pose]:
         """A grasp of the extent `g` and a pose to come onto it from, both within reach: from
-        the side, half-way up, for objects taller than `side_grasp_height`; else from above."""
+        the side, half-way up, for raised objects taller than `side_grasp_height`; pitched from
+        the front for raised lying ones (a straight arm over a table or under a shelf's board
+        would hit it); from above on the floor."""
         if self._upright(g):
             return self._side_grasp(g)
+        if self._raised(g):
+            return self._pitched_grasp(g)
         return self._top_down_grasp(g)
+
+    def _covered(self, g: ObjectGeometry, support: str) -> bool:
+        """Something of `support` rises well above the object: there is no room over it for a
+        vertical hand."""
+        under = self.world.geometry(support) if type_of(support) != "floor" else None
+        return under is not None and bool(under.high[2] > g.high[2] + self.config.overhang_clearance)
+
+    def _entry(self, g: ObjectGeometry, support: str, above: Pose) -> Pose | None:
+        """Where the hand lines up before coming in along its approach axis: behind the side
+        grasp's start, or outside a covering support level with the pitched grasp's start;
+        None for a grasp from above."""
+        if self._upright(g):
+            return Pose(above.position - self.config.side_entry_back * above.rotation[:, 2], above.quaternion)
+        if not self._raised(g) or type_of(support) == "floor":
+            return None
+        cover = self._geometry(support)
+        back = -above.rotation[:2, 2] / max(1e-6, float(np.linalg.norm(above.rotation[:2, 2])))
+        low, high = cover.low[:2] - self.config.entry_margin, cover.high[:2] + self.config.entry_margin
+        exits = [((high if d > 0 else low)[k] - above.position[k]) / d
+                 for k, d in enumerate(back) if abs(d) > 1e-6]  # along `back`, out of the extent
+        distance = max(0.0, min(exits)) if exits else 0.0
+        return Pose(above.position + distance * np.r_[back, 0.0], above.quaternion)
 
     def _standing(self, g: ObjectGeometry) -> bool:
         """Tall enough and standing, not lying on its side."""
@@ -257,19 +309,27 @@ class HalSkills:
     def _upright(self, g: ObjectGeometry) -> bool:
         """Standing and raised (a horizontal hand cannot come down to the floor): grasped from
         the side."""
-        return self._standing(g) and bool(g.low[2] >= self.config.side_grasp_min_bottom)
+        return self._standing(g) and self._raised(g)
+
+    def _raised(self, g: ObjectGeometry) -> bool:
+        """Off the floor, on furniture."""
+        return bool(g.low[2] >= self.config.side_grasp_min_bottom)
 
     def _side_grasp(self, g: ObjectGeometry) -> tuple[Pose, Pose]:
         """Half-way up the object, at its estimated centre: the camera sees only its near side,
         so the seen extent is deepened to the object's width across the view (round objects)."""
         centre, toward = self._seen_centre(g)
         grasp = side_grasp_pose(np.r_[centre, 0.0], float(g.low[2] + g.size[2] / 2), toward)
+        return self._come_in_along(grasp, "side grasp", g)
+
+    def _come_in_along(self, grasp: Pose, kind: str, g: ObjectGeometry) -> tuple[Pose, Pose]:
+        """`grasp` and a pose back along its approach axis to come onto it from, both within reach."""
         if self._reachable(grasp):
             for back in self.config.side_approach_distances:
                 before = Pose(grasp.position - back * grasp.rotation[:, 2], grasp.quaternion)
                 if self._reachable(before):
                     return grasp, before
-        raise SkillError(f"no side grasp of the object at {np.round(g.middle, 2).tolist()} is within reach")
+        raise SkillError(f"no {kind} of the object at {np.round(g.middle, 2).tolist()} is within reach")
 
     def _seen_centre(self, g: ObjectGeometry) -> tuple[np.ndarray, np.ndarray]:
         """The centre (x, y) of a round object seen from the base, and the direction towards
@@ -281,6 +341,23 @@ class HalSkills:
         corners = np.array([[x, y] for x in (g.low[0], g.high[0]) for y in (g.low[1], g.high[1])])
         depth, width = np.ptp(corners @ toward), np.ptp(corners @ across)
         return g.middle[:2] + toward * max(0.0, width - depth) / 2, toward
+
+    def _pitched_grasp(self, g: ObjectGeometry) -> tuple[Pose, Pose]:
+        """At the middle of a lying object, the hand pitched down from the front, closing
+        across the object's long side, its fingertips clear of the support."""
+        toward = g.middle[:2] - self._base_pose().position[:2]
+        toward /= max(1e-6, float(np.linalg.norm(toward)))
+        pitch = np.deg2rad(self.config.pitched_grasp_deg)
+        approach = np.r_[toward * np.cos(pitch), -np.sin(pitch)]
+        along = g.axis if g.axis is not None else (np.array([1.0, 0.0]) if g.size[0] >= g.size[1]
+                                                   else np.array([0.0, 1.0]))
+        closing = np.cross(np.r_[along[:2], 0.0], approach)
+        closing /= np.linalg.norm(closing)
+        rotation = np.column_stack([np.cross(closing, approach), closing, approach])
+        tips = self.config.fingertip_clearance + self.config.finger_reach * np.sin(pitch)  # tips below centre
+        centre = np.r_[g.middle[:2], g.low[2] + max(g.size[2] / 2, tips)]
+        grasp = Pose.from_matrix(np.block([[rotation, centre[:, None]], [np.zeros((1, 3)), np.ones((1, 1))]]))
+        return self._come_in_along(grasp, "pitched grasp", g)
 
     def _top_down_grasp(self, g: ObjectGeometry) -> tuple[Pose, Pose]:
         """As high on the object as the arm allows, approached from as high as it allows."""
@@ -318,17 +395,19 @@ class HalSkills:
         raise error
 
     def _reach_and_close(self, item: str, support: str) -> None:
-        grasp, above = self._within_reach(lambda: self._grasp_and_approach(self._geometry(item)), support)
+        grasp, above = self._within_reach(
+            lambda: self._grasp_and_approach(self._geometry(item), support), support)
         g = self._geometry(item)
         self.robot.arm.open_gripper()
-        entry = Pose(above.position - self.config.side_entry_back * above.rotation[:, 2], above.quaternion)
         try:
-            if self._upright(g):  # line up level with the object, further out, then come in
-                if self._reachable(entry):
-                    self._move_grasp_to(entry)
+            entry = self._entry(g, support, above)
+            if entry is not None and self._reachable(entry):  # line up further out, then come in
+                self._move_grasp_to(entry)
+                self._slide_to(above)
             else:
-                self._rise_arm()  # reach from above the workspace, elbow up, not sweeping through it
-            self._move_grasp_to(above)
+                if entry is None:
+                    self._rise_arm()  # reach from above the workspace, elbow up, not sweeping through it
+                self._move_grasp_to(above)
             self._slide_to(grasp)
         except HardwareError as exc:  # blocked on the way in: draw back before reporting it
             self._retreat(above)

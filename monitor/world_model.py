@@ -34,6 +34,8 @@ BINARY_NAMES = {"On": "on", "Inside": "inside", "InFront": "in_front", "Behind":
                 "Left": "left_of", "Right": "right_of", "Under": "under"}
 RESTS = {("item", "surface"), ("item", "container")}  # what On and Inside relate in the domain
 UNARY_NAMES = {"Holding": "holding", "Free": "free", "Clear": "clear", "Empty": "empty"}
+# furniture that stays where it is: each view, often of a part of it, adds to its extent
+STILL_KINDS = ("surface", "fixture")
 
 
 @dataclass(frozen=True)
@@ -43,6 +45,7 @@ class WorldModelConfig:
     base_half_size: tuple[float, float] = (0.225, 0.19)  # m, the base's footprint (half length, width)
     lid_open_height: float = 0.22  # m; a toolbox extent taller than this has its lid up
     floor_inference_height: float = 0.3  # m; a free object lower than this lies on the floor
+    merge_margin: float = 0.3  # m; views of still furniture this close together are parts of one extent
     person_holding_distance: float = 0.45  # m from the person's seen extent (their arm's reach) to
     # an object in mid-air, resting on nothing and not in the robot's hand, for Holding
     forget_unseen: bool = True
@@ -144,7 +147,10 @@ class PerceivedWorld:
         seen = set()
         for obj in scene.objects:
             seen.add(obj.name)
-            self.memory[obj.name] = obj.geometry
+            known = self.memory.get(obj.name)
+            still = (kind_of(obj.name) in STILL_KINDS and known is not None
+                     and known.overlaps(obj.geometry, self.config.merge_margin))
+            self.memory[obj.name] = known.merged(obj.geometry) if still else obj.geometry
         forgotten = []
         if self.config.forget_unseen:
             for name in [n for n in self.memory if n not in seen and self._should_see(self.memory[n], frame)]:

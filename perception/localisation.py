@@ -48,6 +48,17 @@ class ObjectGeometry:
         """The same object moved by `offset` (m, world frame)."""
         return ObjectGeometry(self.centre + offset, self.low + offset, self.high + offset, self.axis)
 
+    def overlaps(self, other: ObjectGeometry, margin: float = 0.0) -> bool:
+        """The extents meet, or come within `margin` (m) of each other."""
+        return bool(np.all(self.low <= other.high + margin) and np.all(other.low <= self.high + margin))
+
+    def merged(self, other: ObjectGeometry) -> ObjectGeometry:
+        """One extent over both views of the same still object (each may show only part of
+        it); its centre is the middle of that extent."""
+        low, high = np.minimum(self.low, other.low), np.maximum(self.high, other.high)
+        axis = other.axis if other.axis is not None else self.axis
+        return ObjectGeometry((low + high) / 2, low, high, axis)
+
 
 def principal_axis(points: np.ndarray) -> np.ndarray | None:
     """The horizontal direction of largest spread of `points` (first principal component of

@@ -32,10 +32,15 @@ class RandomSearcher(Searcher):
 
 
 class SweepSearcher(Searcher):
-    """Pan from limit to limit; at each end switch between a low and a level tilt."""
+    """Pan from limit to limit; at each end move on to the next tilt (by default between a
+    low and a level one)."""
 
     name = "sweep"
-    TILTS_DEG = (-24.0, 0.0)
+
+    def __init__(self, tilts_deg: tuple[float, ...] = (-24.0, 0.0)) -> None:
+        if not tilts_deg:
+            raise ValueError("SweepSearcher needs at least one tilt")
+        self.tilts_deg = tuple(tilts_deg)
 
     def reset(self, env, seed) -> None:
         self._direction = SearchAction.LOOK_LEFT
@@ -43,7 +48,7 @@ class SweepSearcher(Searcher):
 
     def act(self, env, observation) -> SearchAction:
         pan, tilt = env.robot.pan_tilt.angles()
-        target_tilt = np.deg2rad(self.TILTS_DEG[self._tilt_index])
+        target_tilt = np.deg2rad(self.tilts_deg[self._tilt_index])
         half_step = np.deg2rad(env.config.steps.tilt_deg) / 2
         if abs(tilt - target_tilt) > half_step:
             return SearchAction.LOOK_UP if tilt < target_tilt else SearchAction.LOOK_DOWN
@@ -56,7 +61,7 @@ class SweepSearcher(Searcher):
                 if self._direction is SearchAction.LOOK_LEFT
                 else SearchAction.LOOK_LEFT
             )
-            self._tilt_index = 1 - self._tilt_index
+            self._tilt_index = (self._tilt_index + 1) % len(self.tilts_deg)
             return self.act(env, observation)
         return self._direction
 

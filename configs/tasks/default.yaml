@@ -9,7 +9,7 @@ robot_overrides:
 world:
   batch_frames: 10
 monitor:
-  max_replans: 3
+  max_replans: 5
 faults:
   inject: []
 search_steps: 50

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from vigil.monitor.belief import ROBOT_STATE, source_of
 from vigil.monitor.events import EventLog
+from vigil.monitor.library import kind_of
 from vigil.monitor.loop import ExecutionMonitor, MonitorConfig
 from vigil.monitor.planner import Planner
 from vigil.monitor.selection import trained_selector
@@ -92,3 +93,29 @@ def test_unreachable_subgoal_gives_up_and_stops_the_robot(tmp_path):
     result = monitor.run(parse_task("collect the cup from the table and hand it to the person"))
     assert not result.success and world.stopped
     assert "no plan reaches the goal" in result.reason and log.of("give_up")
+
+
+class NearSightedWorld(ScriptedWorld):
+    """Items are seen only from next to the table they lie on; furniture from anywhere."""
+
+    def search(self, name):
+        self.searched.append(name)
+        if kind_of(name) == "item" and ("close_to", ROBOT, "table_0") not in self.atoms:
+            return False
+        self.atoms.add(("found", ROBOT, name))
+        return True
+
+    def execute(self, step):
+        super().execute(step)
+        if step.name == "approach":
+            self.atoms.add(("close_to", ROBOT, step.action[2]))
+
+
+def test_an_item_not_seen_from_afar_is_searched_for_from_the_places_it_may_lie_on(tmp_path):
+    world = NearSightedWorld(START)
+    monitor, log = _monitor(world, tmp_path)
+    result = monitor.run(parse_task("collect the cup from the shelf and hand it to the person"))
+    assert result.success, result.reason
+    assert world.searched[:5] == [CUP, "shelf_0", CUP, "table_0", CUP]  # the task's source first
+    found = [e["reason"] for e in log.of("search") if e["found"] and e["object"] == CUP]
+    assert found[0] == "subgoal near table_0"

@@ -17,12 +17,24 @@ from vigil.perception.sim_detector import SimDetector
 ITEM = "cup_0"
 
 
-@pytest.fixture(scope="module")
-def scene():
+def _scene():
     config = load_robot_config("backend/sim", {"sim.seed": 4, "sim.layout.require": ["cup"],
                                                "sim.layout.distractors_max": 0})
     robot = make_robot(config).connect()
     world = PerceivedWorld(robot, Perception(SimDetector(), load_perception_config("perception/monitor")))
+    return robot, world
+
+
+@pytest.fixture(scope="module")
+def scene():
+    robot, world = _scene()
+    yield robot, world
+    robot.close()
+
+
+@pytest.fixture
+def fresh_scene():
+    robot, world = _scene()
     yield robot, world
     robot.close()
 
@@ -55,3 +67,22 @@ def test_close_to_needs_the_base_near_the_extent(scene):
     atoms = world.atoms(frame, world._gripper_point())
     assert not any(a[0] == "close_to" and a[1] == ROBOT for a in atoms)
     assert ("away", ROBOT) not in atoms  # derived by the monitor's belief, not perceived
+
+
+def test_views_of_parts_of_still_furniture_add_up_to_its_extent(fresh_scene):
+    robot, world = fresh_scene
+    sim = robot.world
+    support = next(p.support for p in sim.layout.movables if p.name == ITEM)
+    sim.set_base_pose(*approach_pose(sim, ITEM))
+    sim.step(5)
+    body = sim.get(support)
+    low, high = body.spec.bounds()
+    views = body.pose.apply(np.array([[0.0, 0.0, high[2]], [0.0, 0.0, high[2] / 3]]))
+    extents = []
+    for point in views:  # the support's top in view, then its lower part
+        look_at(robot, point)
+        world.perceive()
+        extents.append((world.memory[support].low.copy(), world.memory[support].high.copy()))
+    (low_1, high_1), (low_2, high_2) = extents
+    assert np.all(low_2 <= low_1 + 1e-9) and np.all(high_2 >= high_1 - 1e-9)  # the first view is kept
+    assert np.max((high_2 - low_2) - (high_1 - low_1)) > 0.1  # and the second added to it
