@@ -78,3 +78,29 @@ def test_actions_without_a_skill_or_a_location_fail_clearly(setup):
     skills.world = type("Blind", (), {"geometry": staticmethod(lambda name: None)})()
     with pytest.raises(SkillError, match="brush_0 has not been located"):
         skills.execute(_step("approach", "brush_0"))
+
+
+def test_a_tool_lying_in_the_shelf_is_picked_with_a_pitched_hand():
+    from vigil.hal.sim.staging import seed_with
+
+    config = load_robot_config("backend/sim", {"sim.layout.distractors_max": 0})
+    seed = seed_with(config.sim.layout, "hammer", ("shelf_0",), 0)
+    robot = make_robot(load_robot_config("backend/sim", {"sim.seed": seed, "sim.layout.distractors_max": 0}))
+    robot.connect()
+    try:
+        skills = HalSkills(robot, GroundTruthGeometry(robot.world))
+        skills.focus = "hammer_0"
+        g = skills.world.geometry("hammer_0")
+        assert not skills._upright(g) and skills._covered(g, "shelf_0")
+        skills.execute(_step("approach", "shelf_0"))
+        grasp, before = skills._grasp_and_approach(g, "shelf_0")
+        approach = grasp.rotation[:, 2]
+        assert approach[2] == pytest.approx(-np.sin(np.deg2rad(skills.config.pitched_grasp_deg)), abs=1e-6)
+        assert abs(float(grasp.rotation[:, 1] @ g.axis)) < 1e-6  # closing across the handle
+        tips = grasp.position + skills.config.finger_reach * approach
+        assert tips[2] >= g.low[2]  # the fingertips stay above the board
+        for name in ("open_hand", "grasp_start", "grasp_end"):
+            skills.execute(_step(name, *(("hammer_0", "shelf_0") if name != "open_hand" else ())))
+        assert ("holding", "robot", "hammer_0") in ground_truth(robot.world).relations
+    finally:
+        robot.close()
