@@ -272,13 +272,19 @@ class HalSkills:
     def _grasp_and_approach(self, g: ObjectGeometry, support: str) -> tuple[Pose, Pose]:
         """A grasp of the extent `g` and a pose to come onto it from, both within reach: from
         the side, half-way up, for raised objects taller than `side_grasp_height`; pitched from
-        the front for raised lying ones (a straight arm over a table or under a shelf's board
-        would hit it); from above on the floor."""
+        the front for flat ones on furniture and any under a shelf's board (a straight arm over
+        a table, or a vertical hand under a board, would hit it); else from above."""
         if self._upright(g):
             return self._side_grasp(g)
-        if self._raised(g):
+        if self._pitched(g, support):
             return self._pitched_grasp(g)
         return self._top_down_grasp(g)
+
+    def _pitched(self, g: ObjectGeometry, support: str) -> bool:
+        """Grasped pitched from the front: lying on furniture and flat (a taller object's rim
+        would meet the palm), or under a covering support."""
+        flat = bool(g.size[2] < self.config.side_grasp_height)
+        return not self._upright(g) and self._raised(g) and (flat or self._covered(g, support))
 
     def _covered(self, g: ObjectGeometry, support: str) -> bool:
         """Something of `support` rises well above the object: there is no room over it for a
@@ -288,11 +294,12 @@ class HalSkills:
 
     def _entry(self, g: ObjectGeometry, support: str, above: Pose) -> Pose | None:
         """Where the hand lines up before coming in along its approach axis: behind the side
-        grasp's start, or outside a covering support level with the pitched grasp's start;
-        None for a grasp from above."""
-        if self._upright(g):
+        grasp's start on an open support; outside the support, level with the grasp's start,
+        for a pitched grasp or under a covering support; None for a grasp from above."""
+        covered = self._covered(g, support)
+        if self._upright(g) and not covered:
             return Pose(above.position - self.config.side_entry_back * above.rotation[:, 2], above.quaternion)
-        if not self._raised(g) or type_of(support) == "floor":
+        if not (self._upright(g) or self._pitched(g, support)):
             return None
         cover = self._geometry(support)
         back = -above.rotation[:2, 2] / max(1e-6, float(np.linalg.norm(above.rotation[:2, 2])))

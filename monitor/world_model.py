@@ -45,6 +45,7 @@ class WorldModelConfig:
     base_half_size: tuple[float, float] = (0.225, 0.19)  # m, the base's footprint (half length, width)
     lid_open_height: float = 0.22  # m; a toolbox extent taller than this has its lid up
     floor_inference_height: float = 0.3  # m; a free object lower than this lies on the floor
+    at_hand_distance: float = 0.05  # m from the grasp point to a felt object's extent
     merge_margin: float = 0.3  # m; views of still furniture this close together are parts of one extent
     person_holding_distance: float = 0.45  # m from the person's seen extent (their arm's reach) to
     # an object in mid-air, resting on nothing and not in the robot's hand, for Holding
@@ -93,8 +94,10 @@ class PerceivedWorld:
         return self.atoms(frames[-1], gripper)
 
     def atoms(self, frame: Frame, gripper: np.ndarray) -> frozenset[Atom]:
+        feels = self.robot.arm.gripper_state().holding
         objects = {n: SceneObject(n, type_of(n), g) for n, g in self.memory.items()}
-        scene = RelationScene(objects, Viewpoint.from_camera(frame.pose), gripper)
+        # an open or empty hand holds nothing, whatever it is near (nor keeps anything from being Free)
+        scene = RelationScene(objects, Viewpoint.from_camera(frame.pose), gripper if feels else None)
         state = perceived_state(scene, self.perception.relations)
         atoms: set[Atom] = {("found", ROBOT, n) for n in [*self.memory, FLOOR]}  # the floor is always there
         for (predicate, args), _ in state.atoms.items():
@@ -104,9 +107,8 @@ class PerceivedWorld:
                 atoms.add((BINARY_NAMES[predicate], *args))
             elif predicate in UNARY_NAMES:
                 atoms.add((UNARY_NAMES[predicate], ROBOT, *args))
-        feels = self.robot.arm.gripper_state().holding
-        if not feels:  # the hand must feel what the eye sees in it
-            atoms -= {a for a in atoms if a[0] == "holding"}
+        if feels and not any(a[0] == "holding" and a[1] == ROBOT for a in atoms):  # it holds what is at it
+            atoms |= {("holding", ROBOT, n) for n in self._at_hand(gripper)}
         held_by_robot = {a[2] for a in atoms if a[0] == "holding"}
         atoms |= self._on_floor_by_elimination(held_by_robot, atoms)
         atoms |= self._person_holding(held_by_robot, atoms)
@@ -166,6 +168,13 @@ class PerceivedWorld:
             return False
         measured = float(frame.depth[int(v), int(u)])
         return measured <= 0 or measured >= depth - self.config.occlusion_margin
+
+    def _at_hand(self, gripper: np.ndarray) -> list[str]:
+        """The item whose extent comes nearest the grasp point, within `at_hand_distance` (a
+        long object's centre may lie far from where it is held)."""
+        near = sorted((float(np.linalg.norm(gripper - np.clip(gripper, g.low, g.high))), n)
+                      for n, g in self.memory.items() if kind_of(n) == "item")
+        return [n for d, n in near[:1] if d <= self.config.at_hand_distance]
 
     def _on_floor_by_elimination(self, held_by_robot: set[str], atoms: set[Atom]) -> set[Atom]:
         """An object low in the room that rests on nothing perceived lies on the floor (its

@@ -9,8 +9,10 @@ import pytest
 from vigil.hal import Pose, load_robot_config, make_robot
 from vigil.hal.motions import look_at
 from vigil.hal.sim.staging import approach_pose
+from vigil.hal.types import GripperState
 from vigil.monitor.tasks import ROBOT
 from vigil.monitor.world_model import PerceivedWorld
+from vigil.perception.localisation import ObjectGeometry
 from vigil.perception.pipeline import Perception, load_perception_config
 from vigil.perception.sim_detector import SimDetector
 
@@ -86,3 +88,17 @@ def test_views_of_parts_of_still_furniture_add_up_to_its_extent(fresh_scene):
     (low_1, high_1), (low_2, high_2) = extents
     assert np.all(low_2 <= low_1 + 1e-9) and np.all(high_2 >= high_1 - 1e-9)  # the first view is kept
     assert np.max((high_2 - low_2) - (high_1 - low_1)) > 0.1  # and the second added to it
+
+
+def test_what_the_hand_feels_is_the_item_whose_extent_reaches_it(fresh_scene, monkeypatch):
+    robot, world = fresh_scene
+    grip = world._gripper_point()
+    handle_end = grip + np.array([-0.02, -0.01, -0.01])
+    hammer = ObjectGeometry(grip + [0.25, 0.0, 0.0], handle_end, grip + [0.3, 0.01, 0.01])  # by the handle
+    world.memory = {"hammer_0": hammer, "cup_0": hammer.shifted(np.array([0.0, 0.5, 0.0]))}
+    frame = robot.camera.read()
+    monkeypatch.setattr(robot.arm, "gripper_state", lambda: GripperState(0.03, True, True))
+    atoms = world.atoms(frame, grip)
+    assert ("holding", ROBOT, "hammer_0") in atoms and ("holding", ROBOT, "cup_0") not in atoms
+    monkeypatch.setattr(robot.arm, "gripper_state", lambda: GripperState(0.16, False, False))
+    assert not any(a[0] == "holding" for a in world.atoms(frame, grip))
