@@ -39,11 +39,17 @@ def env_rate(env, steps: int) -> float:
 
 
 def collector_rate(config, workers: int, steps: int) -> float:
+    import multiprocessing
+
     from torchrl.collectors import MultiSyncCollector
 
-    from vigil.policies.train import _env_from_dict
+    # torchrl asks for spawned workers when it is imported first; after the simulator has run
+    # in this process the default (fork) would copy its threads' locks and hang the workers
+    multiprocessing.set_start_method("spawn", force=True)
 
-    makers = [functools.partial(_env_from_dict, to_dict(config), k) for k in range(workers)]
+    from vigil.policies.collectors import env_from_dict
+
+    makers = [functools.partial(env_from_dict, to_dict(config), k) for k in range(workers)]
     collector = MultiSyncCollector(makers, None, frames_per_batch=200, total_frames=steps + 400)
     batches = iter(collector)
     next(batches)  # workers start and compile shaders

@@ -32,8 +32,6 @@ from .skills import HalSkills, SkillConfig
 from .tasks import Task, parse_task
 from .world_model import PerceivedWorld, WorldModelConfig
 
-DEFAULT_TASK = "collect the spray bottle from the table and hand it to the person"
-
 
 @dataclass(frozen=True)
 class RunConfig:

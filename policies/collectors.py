@@ -18,7 +18,7 @@ from .config import TrainConfig
 from .replay import COLLECTOR_TRAJ
 
 
-def _env_from_dict(env_config: dict, seed: int) -> EnvBase:
+def env_from_dict(env_config: dict, seed: int) -> EnvBase:
     """Module-level factory so worker processes can rebuild the environment."""
     return make_search_env(from_dict(SearchEnvConfig, env_config), seed=seed)
 
@@ -29,7 +29,7 @@ def make_collector(train: TrainConfig, env_config: SearchEnvConfig, env: EnvBase
     environment is seeded with `first_seed + k`."""
     if train.collector == "local" and train.workers == 1:
         return Collector(env, policy, frames_per_batch=train.frames_per_batch, total_frames=total)
-    factory = functools.partial(_env_from_dict, to_dict(env_config))
+    factory = functools.partial(env_from_dict, to_dict(env_config))
     makers = [functools.partial(factory, first_seed + k) for k in range(train.workers)]
     if train.collector == "local":
         return MultiSyncCollector(makers, policy, frames_per_batch=train.frames_per_batch, total_frames=total)

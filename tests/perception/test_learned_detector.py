@@ -16,7 +16,8 @@ from vigil.perception.pipeline import Perception
 
 TINY = {"renders.layouts": 2, "renders.views_per_layout": 2, "holdout.layouts": 1,
         "holdout.views_per_layout": 2, "train.iterations": 8, "train.warmup": 1, "train.batch_size": 1,
-        "train.checkpoint_every": 4, "train.validation_fraction": 0.5}
+        "train.checkpoint_every": 4, "train.validation_fraction": 0.5,
+        "model.fpn_levels": 2}  # the fewest levels: the loss must fall within 8 steps
 
 
 @pytest.fixture(scope="module")

@@ -11,11 +11,10 @@ from pathlib import Path
 from .overrides import add_set_argument, parse_overrides
 
 DEFAULT_OUT = Path("outputs/run-task")
+DEFAULT_TASK = "collect the spray bottle from the table and hand it to the person"  # the paper's example
 
 
 def register(subparsers) -> None:
-    from vigil.monitor.runner import DEFAULT_TASK
-
     parser = subparsers.add_parser("run-task", help="run a task under the execution monitor",
                                    description=__doc__)
     parser.add_argument("task", nargs="?", default=DEFAULT_TASK,
