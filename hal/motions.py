@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .geometry import Pose
+from .geometry import Pose, matrix_to_quat
 from .interfaces import Robot
 from .types import GripperState
 
@@ -18,7 +18,7 @@ def top_down_grasp_pose(centre: np.ndarray, bottom: float, top: float, closing: 
     height = top - bottom
     position = np.array([centre[0], centre[1], bottom + max(height - 0.04, height / 2)])
     rotation = np.column_stack([np.cross(closing, down), closing, down])
-    return Pose.from_matrix(np.block([[rotation, position[:, None]], [np.zeros((1, 3)), np.ones((1, 1))]]))
+    return _grasp_frame(rotation, position)
 
 
 def side_grasp_pose(centre: np.ndarray, height: float, toward: np.ndarray) -> Pose:
@@ -29,7 +29,23 @@ def side_grasp_pose(centre: np.ndarray, height: float, toward: np.ndarray) -> Po
     closing = np.cross([0.0, 0.0, 1.0], approach)
     rotation = np.column_stack([np.cross(closing, approach), closing, approach])
     position = np.array([centre[0], centre[1], height])
-    return Pose.from_matrix(np.block([[rotation, position[:, None]], [np.zeros((1, 3)), np.ones((1, 1))]]))
+    return _grasp_frame(rotation, position)
+
+
+def pitched_grasp_pose(centre: np.ndarray, toward: np.ndarray, along: np.ndarray, pitch: float) -> Pose:
+    """World pose of the grasp centre at `centre` for a hand coming along the horizontal
+    direction `toward`, pitched down by `pitch` (rad), closing across the horizontal axis
+    `along` of a lying object."""
+    approach = np.r_[np.asarray(toward[:2], dtype=np.float64) * np.cos(pitch), -np.sin(pitch)]
+    closing = np.cross(np.r_[along[:2], 0.0], approach)
+    closing /= np.linalg.norm(closing)
+    return _grasp_frame(np.column_stack([np.cross(closing, approach), closing, approach]), np.asarray(centre))
+
+
+def _grasp_frame(rotation: np.ndarray, position: np.ndarray) -> Pose:
+    """The grasp frame with axes (columns of `rotation`) x, the closing axis y and the
+    approach axis z, at `position`."""
+    return Pose(position, matrix_to_quat(rotation))
 
 
 def offset_along_world_z(pose: Pose, dz: float, base_pose: Pose) -> Pose:

@@ -14,7 +14,7 @@ from vigil.envs.actions import SearchAction, apply_search_action
 from vigil.envs.config import ActionSteps
 from vigil.hal import HardwareError, Pose, Robot
 from vigil.hal.errors import UnreachablePoseError
-from vigil.hal.motions import side_grasp_pose, top_down_grasp_pose
+from vigil.hal.motions import pitched_grasp_pose, side_grasp_pose, top_down_grasp_pose
 from vigil.perception.localisation import ObjectGeometry
 
 from .library import kind_of, type_of
@@ -243,14 +243,11 @@ class HalSkills:
     def _carry_pose(self) -> Pose:
         """The carry position (base frame), the hand turned about the vertical to point
         forward: what it holds stays as upright as it was."""
-        hand = self.robot.arm.end_effector_pose().rotation
-        ahead = hand[:2, 2]
+        hand = self.robot.arm.end_effector_pose()
+        ahead = hand.rotation[:2, 2]
         turn = -float(np.arctan2(ahead[1], ahead[0])) if np.linalg.norm(ahead) > 0.3 else 0.0
-        about_vertical = np.array([[np.cos(turn), -np.sin(turn), 0.0], [np.sin(turn), np.cos(turn), 0.0],
-                                   [0.0, 0.0, 1.0]])
-        pose = np.eye(4)
-        pose[:3, :3], pose[:3, 3] = about_vertical @ hand, self.config.carry_position
-        return Pose.from_matrix(pose)
+        about_vertical = Pose.from_xyz_rpy(self.config.carry_position, (0.0, 0.0, turn))
+        return about_vertical @ Pose(np.zeros(3), hand.quaternion)
 
     def _lower_arm(self) -> None:
         self.robot.arm.move_joints(self.robot.arm.config.home)
@@ -338,12 +335,16 @@ class HalSkills:
                     return grasp, before
         raise SkillError(f"no {kind} of the object at {np.round(g.middle, 2).tolist()} is within reach")
 
+    def _toward(self, g: ObjectGeometry) -> np.ndarray:
+        """The horizontal unit direction from the base to the object."""
+        toward = g.middle[:2] - self._base_pose().position[:2]
+        return toward / max(1e-6, float(np.linalg.norm(toward)))
+
     def _seen_centre(self, g: ObjectGeometry) -> tuple[np.ndarray, np.ndarray]:
         """The centre (x, y) of a round object seen from the base, and the direction towards
         it: the camera sees only the near side, so the seen extent is deepened to the
         object's width across the view."""
-        toward = g.middle[:2] - self._base_pose().position[:2]
-        toward /= max(1e-6, float(np.linalg.norm(toward)))
+        toward = self._toward(g)
         across = np.array([-toward[1], toward[0]])
         corners = np.array([[x, y] for x in (g.low[0], g.high[0]) for y in (g.low[1], g.high[1])])
         depth, width = np.ptp(corners @ toward), np.ptp(corners @ across)
@@ -352,18 +353,14 @@ class HalSkills:
     def _pitched_grasp(self, g: ObjectGeometry) -> tuple[Pose, Pose]:
         """At the middle of a lying object, the hand pitched down from the front, closing
         across the object's long side, its fingertips clear of the support."""
-        toward = g.middle[:2] - self._base_pose().position[:2]
-        toward /= max(1e-6, float(np.linalg.norm(toward)))
         pitch = np.deg2rad(self.config.pitched_grasp_deg)
-        approach = np.r_[toward * np.cos(pitch), -np.sin(pitch)]
-        along = g.axis if g.axis is not None else (np.array([1.0, 0.0]) if g.size[0] >= g.size[1]
-                                                   else np.array([0.0, 1.0]))
-        closing = np.cross(np.r_[along[:2], 0.0], approach)
-        closing /= np.linalg.norm(closing)
-        rotation = np.column_stack([np.cross(closing, approach), closing, approach])
+        if g.axis is not None:
+            along = g.axis
+        else:
+            along = np.array([1.0, 0.0]) if g.size[0] >= g.size[1] else np.array([0.0, 1.0])
         tips = self.config.fingertip_clearance + self.config.finger_reach * np.sin(pitch)  # tips below centre
         centre = np.r_[g.middle[:2], g.low[2] + max(g.size[2] / 2, tips)]
-        grasp = Pose.from_matrix(np.block([[rotation, centre[:, None]], [np.zeros((1, 3)), np.ones((1, 1))]]))
+        grasp = pitched_grasp_pose(centre, self._toward(g), along, pitch)
         return self._come_in_along(grasp, "pitched grasp", g)
 
     def _top_down_grasp(self, g: ObjectGeometry) -> tuple[Pose, Pose]:

@@ -23,11 +23,17 @@ def env_from_dict(env_config: dict, seed: int) -> EnvBase:
     return make_search_env(from_dict(SearchEnvConfig, env_config), seed=seed)
 
 
+def collects_elsewhere(train: TrainConfig) -> bool:
+    """Collection runs in other processes (workers or Ray actors), which need the learner's
+    weights sent to them; a single local collector shares the policy itself."""
+    return train.collector != "local" or train.workers > 1
+
+
 def make_collector(train: TrainConfig, env_config: SearchEnvConfig, env: EnvBase, policy, total: int,
                    first_seed: int):
     """The collector `train.collector` and `train.workers` ask for, over `total` steps; worker k's
     environment is seeded with `first_seed + k`."""
-    if train.collector == "local" and train.workers == 1:
+    if not collects_elsewhere(train):
         return Collector(env, policy, frames_per_batch=train.frames_per_batch, total_frames=total)
     factory = functools.partial(env_from_dict, to_dict(env_config))
     makers = [functools.partial(factory, first_seed + k) for k in range(train.workers)]

@@ -21,7 +21,7 @@ from vigil.envs.factory import make_search_env
 
 from .actor import build_actor
 from .augment import random_shift
-from .collectors import make_collector
+from .collectors import collects_elsewhere, make_collector
 from .config import SearchConfig
 from .replay import COLLECTOR_TRAJ, FrameStackReplay
 
@@ -180,7 +180,7 @@ class SearchTrainer:
                 self.steps += frames
                 tracker.update(batch)
                 loss = self._learn(frames)
-                if t.workers > 1 or t.collector != "local":
+                if collects_elsewhere(t):
                     collector.update_policy_weights_()
                 record = {
                     "step": self.steps,
