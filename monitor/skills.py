@@ -61,6 +61,8 @@ class SkillConfig:
     withdraw: float = 0.2  # m the object is drawn back towards the base after a grasp
     reposition_steps: tuple[float, ...] = (0.0, 0.15)  # m further back, per re-approach when out of reach
     release_clearance: float = 0.02  # m between an object's bottom and its support when released
+    release_inset: float = 0.08  # m inside a surface's edge where what is placed on it is let go
+    container_rim_height: float = 0.18  # m above a container's bottom (the toolbox's walls)
     handover_height: float = 1.05  # m, the person's hand
     handover_reach: float = 0.55  # m from the base's centre towards the person, at most
     handover_clearance: float = 0.05  # m kept between the offered object and the person's extent
@@ -169,16 +171,19 @@ class HalSkills:
                 return
 
     def _nearest_solution(self, pose: Pose) -> np.ndarray:
-        """Joints for `pose` (base frame) or for its twin turned half a turn about the approach
-        axis (the two-finger hand is symmetric), whichever is nearer the arm's joints now: a
-        flipped wrist would sweep the hand through the workspace."""
+        """Joints for `pose` (base frame) or, for an empty hand, for its twin turned half a turn
+        about the approach axis (the two-finger hand is symmetric, what it holds is not), each
+        solved from the joints now and from the raised pose (the elbow-up branch), whichever is
+        nearest the joints now: a flipped wrist would sweep the hand through the workspace."""
         now = self.robot.arm.joint_positions()
+        twins = (pose,) if self.robot.arm.gripper_state().holding else (pose, pose @ HALF_TURN)
         solutions = []
-        for twin in (pose, pose @ HALF_TURN):
-            try:
-                solutions.append(self.robot.arm.inverse_kinematics(twin, now))
-            except UnreachablePoseError as exc:
-                error = exc
+        for twin in twins:
+            for seed in (now, np.asarray(self.config.carry_joints)):
+                try:
+                    solutions.append(self.robot.arm.inverse_kinematics(twin, seed))
+                except UnreachablePoseError as exc:
+                    error = exc
         if not solutions:
             raise error
         return min(solutions, key=lambda q: float(np.max(np.abs(q - now))))
@@ -186,14 +191,17 @@ class HalSkills:
     def _slide_to(self, world_pose: Pose) -> None:
         """Move the grasp centre to `world_pose` along a straight line (short joint moves), so
         the hand does not swing through what it is about to grasp or release."""
-        start = self._current_grasp().position
-        steps = max(1, int(np.ceil(np.linalg.norm(world_pose.position - start) / self.config.slide_step)))
-        for f in np.linspace(0.0, 1.0, steps + 1)[1:]:
-            self._move_grasp_to(Pose(start + f * (world_pose.position - start), world_pose.quaternion))
+        for point in self._line(self._current_grasp().position, world_pose.position):
+            self._move_grasp_to(Pose(point, world_pose.quaternion))
 
     @staticmethod
     def _above(world_pose: Pose, height: float) -> Pose:
         return Pose(world_pose.position + [0.0, 0.0, height], world_pose.quaternion)
+
+    def _face(self, point: np.ndarray) -> None:
+        """Turn the base on the spot towards a point of the floor plane (world frame)."""
+        away = np.asarray(point[:2]) - self._base_pose().position[:2]
+        self.navigator.turn_to(float(np.arctan2(away[1], away[0])))
 
     def _current_grasp(self) -> Pose:
         return self._base_pose() @ self.robot.arm.end_effector_pose()
@@ -259,12 +267,24 @@ class HalSkills:
         self.robot.arm.close_gripper()
 
     def _reachable(self, world_pose: Pose) -> bool:
-        try:
-            self.robot.arm.inverse_kinematics(self._base_pose().inverse() @ world_pose,
-                                              np.asarray(self.config.carry_joints))
-        except UnreachablePoseError:
-            return False
+        return self._reachable_line(world_pose, world_pose)
+
+    def _reachable_line(self, start: Pose, end: Pose) -> bool:
+        """The arm can slide the grasp centre from `start` to `end` (world poses, `end`'s
+        orientation), each waypoint solved from the last, the first from the raised pose."""
+        base = self._base_pose().inverse()
+        seed = np.asarray(self.config.carry_joints)
+        for point in self._line(start.position, end.position):
+            try:
+                seed = self.robot.arm.inverse_kinematics(base @ Pose(point, end.quaternion), seed)
+            except UnreachablePoseError:
+                return False
         return True
+
+    def _line(self, start: np.ndarray, end: np.ndarray) -> list[np.ndarray]:
+        """Waypoints `slide_step` apart from `start` (excluded unless it is `end`) to `end`."""
+        steps = max(1, int(np.ceil(np.linalg.norm(end - start) / self.config.slide_step)))
+        return [start + f * (end - start) for f in np.linspace(0.0, 1.0, steps + 1)[1:]]
 
     def _grasp_and_approach(self, g: ObjectGeometry, support: str) -> tuple[Pose, Pose]:
         """A grasp of the extent `g` and a pose to come onto it from, both within reach: from
@@ -446,22 +466,45 @@ class HalSkills:
         self._rise_arm()
 
     def _release_pose(self, item: str, support: str) -> Pose:
-        target = self._geometry(support)
-        carried = self._geometry(item)
-        base = self._base_pose().position[:2]
-        nearest = np.clip(base, target.low[:2] + 0.08, target.high[:2] - 0.08)  # a point well on it
-        top = float(target.low[2] if support.startswith("toolbox") else target.high[2])
+        """Where the grasp centre lets go: on a surface, its point nearest the base, well on
+        it, the object's bottom just above the top; in a container, the object's middle over
+        the container's, its long side turned along the container's and its bottom just above
+        the rim (what is disposed of drops in whole, not onto the rim)."""
+        target, carried = self._geometry(support), self._geometry(item)
         grasp = self._current_grasp()
         drop = float(grasp.position[2] - carried.low[2])  # grasp centre above the object's bottom
-        return Pose([nearest[0], nearest[1], top + drop + self.config.release_clearance], grasp.quaternion)
+        if kind_of(support) != "container":
+            inset = self.config.release_inset
+            point = np.clip(self._base_pose().position[:2], target.low[:2] + inset, target.high[:2] - inset)
+            return Pose([*point, target.high[2] + drop + self.config.release_clearance], grasp.quaternion)
+        turn = Pose.from_xyz_rpy((0.0, 0.0, 0.0), (0.0, 0.0, _alignment(carried, target)))
+        offset = turn.apply(grasp.position - carried.middle)  # from the object's middle, turned with it
+        point = target.middle[:2] + offset[:2]
+        top = target.low[2] + self.config.container_rim_height
+        return Pose([*point, top + drop + self.config.release_clearance], (turn @ grasp).quaternion)
+
+    def _hover_pose(self, item: str, support: str) -> Pose:
+        """Above the release point, the object's bottom clear of the support's whole extent
+        (a toolbox's open lid included); re-approaches the support when out of reach."""
+        def plan() -> Pose:
+            release = self._release_pose(item, support)
+            clear = float(self._geometry(support).high[2] - self._geometry(item).low[2]
+                          + self._current_grasp().position[2] - release.position[2])
+            c = self.config
+            hover = self._above(release, max(c.approach_height, clear + c.release_clearance))
+            if not self._reachable_line(hover, release):
+                raise SkillError(f"cannot reach over {support} with this grasp")
+            return hover
+        return self._within_reach(plan, support)
 
     def _hover_over(self, item: str, support: str) -> None:
-        self._move_grasp_to(self._above(self._release_pose(item, support), self.config.approach_height))
+        self._face(self._release_pose(item, support).position[:2])  # it may lie to the side
+        self._move_grasp_to(self._hover_pose(item, support))
 
     def _lower_and_release(self, item: str, support: str) -> None:
-        self._move_grasp_to(self._release_pose(item, support))
+        self._slide_to(self._release_pose(item, support))  # straight down, not swinging into it
         self._release()
-        self._move_grasp_to(self._above(self._current_grasp(), self.config.approach_height))
+        self._slide_to(self._above(self._current_grasp(), self.config.approach_height))
 
     def _offer(self, item: str, person: str) -> None:
         """Hold the object out towards the person, at arm's length or short of their extent."""
@@ -470,8 +513,8 @@ class HalSkills:
 
     def _offer_pose(self, person: str) -> Pose:
         g = self._geometry(person)
+        self._face(g.middle[:2])
         base = self._base_pose().position[:2]
-        self.navigator.turn_to(float(np.arctan2(*(g.middle[:2] - base)[::-1])))
         toward = g.middle[:2] - base
         toward /= max(1e-6, float(np.linalg.norm(toward)))
         inside = np.clip(base + 5.0 * toward, g.low[:2], g.high[:2])  # where the ray meets the extent
@@ -498,3 +541,13 @@ class HalSkills:
             self._slide_to(back)
         self._lower_arm()  # out of the camera's view (the carry pose holds the hand in front of it)
         self.navigator.back_off(self.config.handover_step_back)  # room to see the person whole
+
+
+def _alignment(item: ObjectGeometry, container: ObjectGeometry) -> float:
+    """The turn about the vertical (rad, within a quarter turn) that lays the item's long
+    axis along the longer side of the container's extent (0 without an axis)."""
+    if item.axis is None:
+        return 0.0
+    along_x = container.size[0] >= container.size[1]
+    turn = (0.0 if along_x else np.pi / 2) - float(np.arctan2(item.axis[1], item.axis[0]))
+    return float((turn + np.pi / 2) % np.pi - np.pi / 2)

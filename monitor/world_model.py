@@ -44,6 +44,7 @@ class WorldModelConfig:
     close_distance: float = 0.35  # m between the base's footprint and an extent for CloseTo
     base_half_size: tuple[float, float] = (0.225, 0.19)  # m, the base's footprint (half length, width)
     lid_open_height: float = 0.22  # m; a toolbox extent taller than this has its lid up
+    lid_view_height: float = 0.35  # m above the toolbox's bottom that must be in view to see its lid shut
     floor_inference_height: float = 0.3  # m; a free object lower than this lies on the floor
     at_hand_distance: float = 0.05  # m from the grasp point to a felt object's extent
     merge_margin: float = 0.3  # m; views of still furniture this close together are parts of one extent
@@ -74,6 +75,7 @@ class PerceivedWorld:
         self.memory: dict[str, ObjectGeometry] = {}
         self.last_view: View | None = None
         self._held: tuple[str, np.ndarray] | None = None  # name, grasp point when last seen held
+        self._lid_open = False  # what was last seen of the toolbox's lid
 
     # -- what the skills ask -----------------------------------------------------------------
     def geometry(self, name: str) -> ObjectGeometry | None:
@@ -113,8 +115,8 @@ class PerceivedWorld:
         atoms |= self._on_floor_by_elimination(held_by_robot, atoms)
         atoms |= self._person_holding(held_by_robot, atoms)
         atoms |= {a for a in self._robot_close_to(atoms) if a[2] not in held_by_robot}  # in hand, not near
-        toolbox = self.memory.get(TOOLBOX)
-        if toolbox is not None and toolbox.size[2] > self.config.lid_open_height:
+        self._see_lid(frame)
+        if self._lid_open:
             atoms.add(("lid_open", TOOLBOX))
         if held_by_robot:
             self._held = (sorted(held_by_robot)[0], gripper.copy())
@@ -155,13 +157,27 @@ class PerceivedWorld:
             self.memory[obj.name] = known.merged(obj.geometry) if still else obj.geometry
         forgotten = []
         if self.config.forget_unseen:
-            for name in [n for n in self.memory if n not in seen and self._should_see(self.memory[n], frame)]:
-                forgotten.append(name)
+            unseen = [n for n in self.memory if n not in seen]
+            forgotten = [n for n in unseen if self._should_see(self.memory[n].middle, frame)]
+            for name in forgotten:
                 del self.memory[name]
         return forgotten
 
-    def _should_see(self, geometry: ObjectGeometry, frame: Frame) -> bool:
-        (u, v), depth = frame.project(geometry.middle)
+    def _see_lid(self, frame: Frame) -> None:
+        """An open lid shows as a tall toolbox. A short one means a shut lid only when the line
+        of sight reaches the place above it where an open lid would stand: a view of part of the
+        toolbox, or one blocked by the hand, leaves the belief as it was."""
+        toolbox = self.memory.get(TOOLBOX)
+        if toolbox is None:
+            return
+        if toolbox.size[2] > self.config.lid_open_height:
+            self._lid_open = True
+        elif self._should_see(np.r_[toolbox.middle[:2], toolbox.low[2] + self.config.lid_view_height], frame):
+            self._lid_open = False
+
+    def _should_see(self, point: np.ndarray, frame: Frame) -> bool:
+        """`point` lies in view and nothing nearer hides it."""
+        (u, v), depth = frame.project(point)
         h, w = frame.depth.shape
         m = self.config.visible_margin
         if depth <= 0 or not (m <= u < w - m and m <= v < h - m):

@@ -7,6 +7,7 @@ import pytest
 
 from vigil.hal import load_robot_config, make_robot
 from vigil.hal.sim.ground_truth import ground_truth
+from vigil.hal.sim.objects import TOOLBOX_LID_HALF
 from vigil.monitor.loop import SkillError
 from vigil.monitor.planner import Step
 from vigil.monitor.skills import HalSkills
@@ -15,7 +16,8 @@ from vigil.perception.localisation import ObjectGeometry
 
 
 class GroundTruthGeometry:
-    """A world model that knows every object's extent exactly (stands in for perception)."""
+    """A world model that knows every object's extent exactly, a toolbox's open lid included
+    (stands in for perception)."""
 
     def __init__(self, world) -> None:
         self.world = world
@@ -27,6 +29,9 @@ class GroundTruthGeometry:
             [[x, y, z] for x in (low[0], high[0]) for y in (low[1], high[1]) for z in (low[2], high[2])]
         )
         points = obj.pose.apply(corners)
+        if obj.lid is not None:  # the lid turns up about its hinge on the top edge
+            lid_top = points[:, 2].max() + 2 * TOOLBOX_LID_HALF[1] * max(0.0, np.sin(self.world.lid_angle()))
+            points = np.vstack([points, [*points[0, :2], lid_top]])
         long_side = obj.pose.rotation[:, int(np.argmax((high - low)[:2]))]
         axis = np.r_[long_side[:2], 0.0] / np.linalg.norm(long_side[:2])
         return ObjectGeometry(points.mean(axis=0), points.min(axis=0), points.max(axis=0), axis)
@@ -102,5 +107,27 @@ def test_a_tool_lying_in_the_shelf_is_picked_with_a_pitched_hand():
         for name in ("open_hand", "grasp_start", "grasp_end"):
             skills.execute(_step(name, *(("hammer_0", "shelf_0") if name != "open_hand" else ())))
         assert ("holding", "robot", "hammer_0") in ground_truth(robot.world).relations
+    finally:
+        robot.close()
+
+
+@pytest.mark.parametrize("tool", ["hammer", "screwdriver"])
+def test_a_tool_from_the_table_is_dropped_into_the_open_toolbox(tool):
+    from vigil.hal.sim.staging import seed_with
+
+    layout = {"sim.layout.distractors_max": 0, "sim.layout.toolbox_lid_open": True}
+    seed = seed_with(load_robot_config("backend/sim", layout).sim.layout, tool, ("table_0",), 0)
+    robot = make_robot(load_robot_config("backend/sim", {**layout, "sim.seed": seed})).connect()
+    item = f"{tool}_0"
+    try:
+        skills = HalSkills(robot, GroundTruthGeometry(robot.world))
+        skills.focus = item
+        for name, *args in [("approach", "table_0"), ("open_hand",), ("grasp_start", item, "table_0"),
+                            ("grasp_end", item, "table_0"), ("leave", "table_0"), ("approach", "toolbox_0"),
+                            ("dispose_start", item, "toolbox_0"), ("dispose_end", item, "toolbox_0")]:
+            skills.execute(_step(name, *args))
+        robot.world.step(60)  # let it settle
+        assert ("inside", item, "toolbox_0") in ground_truth(robot.world).relations
+        assert ("hand_free", ROBOT) in skills.robot_state()
     finally:
         robot.close()

@@ -3,6 +3,8 @@ forgotten when they should be in view and are not, the robot's CloseTo from its 
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -102,3 +104,26 @@ def test_what_the_hand_feels_is_the_item_whose_extent_reaches_it(fresh_scene, mo
     assert ("holding", ROBOT, "hammer_0") in atoms and ("holding", ROBOT, "cup_0") not in atoms
     monkeypatch.setattr(robot.arm, "gripper_state", lambda: GripperState(0.16, False, False))
     assert not any(a[0] == "holding" for a in world.atoms(frame, grip))
+
+
+def test_a_lid_seen_open_stays_open_until_the_view_above_the_toolbox_shows_it_shut():
+    config = load_robot_config("backend/sim", {"sim.seed": 4, "sim.layout.toolbox_lid_open": True,
+                                               "sim.layout.distractors_max": 0})
+    robot = make_robot(config).connect()
+    try:
+        world = PerceivedWorld(robot, Perception(SimDetector(), load_perception_config("perception/monitor")))
+        toolbox = robot.world.get("toolbox_0").pose
+        stand = toolbox.position[:2] + toolbox.rotation[:2, 0] * 2.5  # in front of it, across the room
+        robot.world.set_base_pose(*stand, float(np.arctan2(*-toolbox.rotation[1::-1, 0])))
+        robot.world.step(5)
+        look_at(robot, toolbox.position)
+        assert ("lid_open", "toolbox_0") in world.perceive()
+        frame, grip = robot.camera.read(), world._gripper_point()
+        seen = world.memory["toolbox_0"]
+        short = ObjectGeometry(seen.centre, seen.low, np.r_[seen.high[:2], seen.low[2] + 0.1])
+        world.memory["toolbox_0"] = short  # a view of its lower part only
+        hidden = replace(frame, depth=np.full_like(frame.depth, 0.3))  # the carried object fills the view
+        assert ("lid_open", "toolbox_0") in world.atoms(hidden, grip)
+        assert ("lid_open", "toolbox_0") not in world.atoms(frame, grip)  # the view above shows no lid
+    finally:
+        robot.close()
