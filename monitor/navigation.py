@@ -123,17 +123,18 @@ class Navigator:
         self._loop(step, "position")
 
     def stand_off(self, low: np.ndarray, high: np.ndarray, focus: np.ndarray | None = None,
-                  standoff: float | None = None) -> None:
+                  standoff: float | None = None, long_sides_only: bool = False) -> None:
         """Stop in front of the side of an object's extent (low, high) that faces the room and
         lies nearest `focus` (a point on it to reach, e.g. an item on a table), level with
-        `focus`, facing the object."""
+        `focus`, facing the object; only at a long side for furniture open at its front only."""
         o = self.robot.base.odometry()
         robot = np.array([o.x, o.y])
         centre = (low[:2] + high[:2]) / 2
         focus_xy = centre if focus is None else np.asarray(focus[:2], dtype=np.float64)
         room = np.asarray(self.config.room_centre, dtype=np.float64)
         faces = []
-        for axis in (0, 1):
+        short_axis = int(np.argmin(high[:2] - low[:2]))  # the long sides face along it
+        for axis in (short_axis,) if long_sides_only else (0, 1):
             for sign, bound in ((-1.0, low[axis]), (1.0, high[axis])):
                 if sign * (room[axis] - bound) <= 0:
                     continue  # this side faces the wall, not the room

@@ -54,8 +54,11 @@ class SkillConfig:
     pitched_grasp_deg: float = 50.0  # below the horizontal: the hand's approach to a lying object
     fingertip_clearance: float = 0.005  # m kept between a pitched hand's fingertips and the support
     finger_reach: float = 0.05  # m from the grasp centre to the fingertips
+    palm_offset: float = 0.05  # m from the grasp centre back to the palm's face
+    palm_clearance: float = 0.01  # m kept between the palm and a wide object grasped from the side
     covered_standoff: float = 0.15  # m further back from a covering support: room for the pitched hand
     entry_margin: float = 0.05  # m outside a covering support's extent where the hand lines up
+    entry_min_reach: float = 0.4  # m from the base's centre, at least, to where the hand lines up
     lift: float = 0.10  # m (the lift action)
     lift_clearance: float = 0.04  # m lifted off the support at the end of a grasp
     withdraw: float = 0.2  # m the object is drawn back towards the base after a grasp
@@ -68,6 +71,7 @@ class SkillConfig:
     handover_clearance: float = 0.05  # m kept between the offered object and the person's extent
     floor_standoff: float = 0.33  # m from the base front to an object on the floor: in view, in reach
     person_standoff: float = 0.3  # m between the base's front and the person (room for the arm)
+    open_at_front: tuple[str, ...] = ("shelf",)  # furniture reached from a long side only
     leave_distance: float = 0.6  # m backed off when leaving an object of unknown extent
     leave_clearance: float = 0.85  # m from the base's centre to what it leaves (beyond CloseTo)
     open_fraction: float = 0.8  # of the gripper's opening above which the hand counts as open
@@ -172,18 +176,17 @@ class HalSkills:
 
     def _nearest_solution(self, pose: Pose) -> np.ndarray:
         """Joints for `pose` (base frame) or, for an empty hand, for its twin turned half a turn
-        about the approach axis (the two-finger hand is symmetric, what it holds is not), each
-        solved from the joints now and from the raised pose (the elbow-up branch), whichever is
-        nearest the joints now: a flipped wrist would sweep the hand through the workspace."""
+        about the approach axis (the two-finger hand is symmetric, what it holds is not),
+        whichever is nearer the arm's joints now: a flipped wrist would sweep the hand through
+        the workspace."""
         now = self.robot.arm.joint_positions()
         twins = (pose,) if self.robot.arm.gripper_state().holding else (pose, pose @ HALF_TURN)
         solutions = []
         for twin in twins:
-            for seed in (now, np.asarray(self.config.carry_joints)):
-                try:
-                    solutions.append(self.robot.arm.inverse_kinematics(twin, seed))
-                except UnreachablePoseError as exc:
-                    error = exc
+            try:
+                solutions.append(self.robot.arm.inverse_kinematics(twin, now))
+            except UnreachablePoseError as exc:
+                error = exc
         if not solutions:
             raise error
         return min(solutions, key=lambda q: float(np.max(np.abs(q - now))))
@@ -223,9 +226,10 @@ class HalSkills:
         )
         person = kind_of(name) == "person"
         standoff = self.config.person_standoff if person else self.navigator.config.standoff
-        if on_it and not self._upright(focus) and self._covered(focus, name):
+        if on_it and self._covered(focus, name):
             standoff += self.config.covered_standoff
-        self.navigator.stand_off(g.low, g.high, focus.centre if on_it else None, standoff + extra)
+        self.navigator.stand_off(g.low, g.high, focus.centre if on_it else None, standoff + extra,
+                                 long_sides_only=type_of(name) in self.config.open_at_front)
 
     def _leave(self, name: str) -> None:
         """Move out to `leave_clearance` from the nearest point of `name`'s extent (backing off
@@ -301,7 +305,13 @@ class HalSkills:
         """Grasped pitched from the front: lying on furniture and flat (a taller object's rim
         would meet the palm), or under a covering support."""
         flat = bool(g.size[2] < self.config.side_grasp_height)
-        return not self._upright(g) and self._raised(g) and (flat or self._covered(g, support))
+        covered = self._covered(g, support)
+        if self._upright(g) or not self._raised(g) or not (flat or covered):
+            return False
+        # a pitched hand closes across an object lying along the view; one lying across it is
+        # taken from above, unless it lies under a board
+        along_view = g.axis is None or abs(float(g.axis[:2] @ self._toward(g))) >= np.cos(np.pi / 4)
+        return covered or along_view
 
     def _covered(self, g: ObjectGeometry, support: str) -> bool:
         """Something of `support` rises well above the object: there is no room over it for a
@@ -318,12 +328,10 @@ class HalSkills:
             return Pose(above.position - self.config.side_entry_back * above.rotation[:, 2], above.quaternion)
         if not (self._upright(g) or self._pitched(g, support)):
             return None
-        cover = self._geometry(support)
         back = -above.rotation[:2, 2] / max(1e-6, float(np.linalg.norm(above.rotation[:2, 2])))
-        low, high = cover.low[:2] - self.config.entry_margin, cover.high[:2] + self.config.entry_margin
-        exits = [((high if d > 0 else low)[k] - above.position[k]) / d
-                 for k, d in enumerate(back) if abs(d) > 1e-6]  # along `back`, out of the extent
-        distance = max(0.0, min(exits)) if exits else 0.0
+        distance = _way_out(self._geometry(support), above.position[:2], back, self.config.entry_margin)
+        ahead = float((self._base_pose().position[:2] - above.position[:2]) @ back)  # from the base
+        distance = min(distance, max(0.0, ahead - self.config.entry_min_reach))  # not over the base
         return Pose(above.position + distance * np.r_[back, 0.0], above.quaternion)
 
     def _standing(self, g: ObjectGeometry) -> bool:
@@ -340,10 +348,11 @@ class HalSkills:
         return bool(g.low[2] >= self.config.side_grasp_min_bottom)
 
     def _side_grasp(self, g: ObjectGeometry) -> tuple[Pose, Pose]:
-        """Half-way up the object, at its estimated centre: the camera sees only its near side,
-        so the seen extent is deepened to the object's width across the view (round objects)."""
-        centre, toward = self._seen_centre(g)
-        grasp = side_grasp_pose(np.r_[centre, 0.0], float(g.low[2] + g.size[2] / 2), toward)
+        """Half-way up the object, at its estimated centre, or short of it when the object is
+        so wide that the palm would meet it first."""
+        centre, toward, half_depth = self._seen_centre(g)
+        short = max(0.0, half_depth + self.config.palm_clearance - self.config.palm_offset)
+        grasp = side_grasp_pose(np.r_[centre - short * toward, 0.0], float(g.low[2] + g.size[2] / 2), toward)
         return self._come_in_along(grasp, "side grasp", g)
 
     def _come_in_along(self, grasp: Pose, kind: str, g: ObjectGeometry) -> tuple[Pose, Pose]:
@@ -360,15 +369,15 @@ class HalSkills:
         toward = g.middle[:2] - self._base_pose().position[:2]
         return toward / max(1e-6, float(np.linalg.norm(toward)))
 
-    def _seen_centre(self, g: ObjectGeometry) -> tuple[np.ndarray, np.ndarray]:
-        """The centre (x, y) of a round object seen from the base, and the direction towards
-        it: the camera sees only the near side, so the seen extent is deepened to the
-        object's width across the view."""
+    def _seen_centre(self, g: ObjectGeometry) -> tuple[np.ndarray, np.ndarray, float]:
+        """The centre (x, y) of a round object seen from the base, the direction towards it
+        and its half depth along that direction: the camera sees only the near side, so the
+        seen extent is deepened to the object's width across the view."""
         toward = self._toward(g)
         across = np.array([-toward[1], toward[0]])
         corners = np.array([[x, y] for x in (g.low[0], g.high[0]) for y in (g.low[1], g.high[1])])
         depth, width = np.ptp(corners @ toward), np.ptp(corners @ across)
-        return g.middle[:2] + toward * max(0.0, width - depth) / 2, toward
+        return g.middle[:2] + toward * max(0.0, width - depth) / 2, toward, max(depth, width) / 2
 
     def _pitched_grasp(self, g: ObjectGeometry) -> tuple[Pose, Pose]:
         """At the middle of a lying object, the hand pitched down from the front, closing
@@ -451,10 +460,20 @@ class HalSkills:
     def _lift(self, item: str, *rest: str) -> None:
         self._slide_to(self._above(self._current_grasp(), self.config.lift))
 
-    def _lift_and_carry(self, item: str, *rest: str) -> None:
-        """Lift the object clear of its support, draw it back towards the base (out of a shelf)
+    def _lift_and_carry(self, item: str, support: str | None = None, *rest: str) -> None:
+        """Lift the object clear of its support, draw it out (the base backs out from under a
+        covering support: drawn in by the arm, the forearm would rise into the board above)
         and bring it up in front of the camera."""
         self._slide_to(self._above(self._current_grasp(), self.config.lift_clearance))
+        g = self._geometry(item)
+        if support is not None and self._covered(g, support):
+            heading = self.robot.base.odometry().yaw
+            back = -np.array([np.cos(heading), np.sin(heading)])
+            reach = float(np.max(np.abs(g.size[:2] / 2 * back)) * 2)  # the object's half depth, and more
+            self.navigator.back_off(_way_out(self._geometry(support), g.middle[:2], back,
+                                             self.config.entry_margin + reach))
+            self._rise_arm()
+            return
         grasp = self._current_grasp()
         back = self._base_pose().position - grasp.position
         back[2] = 0.0
@@ -551,3 +570,11 @@ def _alignment(item: ObjectGeometry, container: ObjectGeometry) -> float:
     along_x = container.size[0] >= container.size[1]
     turn = (0.0 if along_x else np.pi / 2) - float(np.arctan2(item.axis[1], item.axis[0]))
     return float((turn + np.pi / 2) % np.pi - np.pi / 2)
+
+
+def _way_out(extent: ObjectGeometry, point: np.ndarray, direction: np.ndarray, margin: float) -> float:
+    """How far from `point` along the horizontal unit `direction` the extent, grown by
+    `margin`, ends (0 when the point lies outside it already)."""
+    low, high = extent.low[:2] - margin, extent.high[:2] + margin
+    exits = [((high if d > 0 else low)[k] - point[k]) / d for k, d in enumerate(direction) if abs(d) > 1e-6]
+    return max(0.0, min(exits)) if exits else 0.0

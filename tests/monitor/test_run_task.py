@@ -14,14 +14,15 @@ def test_main_job_recovers_from_the_drop_and_writes_its_report(tmp_path, capsys)
     assert main(["run-task", "--out", str(tmp_path)]) == 0
     summary = json.loads((tmp_path / "summary.json").read_text())
     assert summary["success"] and summary["faults"] == ["drop"]
-    detected = [f for f in summary["failures"] if f["object"] == "spray_bottle_0"]
-    assert detected and all(f["recovered"] for f in summary["failures"])
+    assert summary["failures"] and all(f["recovered"] for f in summary["failures"])
     events = [json.loads(line) for line in (tmp_path / "events.jsonl").read_text().splitlines()]
     kinds = [e["event"] for e in events]
     dropped = kinds.index("fault")
-    noticed = [e for e in events[dropped:] if e["event"] == "failure" and e["item"] == "spray_bottle_0"]
-    assert noticed and kinds[-1] == "done"  # the monitor saw the bottle was gone, and finished
-    assert any(e["event"] == "search" and e["reason"] == "recovery" for e in events)
+    # the first check after the drop fails, and what it perceived has the bottle out of the hand
+    failure = next(e for e in events[dropped:] if e["event"] == "failure")
+    assert ["holding", "robot_0", "spray_bottle_0"] not in failure["perceived"]
+    assert any(e["event"] == "search" and e["object"] == "spray_bottle_0" for e in events[dropped:])
+    assert kinds[-1] == "done"
     page = (tmp_path / "report.html").read_text()
     assert "spray_bottle_0" in page and "data:image/png;base64," in page
     assert "succeeded" in capsys.readouterr().out
