@@ -33,6 +33,9 @@ class DetectorModelConfig:
     # backbone stages the FPN reads, from the last: 2 (torchvision's choice) reads two stride-32
     # stages, 3 adds stride 16, 4 adds stride 8 (the small tools of L are 10-20 pixels wide)
     fpn_levels: int = 2
+    fpn_channels: int = 256  # width of the FPN maps (torchvision's 256; 128 runs the stride-8 level fast)
+    # one anchor size per FPN level, finest first (the FPN paper), else every size at every level
+    anchors_per_level: bool = False
     representation: int = 256  # width of the box head
     proposals_train: int = 300  # region proposals kept per image after NMS while training
     proposals_test: int = 150  # and while detecting
@@ -47,22 +50,33 @@ class DetectorModelConfig:
         check(len(self.classes) == len(set(self.classes)) > 0, "classes: need distinct class names")
         check(len(self.anchor_sizes) == 5, "anchor_sizes: need 5 sizes (one per anchor of the FPN head)")
         check(2 <= self.fpn_levels <= 4, f"fpn_levels: {self.fpn_levels} not in [2, 4]")
+        check(not self.anchors_per_level or self.fpn_levels == 4,
+              "anchors_per_level: needs fpn_levels 4 (five FPN maps for the five anchor sizes)")
+        check(self.fpn_channels > 0, f"fpn_channels: {self.fpn_channels} must be positive")
         check(0.0 <= self.score_threshold <= 1.0, f"score_threshold: {self.score_threshold} not in [0, 1]")
 
 
 def build_model(config: DetectorModelConfig) -> torch.nn.Module:
     """Faster R-CNN, MobileNetV3-Large FPN backbone, random initial weights."""
+    from torchvision.models import mobilenet_v3_large
     from torchvision.models.detection import FasterRCNN
     from torchvision.models.detection.anchor_utils import AnchorGenerator
-    from torchvision.models.detection.backbone_utils import mobilenet_backbone
+    from torchvision.models.detection.backbone_utils import BackboneWithFPN
     from torchvision.models.detection.faster_rcnn import FastRCNNPredictor, TwoMLPHead
+    from torchvision.ops.feature_pyramid_network import LastLevelMaxPool
 
-    stages = 6  # of MobileNetV3-Large's features
-    backbone = mobilenet_backbone(backbone_name="mobilenet_v3_large", weights=None, fpn=True,
-                                  norm_layer=torch.nn.BatchNorm2d, trainable_layers=stages,
-                                  returned_layers=list(range(stages - config.fpn_levels, stages)))
+    features = mobilenet_v3_large(weights=None, norm_layer=torch.nn.BatchNorm2d).features
+    # the stem, each strided block and the last block (torchvision's mobilenet_backbone)
+    strided = [i for i, block in enumerate(features) if getattr(block, "_is_cn", False)]
+    stages = [0, *strided, len(features) - 1]
+    returned = stages[len(stages) - config.fpn_levels:]
+    backbone = BackboneWithFPN(features, {str(stage): str(level) for level, stage in enumerate(returned)},
+                               [features[stage].out_channels for stage in returned], config.fpn_channels,
+                               extra_blocks=LastLevelMaxPool())
     levels = config.fpn_levels + 1  # and the FPN's max-pooled level
-    anchors = AnchorGenerator((tuple(config.anchor_sizes),) * levels, ((0.5, 1.0, 2.0),) * levels)
+    sizes = tuple((size,) for size in config.anchor_sizes) if config.anchors_per_level else \
+        (tuple(config.anchor_sizes),) * levels
+    anchors = AnchorGenerator(sizes, ((0.5, 1.0, 2.0),) * levels)
     pooled = 7  # FasterRCNN's default RoI pooling size
     return FasterRCNN(
         backbone, num_classes=None, min_size=config.min_size, max_size=config.max_size,

@@ -3,7 +3,9 @@
 backend: backend/sim
 model:
   score_threshold: 0.3
-  fpn_levels: 4       # stride-8 features for the small tools (the shipped weights were trained with 2)
+  fpn_levels: 4           # stride-8 features for the small tools of L
+  fpn_channels: 128       # half torchvision's width: the stride-8 level costs less than two levels did
+  anchors_per_level: true # 16 px anchors on the stride-8 map, 256 px on the pooled one
 renders:            # training layouts; 20% of them (whole layouts) are the validation split
   first_seed: 1000
   layouts: 250
@@ -15,7 +17,7 @@ holdout:            # unseen seeds, for the reported mAP@0.5
   views_per_layout: 8
 train:
   iterations: 20000    # an upper bound: the time budget ends the run and drives the decay
-  time_budget_s: 1500
+  time_budget_s: 2700
   batch_size: 4
   learning_rate: 0.001
   warmup: 200

@@ -14,10 +14,10 @@ from vigil.perception.detector_training import DetectorTrainer, load_detector_co
 from vigil.perception.learned_detector import DetectorModelConfig, LearnedDetector
 from vigil.perception.pipeline import Perception
 
+# a few renders and steps of the shipped recipe (configs/perception/detector.yaml)
 TINY = {"renders.layouts": 2, "renders.views_per_layout": 2, "holdout.layouts": 1,
         "holdout.views_per_layout": 2, "train.iterations": 8, "train.warmup": 1, "train.batch_size": 1,
-        "train.checkpoint_every": 4, "train.validation_fraction": 0.5,
-        "model.fpn_levels": 2}  # the fewest levels: the loss must fall within 8 steps
+        "train.checkpoint_every": 4, "train.validation_fraction": 0.5}
 
 
 @pytest.fixture(scope="module")
