@@ -428,6 +428,24 @@ class HalSkills:
         raise error
 
     def _reach_and_close(self, item: str, support: str) -> None:
+        """Reach the grasp and close the hand. A hand blocked on the way in draws back and
+        tries once more after standing off the support again, level with the object (which
+        may have been pushed)."""
+        try:
+            above = self._reach(item, support)
+        except HardwareError:
+            self._approach(support)
+            try:
+                above = self._reach(item, support)
+            except HardwareError as exc:
+                raise SkillError(f"the hand was blocked reaching {item}: {exc}") from exc
+        if not self.robot.arm.close_gripper().holding:
+            self._retreat(above)
+            raise SkillError(f"the gripper closed on nothing at {item}")
+
+    def _reach(self, item: str, support: str) -> Pose:
+        """Bring the open hand onto the grasp of `item`; returns the pose it came in from.
+        Blocked on the way, it draws back there before raising the hardware error."""
         grasp, above = self._within_reach(
             lambda: self._grasp_and_approach(self._geometry(item), support), support)
         g = self._geometry(item)
@@ -442,12 +460,10 @@ class HalSkills:
                     self._rise_arm()  # reach from above the workspace, elbow up, not sweeping through it
                 self._move_grasp_to(above)
             self._slide_to(grasp)
-        except HardwareError as exc:  # blocked on the way in: draw back before reporting it
+        except HardwareError:
             self._retreat(above)
-            raise SkillError(f"the hand was blocked reaching {item}: {exc}") from exc
-        if not self.robot.arm.close_gripper().holding:
-            self._retreat(above)
-            raise SkillError(f"the gripper closed on nothing at {item}")
+            raise
+        return above
 
     def _retreat(self, pose: Pose) -> None:
         """Open the hand and draw it back to `pose`, as far as the arm gets."""
