@@ -8,6 +8,7 @@ the small tools of L. Its backbone features also serve segmentation inside the b
 
 from __future__ import annotations
 
+from collections import OrderedDict
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -95,7 +96,9 @@ def to_tensor(rgb: np.ndarray) -> torch.Tensor:
 class LearnedDetector:
     """Detections from a trained checkpoint (see `vigil train-detector`)."""
 
-    def __init__(self, weights: str | Path = DEFAULT_WEIGHTS) -> None:
+    def __init__(self, weights: str | Path = DEFAULT_WEIGHTS, feature_frames: int = 10) -> None:
+        """`feature_frames`: how many of the last frames keep their backbone features for
+        segmentation (a perception batch: 10 in the paper)."""
         path = Path(weights)
         if not path.is_file():
             raise FileNotFoundError(f"no detector weights at {path}: run `vigil train-detector` first")
@@ -108,7 +111,8 @@ class LearnedDetector:
         self.model = build_model(self.config)
         self.model.load_state_dict({k: v.float() for k, v in saved["model"].items()})
         self.model.eval()
-        self._backbone: tuple[Frame, np.ndarray, np.ndarray] | None = None
+        self.feature_frames = feature_frames
+        self._features: OrderedDict[int, tuple[Frame, np.ndarray, np.ndarray]] = OrderedDict()
 
     def reset(self, seed: int | None = None) -> None:
         """Deterministic: nothing to re-seed."""
@@ -126,7 +130,9 @@ class LearnedDetector:
         # pixels -> cells: the transform's resize, then the stride over the padded batch tensor
         scale = np.array(images.image_sizes[0]) / np.array(frame.rgb.shape[:2])
         scale *= np.array(finest.shape[-2:]) / np.array(images.tensors.shape[-2:])
-        self._backbone = (frame, unit, scale)
+        self._features[id(frame)] = (frame, unit, scale)
+        while len(self._features) > self.feature_frames:
+            self._features.popitem(last=False)
         height, width = frame.rgb.shape[:2]
         detections = []
         for box, label, score in zip(found["boxes"].numpy(), found["labels"].numpy(), found["scores"].numpy(),
@@ -141,8 +147,10 @@ class LearnedDetector:
 
     def sample(self, frame: Frame, rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
         """Unit-length backbone features (the finest FPN level) of the cells holding the pixels."""
-        if self._backbone is None or self._backbone[0] is not frame:
+        cached = self._features.get(id(frame))
+        if cached is None or cached[0] is not frame:
             self.detect(frame)
-        _, cells, scale = self._backbone
+            cached = self._features[id(frame)]
+        _, cells, scale = cached
         return cells[np.minimum((rows * scale[0]).astype(int), cells.shape[0] - 1),
                      np.minimum((cols * scale[1]).astype(int), cells.shape[1] - 1)]

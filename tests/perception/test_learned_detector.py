@@ -91,3 +91,21 @@ def test_fpn_levels_choose_the_backbone_strides(levels, strides):
         features = model.backbone(torch.zeros(1, 3, 240, 320))
     found = {320 // f.shape[-1] for name, f in features.items() if name != "pool"}
     assert found == strides
+
+
+def test_every_frame_of_a_batch_keeps_its_features_for_segmentation(trained, tmp_path):
+    trainer, renders, holdout, _ = trained
+    detector = LearnedDetector(trainer.export(tmp_path / "detector.pt", {}), feature_frames=3)
+    intrinsics = Intrinsics.from_fovy(320, 240, 0.8)
+    frames = [Frame(renders.images[i], np.ones((240, 320), np.float32), intrinsics, float(i), Pose())
+              for i in range(4)]
+    for frame in frames:
+        detector.detect(frame)
+    runs = []
+    detector.model.backbone.register_forward_hook(lambda *_: runs.append(1))
+    rows, cols = np.array([10]), np.array([10])
+    for frame in frames[1:]:  # the last three: kept
+        detector.sample(frame, rows, cols)
+    assert not runs
+    detector.sample(frames[0], rows, cols)  # dropped: detected again
+    assert len(runs) == 1
