@@ -6,6 +6,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+from threadpoolctl import ThreadpoolController
 
 from vigil.config import from_dict, load_yaml, resolve_config_path
 from vigil.hal.types import Frame
@@ -17,6 +18,8 @@ from .relations import RelationConfig, Relations, RelationScene, SceneObject, Vi
 from .segmentation import BoxSegmenter, SegmentationConfig
 from .state import PerceivedState, perceived_state
 from .temporal import TemporalConfig, track, vote
+
+BLAS = ThreadpoolController()
 
 
 @dataclass(frozen=True)
@@ -113,4 +116,7 @@ class Perception:
         point in the world frame (from the arm's forward kinematics), or None."""
         if not frames:
             raise ValueError("perceive needs at least one frame")
-        return self.relate(self.locate(frames, self.detect(frames)), frames[-1], gripper)
+        # one BLAS thread: the small products of segmentation gain nothing from more, and the
+        # idle BLAS threads they leave spinning took the cores from the detector's convolutions
+        with BLAS.limit(limits=1, user_api="blas"):
+            return self.relate(self.locate(frames, self.detect(frames)), frames[-1], gripper)
