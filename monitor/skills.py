@@ -52,6 +52,7 @@ class SkillConfig:
     # higher ones from the side (standing) or pitched from the front (lying)
     overhang_clearance: float = 0.2  # m; a support rising this far above a lying object covers it
     pitched_grasp_deg: float = 50.0  # below the horizontal: the hand's approach to a lying object
+    along_view_deg: float = 45.0  # a flat object's axis this near the view's is grasped pitched
     fingertip_clearance: float = 0.005  # m kept between a pitched hand's fingertips and the support
     finger_reach: float = 0.05  # m from the grasp centre to the fingertips
     palm_offset: float = 0.05  # m from the grasp centre back to the palm's face
@@ -293,8 +294,9 @@ class HalSkills:
     def _grasp_and_approach(self, g: ObjectGeometry, support: str) -> tuple[Pose, Pose]:
         """A grasp of the extent `g` and a pose to come onto it from, both within reach: from
         the side, half-way up, for raised objects taller than `side_grasp_height`; pitched from
-        the front for flat ones on furniture and any under a shelf's board (a straight arm over
-        a table, or a vertical hand under a board, would hit it); else from above."""
+        the front for flat ones lying along the view on furniture and any under a shelf's board
+        (a straight arm over a table, or a vertical hand under a board, would hit it); else
+        from above."""
         if self._upright(g):
             return self._side_grasp(g)
         if self._pitched(g, support):
@@ -302,16 +304,15 @@ class HalSkills:
         return self._top_down_grasp(g)
 
     def _pitched(self, g: ObjectGeometry, support: str) -> bool:
-        """Grasped pitched from the front: lying on furniture and flat (a taller object's rim
-        would meet the palm), or under a covering support."""
+        """Grasped pitched from the front: lying on furniture, under a covering support or
+        flat (a taller object's rim would meet the palm) and along the view (a pitched hand
+        cannot close across an object lying across it: that one is taken from above)."""
         flat = bool(g.size[2] < self.config.side_grasp_height)
         covered = self._covered(g, support)
         if self._upright(g) or not self._raised(g) or not (flat or covered):
             return False
-        # a pitched hand closes across an object lying along the view; one lying across it is
-        # taken from above, unless it lies under a board
-        along_view = g.axis is None or abs(float(g.axis[:2] @ self._toward(g))) >= np.cos(np.pi / 4)
-        return covered or along_view
+        along = np.cos(np.deg2rad(self.config.along_view_deg))
+        return covered or g.axis is None or abs(float(g.axis[:2] @ self._toward(g))) >= along
 
     def _covered(self, g: ObjectGeometry, support: str) -> bool:
         """Something of `support` rises well above the object: there is no room over it for a
