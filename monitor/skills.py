@@ -486,7 +486,7 @@ class HalSkills:
         if support is not None and self._covered(g, support):
             heading = self.robot.base.odometry().yaw
             back = -np.array([np.cos(heading), np.sin(heading)])
-            reach = float(np.max(np.abs(g.size[:2] / 2 * back)) * 2)  # the object's half depth, and more
+            reach = float(np.max(np.abs(g.size[:2] / 2 * back)) * 2)  # the object's depth: far side clears
             self.navigator.back_off(_way_out(self._geometry(support), g.middle[:2], back,
                                              self.config.entry_margin + reach))
             self._rise_arm()
