@@ -1,11 +1,23 @@
 """Random-shift augmentation (DrQ): pad by replication, crop back at a random offset, the
 same offset for every frame of a stack. Samples are shifted in a few groups, one offset per
-group, which keeps the cost to a few slices per batch."""
+group; a shift is a slice joined to its replicated edge, so stacks stay uint8."""
 
 from __future__ import annotations
 
 import torch
-import torch.nn.functional as F
+
+
+def _shift(x: torch.Tensor, offset: int, dim: int) -> torch.Tensor:
+    """`x` moved by `offset` along `dim` (positive: content moves towards index 0), the edge
+    it uncovers filled by replicating the nearest row or column."""
+    if offset == 0:
+        return x
+    n, k = x.shape[dim], abs(offset)
+    sizes = list(x.shape)
+    sizes[dim] = k
+    if offset > 0:
+        return torch.cat([x.narrow(dim, k, n - k), x.narrow(dim, n - 1, 1).expand(sizes)], dim=dim)
+    return torch.cat([x.narrow(dim, 0, 1).expand(sizes), x.narrow(dim, 0, n - k)], dim=dim)
 
 
 def random_shift(
@@ -13,10 +25,8 @@ def random_shift(
 ) -> torch.Tensor:
     if pad <= 0:
         return stacks
-    batch, _, height, width = stacks.shape
-    padded = F.pad(stacks.float(), (pad, pad, pad, pad), mode="replicate")
-    out = torch.empty_like(stacks)
-    for chunk in torch.arange(batch).chunk(groups):
-        dx, dy = (int(v) for v in torch.randint(0, 2 * pad + 1, (2,), generator=generator))
-        out[chunk] = padded[chunk, :, dy : dy + height, dx : dx + width].to(stacks.dtype)
-    return out
+    shifted = []
+    for chunk in stacks.chunk(groups):
+        dx, dy = (int(v) - pad for v in torch.randint(0, 2 * pad + 1, (2,), generator=generator))
+        shifted.append(_shift(_shift(chunk, dy, -2), dx, -1))
+    return torch.cat(shifted)

@@ -49,7 +49,7 @@ class MentalMapQNet(nn.Module):
 
     def forward(self, mental_map: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
         batch_shape = mental_map.shape[:-3]
-        x = mental_map.reshape(-1, *mental_map.shape[-3:]).float() / 255.0
+        x = mental_map.reshape(-1, *mental_map.shape[-3:]).float().mul_(1.0 / 255.0)
         h = self.hidden(torch.cat([self.conv(x), target.reshape(-1, target.shape[-1])], dim=-1))
         q = self.advantage(h)
         if self.value is not None:

@@ -89,17 +89,17 @@ class FrameStackReplay:
     def _walk(self, index: torch.Tensor, count: int) -> list[torch.Tensor]:
         """`count` frames going back from transitions `index` (inclusive), newest first."""
         stored = self._stored
-        frames, current = [], index.clone()
-        valid = torch.ones(index.shape, dtype=torch.bool)
-        for k in range(count):
-            frame = stored["frame"][current]
-            frames.append(torch.where(valid.view(-1, 1, 1, 1), frame, torch.zeros_like(frame)))
-            if k + 1 < count:
-                prev = stored["prev_index"][current]
-                intact = stored["uid"][prev.clamp(min=0)] == stored["prev_uid"][current]
-                valid = valid & (prev >= 0) & intact
-                current = torch.where(valid, prev, current)
-        return frames
+        prev_index, prev_uid, uid = stored["prev_index"], stored["prev_uid"], stored["uid"]
+        chain, valid = [index], [torch.ones(index.shape, dtype=torch.bool)]
+        for _ in range(count - 1):
+            current = chain[-1]
+            prev = prev_index[current]
+            intact = uid[prev.clamp(min=0)] == prev_uid[current]
+            valid.append(valid[-1] & (prev >= 0) & intact)
+            chain.append(torch.where(valid[-1], prev, current))
+        frames = stored["frame"][torch.cat(chain)]
+        frames = frames * torch.cat(valid).view(-1, 1, 1, 1).to(frames.dtype)
+        return list(frames.split(index.shape[0]))
 
     def sample(self, batch_size: int) -> TensorDict:
         """A batch in the layout DQNLoss reads, with both stacks rebuilt."""
