@@ -4,6 +4,7 @@ and validation that they reach the goal."""
 
 from __future__ import annotations
 
+import functools
 import time
 from dataclasses import dataclass
 from importlib import resources
@@ -85,11 +86,22 @@ def _up():
     return PDDLReader, OneshotPlanner
 
 
+@functools.lru_cache(maxsize=8)
+def parse_domain(text: str):
+    """The domain as a UP problem without objects."""
+    reader, _ = _up()
+    try:
+        return reader().parse_problem_string(text)
+    except Exception as exc:  # UP raises SyntaxError, UPException and pyparsing errors
+        raise PlanningError(f"malformed PDDL domain: {exc}") from None
+
+
 class Planner:
     """A PDDL planner for sub-goals. `engine` "downward" (the default) calls Fast Downward
     directly; any other name is a Unified Planning engine ("fast-downward", "pyperplan", ...),
     to which each problem is given built through UP's API on the domain parsed once. Each
-    distinct problem is solved once."""
+    distinct problem is solved once. The domain is parsed when the planner is made (once per
+    process and domain text), so a malformed one fails early and no plan pays for it."""
 
     def __init__(self, domain: Path = DOMAIN, engine: str = "downward", cache_size: int = 256) -> None:
         if not Path(domain).is_file():
@@ -98,19 +110,8 @@ class Planner:
         self.domain_text = self.domain_path.read_text()
         self.engine = engine
         self.cache_size = cache_size
-        self._domain = None
+        self.domain = parse_domain(self.domain_text)
         self._solutions: dict[str, tuple[GroundAction, ...]] = {}
-
-    @property
-    def domain(self):
-        """The domain as a UP problem without objects (parsed on first use)."""
-        if self._domain is None:
-            reader, _ = _up()
-            try:
-                self._domain = reader().parse_problem_string(self.domain_text)
-            except Exception as exc:  # UP raises SyntaxError, UPException and pyparsing errors
-                raise PlanningError(f"malformed PDDL domain: {exc}") from None
-        return self._domain
 
     def parse(self, problem: str):
         """A PDDL problem text for this domain, parsed (for problems written by hand)."""
@@ -166,7 +167,6 @@ class Planner:
 
     def _plan(self, problem: str) -> tuple[GroundAction, ...]:
         """Solve the PDDL text with Fast Downward; the plan is then checked by progression."""
-        _ = self.domain  # a malformed domain is reported as such, not as a planner failure
         try:
             actions = FastDownward().solve(self.domain_path, problem)
         except FastDownwardError as exc:

@@ -87,3 +87,13 @@ def test_unknown_tasks_and_objects_list_the_valid_ones():
         parse_task("put away the cup in the toolbox")
     with pytest.raises(TaskError, match="unknown place 'floor'"):
         parse_task("collect the cup from the floor and hand it to the person")
+
+
+def test_a_malformed_domain_fails_when_the_planner_is_made_and_plans_do_not_pay_for_parsing(tmp_path):
+    broken = tmp_path / "domain.pddl"
+    broken.write_text("(define (domain vigil) (:predicates (on ?x ?y)")
+    with pytest.raises(PlanningError, match="malformed PDDL domain"):
+        Planner(broken)
+    fresh = Planner()
+    plan = fresh.solve(OBJECTS, START, {("holding", "robot_0", "cup_0")})
+    assert plan.planning_ms < 200.0  # the domain was parsed before; a parse alone takes about 250 ms
