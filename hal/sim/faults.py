@@ -28,20 +28,24 @@ def slip_after(world: SimWorld, seconds: float) -> Callable[[], bool]:
     return lambda: bool(fallen)
 
 
-def push_aside(world: SimWorld, name: str, distance: float, rng: np.random.Generator) -> np.ndarray:
-    """Slide `name` across its support by `distance` (m) in a random direction, staying on
-    the support's footprint where possible; returns the shift."""
+def push_aside(world: SimWorld, name: str, distance: float, rng: np.random.Generator,
+               margin: float = 0.05) -> np.ndarray:
+    """Slide `name` across its support by `distance` (m) in a random direction, to a spot where
+    its whole footprint stays `margin` inside the support's (an object pushed over the edge
+    would fall, which is another fault); returns the shift, zero when no such spot was found."""
     obj = world.get(name)
     support = next(p.support for p in world.layout.movables if p.name == name)
+    furniture = world.objects[support]
+    low, high = furniture.spec.bounds()
+    obj_low, obj_high = obj.spec.bounds()
+    corners = np.array([[x, y, 0.0] for x in (obj_low[0], obj_high[0]) for y in (obj_low[1], obj_high[1])])
     for _ in range(20):
         angle = rng.uniform(-np.pi, np.pi)
         shift = distance * np.array([np.cos(angle), np.sin(angle), 0.0])
-        target = obj.pose.position + shift
-        furniture = world.objects[support]
-        local = furniture.pose.inverse().apply(target)
-        low, high = furniture.spec.bounds()
-        if np.all(local[:2] > low[:2] + 0.05) and np.all(local[:2] < high[:2] - 0.05):
-            obj.set_pose(Pose(target + [0.0, 0.0, 0.005], obj.pose.quaternion))
+        target = Pose(obj.pose.position + shift, obj.pose.quaternion)
+        local = np.array([furniture.pose.inverse().apply(target.apply(c)) for c in corners])
+        if np.all(local[:, :2] > low[:2] + margin) and np.all(local[:, :2] < high[:2] - margin):
+            obj.set_pose(Pose(target.position + [0.0, 0.0, 0.005], target.quaternion))
             world.step(int(0.2 / world.dt))
             return shift
     return np.zeros(3)

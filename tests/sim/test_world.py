@@ -69,3 +69,34 @@ def test_released_object_drops_to_a_support(robot):
 def test_unknown_object_names_the_valid_ones(robot):
     with pytest.raises(ValueError, match="unknown object 'unicorn_0'; objects in this world: table_0"):
         robot.world.get("unicorn_0")
+
+
+def _footprint_inside(world, name: str, support: str) -> bool:
+    obj, furniture = world.get(name), world.objects[support]
+    low, high = obj.spec.bounds()
+    corners = [obj.pose.apply(np.array([x, y, 0.0])) for x in (low[0], high[0]) for y in (low[1], high[1])]
+    local = np.array([furniture.pose.inverse().apply(c) for c in corners])[:, :2]
+    s_low, s_high = furniture.spec.bounds()
+    return bool(np.all(local > s_low[:2]) and np.all(local < s_high[:2]))
+
+
+def test_a_pushed_object_moves_and_stays_whole_on_its_support(robot):
+    from vigil.hal.sim.faults import push_aside
+
+    world = robot.world
+    rng = np.random.default_rng(0)
+    moved = 0
+    for seed in range(4):
+        layout = world.reset(seed)
+        for placement in [p for p in layout.movables if p.region >= 0]:
+            start = world.get(placement.name).pose.position.copy()
+            shift = push_aside(world, placement.name, 0.12, rng)
+            assert _footprint_inside(world, placement.name, placement.support), (seed, placement)
+            if np.linalg.norm(shift) > 0:
+                moved += 1
+                assert np.linalg.norm(world.get(placement.name).pose.position[:2] - start[:2]) > 0.08
+        robot.sleep(0.5)
+        truth = ground_truth(world)
+        for placement in [p for p in layout.movables if p.region >= 0]:
+            assert ("on", placement.name, placement.support) in truth.relations, (seed, placement)
+    assert moved >= 8
