@@ -3,6 +3,7 @@ No map and no obstacle avoidance: the monitor approaches objects the visual sear
 
 from __future__ import annotations
 
+import contextlib
 from dataclasses import dataclass
 
 import numpy as np
@@ -25,11 +26,15 @@ class NavigationConfig:
     base_half_length: float = 0.225  # m, the base's front from its centre
     standoff: float = 0.05  # m between the base's front and the object it approaches
     room_centre: tuple[float, float] = (0.0, 0.0)  # m; furniture is approached from the room's side
+    room_half_size: float = 3.0  # m from the room's centre to its walls
+    wall_clearance: float = 0.1  # m kept between the walls and the base turning on the spot
+    base_radius: float = 0.29  # m, the base's footprint swept when it turns on the spot
     entry_distance: float = 0.6  # m out from the stand-off point, driven through square to the face
     detour_back: float = 0.3  # m backed up when blocked, before going round
     detour_offset: float = 0.8  # m to the side of the straight line at the detour's waypoint
     stall_time: float = 3.0  # s without progress after which a motion counts as blocked
     stall_progress: float = 0.02  # m or rad that count as progress
+    blocked_arrival: float = 0.1  # m; a base blocked this near its stand-off point counts as there
 
     def __post_init__(self) -> None:
         check(self.speed > 0 and self.turn_rate > 0, "speed and turn_rate must be > 0")
@@ -90,7 +95,8 @@ class Navigator:
             self.back_off(self.config.detour_back)
             line = np.array([x - o.x, y - o.y])
             normal = np.array([-line[1], line[0]]) / max(1e-6, float(np.linalg.norm(line)))
-            waypoint = np.array([o.x, o.y]) + 0.5 * line + side * self.config.detour_offset * normal
+            detour = np.array([o.x, o.y]) + 0.5 * line + side * self.config.detour_offset * normal
+            waypoint = self._in_room(detour)
             try:
                 self._drive_straight(*waypoint)
                 self._drive_straight(x, y)
@@ -126,7 +132,8 @@ class Navigator:
                   standoff: float | None = None, long_sides_only: bool = False) -> None:
         """Stop in front of the side of an object's extent (low, high) that faces the room and
         lies nearest `focus` (a point on it to reach, e.g. an item on a table), level with
-        `focus`, facing the object; only at a long side for furniture open at its front only."""
+        `focus`, facing the object; only at a long side for furniture open at its front only.
+        When the way to one side is blocked, the next side is tried."""
         o = self.robot.base.odometry()
         robot = np.array([o.x, o.y])
         centre = (low[:2] + high[:2]) / 2
@@ -143,20 +150,57 @@ class Navigator:
             axis = int(np.argmax(np.abs(robot - centre)))
             sign = 1.0 if robot[axis] >= centre[axis] else -1.0
             faces = [(0.0, axis, sign, high[axis] if sign > 0 else low[axis])]
-        _, axis, sign, bound = min(faces)
-        goal = np.array(focus_xy, dtype=np.float64)
-        gap = self.config.standoff if standoff is None else standoff
-        goal[axis] = bound + sign * (gap + self.config.base_half_length)
-        other = 1 - axis
-        goal[other] = np.clip(goal[other], low[other], high[other])
-        entry = goal.copy()  # come in square to the face, from the room's side of it
+        error = None
+        for goal, axis, sign in self._standing_points(sorted(faces), focus_xy, low, high, standoff):
+            try:
+                self._stand_at(goal, axis, sign)
+                return
+            except DeviceTimeoutError as blocked:  # someone or something stands there: try the next face
+                error = blocked
+        raise error
+
+    def _stand_at(self, goal: np.ndarray, axis: int, sign: float) -> None:
+        """Drive to `goal`, coming in square to the face from the room's side of it, and face it."""
+        o = self.robot.base.odometry()
+        entry = goal.copy()
         entry[axis] += sign * self.config.entry_distance
-        if sign * (robot[axis] - entry[axis]) < 0:  # the robot is nearer the face than the entry point
-            self.drive_to(float(entry[0]), float(entry[1]))
-        self.drive_to(float(goal[0]), float(goal[1]))
+        if sign * ((o.x, o.y)[axis] - entry[axis]) < 0:  # the robot is nearer the face than the entry point
+            with contextlib.suppress(DeviceTimeoutError):  # something stands there: go straight for the goal
+                self.drive_to(float(entry[0]), float(entry[1]))
+        try:
+            self.drive_to(float(goal[0]), float(goal[1]))
+        except DeviceTimeoutError:
+            o = self.robot.base.odometry()
+            if np.hypot(goal[0] - o.x, goal[1] - o.y) > self.config.blocked_arrival:
+                raise
         facing = np.zeros(2)
         facing[axis] = -sign
         self.turn_to(float(np.arctan2(facing[1], facing[0])))
+
+    def _standing_points(self, faces: list, focus_xy: np.ndarray, low: np.ndarray, high: np.ndarray,
+                         standoff: float | None) -> list[tuple[np.ndarray, int, float]]:
+        """Where to stop in front of each face (nearest `focus` first), slid along the face away
+        from a wall the turning base would touch; faces whose point leaves the base clear of
+        the walls come first."""
+        c = self.config
+        gap = c.standoff if standoff is None else standoff
+        points = []
+        for _, axis, sign, bound in faces:
+            goal = np.array(focus_xy, dtype=np.float64)
+            goal[axis] = bound + sign * (gap + c.base_half_length)
+            other = 1 - axis
+            goal[other] = np.clip(goal[other], low[other], high[other])
+            inside = self._in_room(goal)
+            goal[other] = inside[other]
+            points.append((inside[axis] != goal[axis], goal, axis, sign))
+        return [(goal, axis, sign) for _, goal, axis, sign in sorted(points, key=lambda p: p[0])]
+
+    def _in_room(self, point: np.ndarray) -> np.ndarray:
+        """`point` moved inside the room, far enough from the walls for the base to turn there."""
+        c = self.config
+        room = np.asarray(c.room_centre, dtype=np.float64)
+        limit = c.room_half_size - c.base_radius - c.wall_clearance
+        return np.clip(point, room - limit, room + limit)
 
     def back_off(self, distance: float) -> None:
         speed = self.config.speed / 2

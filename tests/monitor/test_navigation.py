@@ -1,0 +1,56 @@
+"""Stand-off points keep the base clear of the walls; a blocked side gives way to the next."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from vigil.hal.errors import DeviceTimeoutError
+from vigil.monitor.navigation import NavigationConfig, Navigator
+
+
+class StillBase:
+    def odometry(self):
+        from types import SimpleNamespace
+
+        return SimpleNamespace(x=0.0, y=0.0, yaw=0.0)
+
+
+def navigator() -> Navigator:
+    from types import SimpleNamespace
+
+    return Navigator(SimpleNamespace(base=StillBase()), NavigationConfig())
+
+
+def test_an_object_by_the_wall_is_approached_from_a_point_the_turning_base_clears():
+    nav, c = navigator(), NavigationConfig()
+    low, high = np.array([-2.85, -1.4, 0.0]), np.array([-2.7, -1.1, 0.05])  # a tool lying along the wall
+    faces = [(0.15, 1, 1.0, high[1]), (0.07, 0, 1.0, high[0])]
+    points = nav._standing_points(sorted(faces), (low[:2] + high[:2]) / 2, low, high, 0.33)
+    limit = c.room_half_size - c.base_radius - c.wall_clearance
+    goal, axis, sign = points[0]
+    assert np.all(np.abs(goal) <= limit + 1e-9)
+    assert (axis, sign) == (0, 1.0)  # in front of the side facing the room, square to it
+    goal, axis, _ = points[1]
+    assert axis == 1 and goal[0] == pytest.approx(-limit)  # slid along the face, off the wall
+
+
+def test_a_blocked_side_gives_way_to_the_next_and_all_blocked_raises(monkeypatch):
+    nav = navigator()
+    tried = []
+
+    def blocked_first(goal, axis, sign):
+        tried.append((axis, sign))
+        if len(tried) == 1:
+            raise DeviceTimeoutError("base", "blocked on the way: position not reached")
+
+    monkeypatch.setattr(nav, "_stand_at", blocked_first)
+    nav.stand_off(np.array([1.0, 1.0, 0.0]), np.array([1.2, 1.3, 0.1]))
+    assert len(tried) == 2 and tried[0] != tried[1]
+
+    def always_blocked(goal, axis, sign):
+        raise DeviceTimeoutError("base", "blocked on the way: position not reached")
+
+    monkeypatch.setattr(nav, "_stand_at", always_blocked)
+    with pytest.raises(DeviceTimeoutError, match="blocked"):
+        nav.stand_off(np.array([1.0, 1.0, 0.0]), np.array([1.2, 1.3, 0.1]))
