@@ -63,6 +63,7 @@ class SkillConfig:
     lift: float = 0.10  # m (the lift action)
     lift_clearance: float = 0.04  # m lifted off the support at the end of a grasp
     withdraw: float = 0.2  # m the object is drawn back towards the base after a grasp
+    blocked_back_off: float = 0.3  # m the base backs off when something blocks the arm, before trying again
     reposition_steps: tuple[float, ...] = (0.0, 0.15)  # m further back, per re-approach when out of reach
     release_clearance: float = 0.02  # m between an object's bottom and its support when released
     release_inset: float = 0.08  # m inside a surface's edge where what is placed on it is let go
@@ -70,7 +71,9 @@ class SkillConfig:
     handover_height: float = 1.05  # m, the person's hand
     handover_reach: float = 0.55  # m from the base's centre towards the person, at most
     handover_clearance: float = 0.05  # m kept between the offered object and the person's extent
-    floor_standoff: float = 0.33  # m from the base front to an object on the floor: in view, in reach
+    # m from the base front to an object on the floor: in view, in reach, and 8 cm inside the world
+    # model's close_distance: a stop a little short, or an extent seen thinner from near, still counts
+    floor_standoff: float = 0.27
     person_standoff: float = 0.3  # m between the base's front and the person (room for the arm)
     open_at_front: tuple[str, ...] = ("shelf",)  # furniture reached from a long side only
     leave_distance: float = 0.6  # m backed off when leaving an object of unknown extent
@@ -248,10 +251,22 @@ class HalSkills:
     def _rise_arm(self) -> None:
         """Raise the arm: an empty hand to the raised joint pose (elbow up, clear of the
         workspace); a holding hand up in front of the camera."""
+        self._backing_off_if_blocked(self._raise)
+
+    def _raise(self) -> None:
         if not self.robot.arm.gripper_state().holding:
             self.robot.arm.move_joints(self.config.carry_joints)
             return
         self._move_grasp_to(self._base_pose() @ self._carry_pose())
+
+    def _backing_off_if_blocked(self, motion) -> None:
+        """Run an arm motion; when something (a person beside the robot) blocks the arm, back
+        the base off `blocked_back_off` and run it once more."""
+        try:
+            motion()
+        except HardwareError:
+            self.navigator.back_off(self.config.blocked_back_off)
+            motion()
 
     def _carry_pose(self) -> Pose:
         """The carry position (base frame), the hand turned about the vertical to point
@@ -481,7 +496,8 @@ class HalSkills:
         """Lift the object clear of its support, draw it out (the base backs out from under a
         covering support: drawn in by the arm, the forearm would rise into the board above)
         and bring it up in front of the camera."""
-        self._slide_to(self._above(self._current_grasp(), self.config.lift_clearance))
+        self._backing_off_if_blocked(
+            lambda: self._slide_to(self._above(self._current_grasp(), self.config.lift_clearance)))
         g = self._geometry(item)
         if support is not None and self._covered(g, support):
             heading = self.robot.base.odometry().yaw
@@ -491,6 +507,11 @@ class HalSkills:
                                              self.config.entry_margin + reach))
             self._rise_arm()
             return
+        self._backing_off_if_blocked(self._withdraw)
+        self._rise_arm()
+
+    def _withdraw(self) -> None:
+        """Draw the lifted hand back towards the base, up to `withdraw`."""
         grasp = self._current_grasp()
         back = self._base_pose().position - grasp.position
         back[2] = 0.0
@@ -499,7 +520,6 @@ class HalSkills:
             withdrawn = Pose(grasp.position + distance * back / np.linalg.norm(back), grasp.quaternion)
             if self._reachable(withdrawn):
                 self._slide_to(withdrawn)
-        self._rise_arm()
 
     def _release_pose(self, item: str, support: str) -> Pose:
         """Where the grasp centre lets go: on a surface, its point nearest the base, well on
