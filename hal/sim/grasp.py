@@ -1,7 +1,9 @@
 """Grasping by constraint: a closing gripper attaches the object between its finger pads.
 
-The fingers have no collision shapes; while held, the object is kinematic and follows the
-grasp frame. Opening the gripper (or `release()`, used to inject drops) makes it dynamic again.
+The fingers have no collision shapes; while held, the object is kinematic, follows the grasp
+frame and does not collide with the robot (a kinematic body pressed against the palm would
+hold the arm off its joint targets). Opening the gripper (or `release()`, used to inject
+drops) makes it dynamic and solid to the robot again.
 """
 
 from __future__ import annotations
@@ -12,6 +14,7 @@ import numpy as np
 
 from ..geometry import Pose
 from .objects import SimObject
+from .robot_model import ROBOT_COLLISION_BIT
 
 FINGER_PAD_HALF_WIDTH = 0.015  # m, pad extent across the closing axis (grasp frame x)
 FINGER_HALF_LENGTH = 0.05  # m, pad extent along the approach axis (grasp frame z)
@@ -24,6 +27,14 @@ def _bounds_in(frame: Pose, obj: SimObject) -> tuple[np.ndarray, np.ndarray]:
     )
     local = frame.inverse().apply((obj.pose).apply(corners))
     return local.min(axis=0), local.max(axis=0)
+
+
+def _ignore_robot(obj: SimObject, ignore: bool) -> None:
+    """Put the object's shapes in (or out of) the robot's ignore group."""
+    for shape in obj.body.collision_shapes:
+        g0, g1, g2, g3 = shape.get_collision_groups()
+        g2 = g2 | ROBOT_COLLISION_BIT if ignore else g2 & ~ROBOT_COLLISION_BIT
+        shape.set_collision_groups([g0, g1, g2, g3])
 
 
 class GraspConstraint:
@@ -52,6 +63,7 @@ class GraspConstraint:
 
     def attach(self, obj: SimObject, grasp_frame: Pose) -> None:
         obj.body.kinematic = True
+        _ignore_robot(obj, True)
         self.held = obj
         self._offset = grasp_frame.inverse() @ obj.pose
 
@@ -63,6 +75,7 @@ class GraspConstraint:
         obj, self.held, self._offset = self.held, None, None
         if obj is not None:
             obj.body.kinematic = False
+            _ignore_robot(obj, False)
             obj.body.set_linear_velocity([0, 0, 0])
             obj.body.set_angular_velocity([0, 0, 0])
         return obj

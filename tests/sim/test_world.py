@@ -9,6 +9,7 @@ from vigil.hal import load_robot_config, make_robot
 from vigil.hal.motions import pick_from_above
 from vigil.hal.sim.ground_truth import ground_truth
 from vigil.hal.sim.language import LANGUAGE_OBJECTS
+from vigil.hal.sim.robot_model import from_sapien
 from vigil.hal.sim.staging import approach_pose, top_down_grasp
 
 
@@ -100,3 +101,33 @@ def test_a_pushed_object_moves_and_stays_whole_on_its_support(robot):
         for placement in [p for p in layout.movables if p.region >= 0]:
             assert ("on", placement.name, placement.support) in truth.relations, (seed, placement)
     assert moved >= 8
+
+
+def _robot_contacts(world, name: str) -> list[tuple[str, str]]:
+    pairs = []
+    for contact in world.scene.get_contacts():
+        a, b = (body.entity.name for body in contact.bodies)
+        if name in (a, b) and any(np.linalg.norm(p.impulse) > 0 for p in contact.points):
+            pairs.append((a, b))
+    robot_links = {link.name for link in world.robot.articulation.get_links()}
+    return [p for p in pairs if robot_links & set(p)]
+
+
+def test_a_held_object_pressed_into_the_hand_does_not_push_the_robot(robot):
+    from vigil.hal.geometry import Pose
+
+    world = robot.world
+    world.reset(11)
+    world.set_base_pose(*approach_pose(world, "cup_0"))
+    hand = from_sapien(world.robot.links["hand_link"].entity_pose)
+    cup = world.get("cup_0")
+    world.grasp.attach(cup, cup.pose @ Pose((0.0, 0.0, 0.06)))  # held 6 cm back: into the palm
+    world.step(30)
+    assert _robot_contacts(world, "cup_0") == []
+    after = from_sapien(world.robot.links["hand_link"].entity_pose)
+    assert np.linalg.norm(after.position - hand.position) < 0.01  # the arm held its pose
+    pressed = cup.pose
+    world.grasp.release()
+    cup.set_pose(pressed)
+    world.step(1)
+    assert _robot_contacts(world, "cup_0") != []  # solid to the robot again once let go
