@@ -28,23 +28,35 @@ def slip_after(world: SimWorld, seconds: float) -> Callable[[], bool]:
     return lambda: bool(fallen)
 
 
+def _footprint(obj, pose: Pose) -> tuple[np.ndarray, np.ndarray]:
+    """World-frame (x, y) bounds of the object's extent at `pose`."""
+    low, high = obj.spec.bounds()
+    corners = pose.apply(np.array([[x, y, 0.0] for x in (low[0], high[0]) for y in (low[1], high[1])]))
+    return corners[:, :2].min(axis=0), corners[:, :2].max(axis=0)
+
+
 def push_aside(world: SimWorld, name: str, distance: float, rng: np.random.Generator,
-               margin: float = 0.05) -> np.ndarray:
+               margin: float = 0.05, spacing: float = 0.08) -> np.ndarray:
     """Slide `name` across its support by `distance` (m) in a random direction, to a spot where
     its whole footprint stays `margin` inside the support's (an object pushed over the edge
-    would fall, which is another fault); returns the shift, zero when no such spot was found."""
+    would fall) and `spacing` clear of the other objects (one jammed against another is
+    clutter, a fault of its own); returns the shift, zero when no such spot was found."""
     obj = world.get(name)
     support = next(p.support for p in world.layout.movables if p.name == name)
     furniture = world.objects[support]
     low, high = furniture.spec.bounds()
-    obj_low, obj_high = obj.spec.bounds()
-    corners = np.array([[x, y, 0.0] for x in (obj_low[0], obj_high[0]) for y in (obj_low[1], obj_high[1])])
-    for _ in range(20):
+    others = [_footprint(world.get(p.name), world.get(p.name).pose)
+              for p in world.layout.movables if p.name != name]
+    for _ in range(40):
         angle = rng.uniform(-np.pi, np.pi)
         shift = distance * np.array([np.cos(angle), np.sin(angle), 0.0])
         target = Pose(obj.pose.position + shift, obj.pose.quaternion)
-        local = np.array([furniture.pose.inverse().apply(target.apply(c)) for c in corners])
-        if np.all(local[:, :2] > low[:2] + margin) and np.all(local[:, :2] < high[:2] - margin):
+        area = _footprint(obj, furniture.pose.inverse() @ target)
+        on_support = np.all(area[0] > low[:2] + margin) and np.all(area[1] < high[:2] - margin)
+        spot = _footprint(obj, target)
+        apart = all(np.any(spot[0] > o_high + spacing) or np.any(o_low > spot[1] + spacing)
+                    for o_low, o_high in others)
+        if on_support and apart:
             obj.set_pose(Pose(target.position + [0.0, 0.0, 0.005], target.quaternion))
             world.step(int(0.2 / world.dt))
             return shift

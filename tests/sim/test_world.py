@@ -81,6 +81,23 @@ def _footprint_inside(world, name: str, support: str) -> bool:
     return bool(np.all(local > s_low[:2]) and np.all(local < s_high[:2]))
 
 
+def _clearance(world, name: str, layout) -> float:
+    """The smallest gap between the (x, y) extents of `name` and any other movable."""
+    def extent(n):
+        obj = world.get(n)
+        low, high = obj.spec.bounds()
+        corners = obj.pose.apply(np.array([[x, y, 0.0] for x in (low[0], high[0]) for y in (low[1], high[1])]))
+        return corners[:, :2].min(axis=0), corners[:, :2].max(axis=0)
+
+    low, high = extent(name)
+    gaps = []
+    for p in layout.movables:
+        if p.name != name:
+            o_low, o_high = extent(p.name)
+            gaps.append(float(np.max(np.maximum(o_low - high, low - o_high))))
+    return min(gaps)
+
+
 def test_a_pushed_object_moves_and_stays_whole_on_its_support(robot):
     from vigil.hal.sim.faults import push_aside
 
@@ -96,6 +113,7 @@ def test_a_pushed_object_moves_and_stays_whole_on_its_support(robot):
             if np.linalg.norm(shift) > 0:
                 moved += 1
                 assert np.linalg.norm(world.get(placement.name).pose.position[:2] - start[:2]) > 0.08
+                assert _clearance(world, placement.name, layout) > 0.07, (seed, placement)
         robot.sleep(0.5)
         truth = ground_truth(world)
         for placement in [p for p in layout.movables if p.region >= 0]:
