@@ -3,7 +3,8 @@
 Observation: the mental map (last N detection frames) and the target class (one-hot).
 Eight discrete actions move the pan-tilt unit or the base. The reward follows the paper:
 50 * score**5 when the target's score exceeds 0.3, else -0.1. Training episodes last a fixed
-number of steps and go on after a detection; evaluation episodes end on success.
+number of steps and go on after a detection; evaluation episodes end on success. An action
+that times out (a base or head stuck against something) ends the episode as truncated.
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ from torchrl.data import Bounded, Categorical, Composite, OneHot, Unbounded
 from torchrl.envs import EnvBase
 
 from vigil.hal import Robot
+from vigil.hal.errors import DeviceTimeoutError
 from vigil.perception.detection import Detection, Detector
 from vigil.perception.mental_map import MentalMap
 
@@ -45,6 +47,7 @@ class VisualSearchEnv(EnvBase):
         self.steps_taken = 0
         self.last_detections: list[Detection] = []
         self.last_frame = None
+        self.blocked_actions = 0  # actions that timed out (each ended its episode)
         self._make_specs()
 
     def _make_specs(self) -> None:
@@ -104,13 +107,18 @@ class VisualSearchEnv(EnvBase):
 
     def _step(self, tensordict: TensorDictBase) -> TensorDictBase:
         action = SearchAction(int(tensordict["action"].to(torch.uint8).argmax()))
-        self.apply(action)
+        try:
+            self.apply(action)
+            blocked = False
+        except DeviceTimeoutError:  # the base or head got stuck: end the episode, keep collecting
+            self.blocked_actions += 1
+            blocked = True
         self.steps_taken += 1
         score = self._observe()
         success = score >= self.config.success_threshold
         out = self._observation(score, int(tensordict.get("episode_seed", torch.tensor(0))))
         out["reward"] = torch.tensor([search_reward(score, self.config.reward)], dtype=torch.float32)
-        truncated = self.steps_taken >= self.config.episode_steps
+        truncated = self.steps_taken >= self.config.episode_steps or blocked
         terminated = success and self.config.mode == "eval"
         out["terminated"] = torch.tensor([terminated])
         out["truncated"] = torch.tensor([truncated and not terminated])

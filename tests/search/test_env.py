@@ -98,3 +98,20 @@ def test_search_service_finds_an_object_from_where_the_robot_stands():
     with pytest.raises(ValueError, match="cannot search for 'unicorn'"):
         service.search("unicorn_0")
     env.robot.close()
+
+
+def test_an_action_that_times_out_ends_the_episode_and_collection_goes_on(env, monkeypatch):
+    from vigil.hal.errors import DeviceTimeoutError
+
+    td = env.reset(env.reset_input(4242))
+
+    def stuck(angles_pan, angles_tilt):
+        raise DeviceTimeoutError("pan_tilt", "pan-tilt target not reached within 5.00 s")
+
+    before = env.blocked_actions
+    monkeypatch.setattr(env.robot.pan_tilt, "set_angles", stuck)
+    out = _step(env, td, SearchAction.LOOK_UP)
+    assert bool(out["truncated"]) and bool(out["done"]) and not bool(out["terminated"])
+    assert env.blocked_actions == before + 1
+    monkeypatch.undo()
+    assert env.reset(env.reset_input(4242))["step_count"].item() == 0

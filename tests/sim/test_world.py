@@ -86,7 +86,8 @@ def _clearance(world, name: str, layout) -> float:
     def extent(n):
         obj = world.get(n)
         low, high = obj.spec.bounds()
-        corners = obj.pose.apply(np.array([[x, y, 0.0] for x in (low[0], high[0]) for y in (low[1], high[1])]))
+        corners = obj.pose.apply(
+            np.array([[x, y, 0.0] for x in (low[0], high[0]) for y in (low[1], high[1])]))
         return corners[:, :2].min(axis=0), corners[:, :2].max(axis=0)
 
     low, high = extent(name)
