@@ -68,6 +68,11 @@ class View:
     forgotten: list[str] = field(default_factory=list)
 
 
+def _distance(point: np.ndarray, g: ObjectGeometry) -> float:
+    """From `point` to the nearest point of the extent `g` (0 inside it)."""
+    return float(np.linalg.norm(point - np.clip(point, g.low, g.high)))
+
+
 class PerceivedWorld:
     def __init__(self, robot: Robot, perception: Perception, config: WorldModelConfig | None = None) -> None:
         self.robot, self.perception = robot, perception
@@ -91,7 +96,7 @@ class PerceivedWorld:
         frames = [self.robot.camera.read() for _ in range(self.config.batch_frames)]
         gripper = self._gripper_point()
         scene = self.perception.perceive(frames, gripper)
-        forgotten = self._update(scene, frames[-1])
+        forgotten = self._update(scene, frames[-1], gripper)
         self.last_view = View(frames[-1], scene, forgotten)
         return self.atoms(frames[-1], gripper)
 
@@ -110,7 +115,8 @@ class PerceivedWorld:
             elif predicate in UNARY_NAMES:
                 atoms.add((UNARY_NAMES[predicate], ROBOT, *args))
         if feels and not any(a[0] == "holding" and a[1] == ROBOT for a in atoms):  # it holds what is at it
-            atoms |= {("holding", ROBOT, n) for n in self._at_hand(gripper)}
+            at_hand = self._at_hand(gripper) or [n for n in [self._held_name()] if n in self.memory]
+            atoms |= {("holding", ROBOT, n) for n in at_hand}
         held_by_robot = {a[2] for a in atoms if a[0] == "holding"}
         atoms |= self._on_floor_by_elimination(held_by_robot, atoms)
         atoms |= self._person_holding(held_by_robot, atoms)
@@ -136,6 +142,12 @@ class PerceivedWorld:
             with contextlib.suppress(DeviceTimeoutError):  # a blocked head looks from where it is
                 look_at(self.robot, np.mean(points, axis=0))
 
+    def _held_name(self) -> str | None:
+        """The item last seen held, while the hand still feels something."""
+        if self._held is None or not self.robot.arm.gripper_state().holding:
+            return None
+        return self._held[0]
+
     def _follow_hand(self) -> None:
         """Move the remembered extent of what the hand holds by the hand's motion since."""
         if self._held is None or not self.robot.arm.gripper_state().holding:
@@ -147,9 +159,15 @@ class PerceivedWorld:
         self.memory[name] = self.memory[name].shifted(now - then)
         self._held = (name, now)
 
-    def _update(self, scene: PerceivedScene, frame: Frame) -> list[str]:
+    def _update(self, scene: PerceivedScene, frame: Frame, gripper: np.ndarray) -> list[str]:
+        """Merge what was seen into the memory; forget what should have been seen and was not.
+        What the hand holds is neither moved away from the hand nor forgotten: views of it are
+        partial and often occluded by the hand, while the hand feels it."""
+        held = self._held_name()
         seen = set()
         for obj in scene.objects:
+            if obj.name == held and _distance(gripper, obj.geometry) > self.config.at_hand_distance:
+                continue
             seen.add(obj.name)
             known = self.memory.get(obj.name)
             still = (kind_of(obj.name) in STILL_KINDS and known is not None
@@ -157,7 +175,7 @@ class PerceivedWorld:
             self.memory[obj.name] = known.merged(obj.geometry) if still else obj.geometry
         forgotten = []
         if self.config.forget_unseen:
-            unseen = [n for n in self.memory if n not in seen]
+            unseen = [n for n in self.memory if n not in seen and n != held]
             forgotten = [n for n in unseen if self._should_see(self.memory[n].middle, frame)]
             for name in forgotten:
                 del self.memory[name]
@@ -188,8 +206,7 @@ class PerceivedWorld:
     def _at_hand(self, gripper: np.ndarray) -> list[str]:
         """The item whose extent comes nearest the grasp point, within `at_hand_distance` (a
         long object's centre may lie far from where it is held)."""
-        near = sorted((float(np.linalg.norm(gripper - np.clip(gripper, g.low, g.high))), n)
-                      for n, g in self.memory.items() if kind_of(n) == "item")
+        near = sorted((_distance(gripper, g), n) for n, g in self.memory.items() if kind_of(n) == "item")
         return [n for d, n in near[:1] if d <= self.config.at_hand_distance]
 
     def _on_floor_by_elimination(self, held_by_robot: set[str], atoms: set[Atom]) -> set[Atom]:

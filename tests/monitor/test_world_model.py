@@ -106,6 +106,26 @@ def test_what_the_hand_feels_is_the_item_whose_extent_reaches_it(fresh_scene, mo
     assert not any(a[0] == "holding" for a in world.atoms(frame, grip))
 
 
+def test_a_held_item_stays_held_and_at_the_hand_whatever_a_view_makes_of_it(fresh_scene, monkeypatch):
+    from types import SimpleNamespace
+
+    robot, world = fresh_scene
+    grip = world._gripper_point()
+    spanner = ObjectGeometry(grip, grip - 0.02, grip + 0.02)
+    world.memory = {"spanner_0": spanner}
+    frame = robot.camera.read()
+    monkeypatch.setattr(robot.arm, "gripper_state", lambda: GripperState(0.01, True, True))
+    assert ("holding", ROBOT, "spanner_0") in world.atoms(frame, grip)
+    far = spanner.shifted(np.array([1.5, 0.0, -0.5]))  # a view that put it across the room
+    view = SimpleNamespace(objects=[SimpleNamespace(name="spanner_0", geometry=far)])
+    world._update(view, frame, grip)
+    assert np.allclose(world.memory["spanner_0"].centre, spanner.centre)
+    world.memory["spanner_0"] = far  # however it got there, the hand still feels what it took
+    assert ("holding", ROBOT, "spanner_0") in world.atoms(frame, grip)
+    monkeypatch.setattr(robot.arm, "gripper_state", lambda: GripperState(0.16, False, False))
+    assert ("holding", ROBOT, "spanner_0") not in world.atoms(frame, grip)
+
+
 def test_a_lid_seen_open_stays_open_until_the_view_above_the_toolbox_shows_it_shut():
     config = load_robot_config("backend/sim", {"sim.seed": 4, "sim.layout.toolbox_lid_open": True,
                                                "sim.layout.distractors_max": 0})
