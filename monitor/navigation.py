@@ -10,7 +10,7 @@ import numpy as np
 
 from vigil.config import check
 from vigil.hal import Robot
-from vigil.hal.errors import DeviceTimeoutError
+from vigil.hal.errors import DeviceTimeoutError, HardwareError
 from vigil.hal.geometry import wrap_angle
 
 
@@ -129,13 +129,13 @@ class Navigator:
         self._loop(step, "position")
 
     def stand_off(self, low: np.ndarray, high: np.ndarray, focus: np.ndarray | None = None,
-                  standoff: float | None = None, long_sides_only: bool = False) -> None:
-        """Stop in front of the side of an object's extent (low, high) that faces the room and
-        lies nearest `focus` (a point on it to reach, e.g. an item on a table), level with
-        `focus`, facing the object; only at a long side for furniture open at its front only.
-        When the way to one side is blocked, the next side is tried."""
-        o = self.robot.base.odometry()
-        robot = np.array([o.x, o.y])
+                  standoff: float | None = None, long_sides_only: bool = False,
+                  avoid: frozenset[tuple[int, float]] = frozenset()) -> None:
+        """Stop in front of a side of an object's extent (low, high), level with `focus` (a point
+        on it to reach, e.g. an item on a table), facing the object: sides facing the room
+        before those facing a wall, nearest `focus` first; only at a long side for furniture
+        open at its front only. When the way to one side is blocked, the next side is tried;
+        sides in `avoid` (axis, sign), where work was blocked before, come last."""
         centre = (low[:2] + high[:2]) / 2
         focus_xy = centre if focus is None else np.asarray(focus[:2], dtype=np.float64)
         room = np.asarray(self.config.room_centre, dtype=np.float64)
@@ -143,15 +143,11 @@ class Navigator:
         short_axis = int(np.argmin(high[:2] - low[:2]))  # the long sides face along it
         for axis in (short_axis,) if long_sides_only else (0, 1):
             for sign, bound in ((-1.0, low[axis]), (1.0, high[axis])):
-                if sign * (room[axis] - bound) <= 0:
-                    continue  # this side faces the wall, not the room
-                faces.append((abs(focus_xy[axis] - bound), axis, sign, bound))
-        if not faces:  # the extent spans the room's centre: take the side facing the robot
-            axis = int(np.argmax(np.abs(robot - centre)))
-            sign = 1.0 if robot[axis] >= centre[axis] else -1.0
-            faces = [(0.0, axis, sign, high[axis] if sign > 0 else low[axis])]
-        error = None
-        for goal, axis, sign in self._standing_points(sorted(faces), focus_xy, low, high, standoff):
+                away = sign * (room[axis] - bound) <= 0  # facing a wall, not the room: the last resort
+                faces.append((away, abs(focus_xy[axis] - bound), axis, sign, bound))
+        faces.sort(key=lambda f: ((f[2], f[3]) in avoid, *f))
+        error = HardwareError("base", "no side of the object leaves room to stand")
+        for goal, axis, sign in self._standing_points(faces, focus_xy, low, high, standoff):
             try:
                 self._stand_at(goal, axis, sign)
                 return
@@ -179,21 +175,31 @@ class Navigator:
 
     def _standing_points(self, faces: list, focus_xy: np.ndarray, low: np.ndarray, high: np.ndarray,
                          standoff: float | None) -> list[tuple[np.ndarray, int, float]]:
-        """Where to stop in front of each face (nearest `focus` first), slid along the face away
+        """Where to stop in front of each face (in the order given), slid along the face away
         from a wall the turning base would touch; faces whose point leaves the base clear of
         the walls come first."""
         c = self.config
         gap = c.standoff if standoff is None else standoff
         points = []
-        for _, axis, sign, bound in faces:
+        for *_, axis, sign, bound in faces:
             goal = np.array(focus_xy, dtype=np.float64)
             goal[axis] = bound + sign * (gap + c.base_half_length)
             other = 1 - axis
             goal[other] = np.clip(goal[other], low[other], high[other])
             inside = self._in_room(goal)
             goal[other] = inside[other]
+            if abs(inside[axis] - goal[axis]) > c.base_radius:
+                continue  # no room to stand there: against a wall
             points.append((inside[axis] != goal[axis], goal, axis, sign))
         return [(goal, axis, sign) for _, goal, axis, sign in sorted(points, key=lambda p: p[0])]
+
+    def side_of(self, low: np.ndarray, high: np.ndarray) -> tuple[int, float]:
+        """The side (axis, sign) of the extent (low, high) the base stands at."""
+        o = self.robot.base.odometry()
+        robot = np.array([o.x, o.y])
+        out = robot - np.clip(robot, low[:2], high[:2])
+        axis = int(np.argmax(np.abs(out)))
+        return axis, 1.0 if out[axis] >= 0 else -1.0
 
     def _in_room(self, point: np.ndarray) -> np.ndarray:
         """`point` moved inside the room, far enough from the walls for the base to turn there."""

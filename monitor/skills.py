@@ -3,6 +3,7 @@ backend. Object positions come from the monitor's world model (what perception l
 
 from __future__ import annotations
 
+import contextlib
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Protocol
@@ -91,6 +92,7 @@ class HalSkills:
         self.robot, self.world = robot, world
         self.config = config or SkillConfig()
         self.navigator = Navigator(robot, self.config.navigation)
+        self._blocked_sides: dict[str, set[tuple[int, float]]] = {}  # where arm work got stuck, per object
         self.focus: str | None = None  # the task's item, set by whoever runs the task
         self._handlers: dict[str, Callable[..., None]] = {
             "approach": self._approach,
@@ -233,7 +235,8 @@ class HalSkills:
         if on_it and self._covered(focus, name):
             standoff += self.config.covered_standoff
         self.navigator.stand_off(g.low, g.high, focus.centre if on_it else None, standoff + extra,
-                                 long_sides_only=type_of(name) in self.config.open_at_front)
+                                 long_sides_only=type_of(name) in self.config.open_at_front,
+                                 avoid=frozenset(self._blocked_sides.get(name, ())))
 
     def _leave(self, name: str) -> None:
         """Move out to `leave_clearance` from the nearest point of `name`'s extent (backing off
@@ -554,13 +557,31 @@ class HalSkills:
         return self._within_reach(plan, support)
 
     def _hover_over(self, item: str, support: str) -> None:
-        self._face(self._release_pose(item, support).position[:2])  # it may lie to the side
-        self._move_grasp_to(self._hover_pose(item, support))
+        """Hold the object over where it is let go, first moving to another side of `support`
+        when work from this one was blocked before (an open lid in the way)."""
+        g = self._geometry(support)
+        if self.navigator.side_of(g.low, g.high) in self._blocked_sides.get(support, ()):
+            self._approach(support)
+        with self._noting_blocked_side(support):
+            self._face(self._release_pose(item, support).position[:2])  # it may lie to the side
+            self._move_grasp_to(self._hover_pose(item, support))
 
     def _lower_and_release(self, item: str, support: str) -> None:
-        self._slide_to(self._release_pose(item, support))  # straight down, not swinging into it
+        with self._noting_blocked_side(support):
+            self._slide_to(self._release_pose(item, support))  # straight down, not swinging into it
         self._release()
         self._slide_to(self._above(self._current_grasp(), self.config.approach_height))
+
+    @contextlib.contextmanager
+    def _noting_blocked_side(self, name: str):
+        """Remember the side of `name` the base stands at when an arm motion there is blocked."""
+        try:
+            yield
+        except HardwareError:
+            g = self.world.geometry(name)
+            if g is not None:
+                self._blocked_sides.setdefault(name, set()).add(self.navigator.side_of(g.low, g.high))
+            raise
 
     def _offer(self, item: str, person: str) -> None:
         """Hold the object out towards the person, at arm's length or short of their extent."""

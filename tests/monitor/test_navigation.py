@@ -25,7 +25,7 @@ def navigator() -> Navigator:
 def test_an_object_by_the_wall_is_approached_from_a_point_the_turning_base_clears():
     nav, c = navigator(), NavigationConfig()
     low, high = np.array([-2.85, -1.4, 0.0]), np.array([-2.7, -1.1, 0.05])  # a tool lying along the wall
-    faces = [(0.15, 1, 1.0, high[1]), (0.07, 0, 1.0, high[0])]
+    faces = [(False, 0.15, 1, 1.0, high[1]), (False, 0.07, 0, 1.0, high[0]), (True, 0.07, 0, -1.0, low[0])]
     points = nav._standing_points(sorted(faces), (low[:2] + high[:2]) / 2, low, high, 0.33)
     limit = c.room_half_size - c.base_radius - c.wall_clearance
     goal, axis, sign = points[0]
@@ -33,6 +33,7 @@ def test_an_object_by_the_wall_is_approached_from_a_point_the_turning_base_clear
     assert (axis, sign) == (0, 1.0)  # in front of the side facing the room, square to it
     goal, axis, _ = points[1]
     assert axis == 1 and goal[0] == pytest.approx(-limit)  # slid along the face, off the wall
+    assert len(points) == 2  # no room between the tool and the wall
 
 
 def test_a_blocked_side_gives_way_to_the_next_and_all_blocked_raises(monkeypatch):
