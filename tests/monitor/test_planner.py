@@ -89,11 +89,19 @@ def test_unknown_tasks_and_objects_list_the_valid_ones():
         parse_task("collect the cup from the floor and hand it to the person")
 
 
-def test_a_malformed_domain_fails_when_the_planner_is_made_and_plans_do_not_pay_for_parsing(tmp_path):
+def test_a_malformed_domain_fails_when_the_planner_is_made_and_plans_do_not_pay_for_parsing(
+        tmp_path, monkeypatch):
+    import vigil.monitor.planner as planning
+
     broken = tmp_path / "domain.pddl"
     broken.write_text("(define (domain vigil) (:predicates (on ?x ?y)")
     with pytest.raises(PlanningError, match="malformed PDDL domain"):
         Planner(broken)
     fresh = Planner()
+
+    def no_parsing(text):
+        raise AssertionError("a plan parsed the domain")
+
+    monkeypatch.setattr(planning, "parse_domain", no_parsing)
     plan = fresh.solve(OBJECTS, START, {("holding", "robot_0", "cup_0")})
-    assert plan.planning_ms < 200.0  # the domain was parsed before; a parse alone takes about 250 ms
+    assert plan.steps
