@@ -150,11 +150,10 @@ class PerceivedWorld:
 
     def _follow_hand(self) -> None:
         """Move the remembered extent of what the hand holds by the hand's motion since."""
-        if self._held is None or not self.robot.arm.gripper_state().holding:
+        name = self._held_name()
+        if name is None or name not in self.memory:
             return
-        name, then = self._held
-        if name not in self.memory:
-            return
+        then = self._held[1]
         now = self._gripper_point()
         self.memory[name] = self.memory[name].shifted(now - then)
         self._held = (name, now)

@@ -45,8 +45,8 @@ def push_aside(world: SimWorld, name: str, distance: float, rng: np.random.Gener
     support = next(p.support for p in world.layout.movables if p.name == name)
     furniture = world.objects[support]
     low, high = furniture.spec.bounds()
-    others = [_footprint(world.get(p.name), world.get(p.name).pose)
-              for p in world.layout.movables if p.name != name]
+    others = [_footprint(other, other.pose)
+              for other in (world.get(p.name) for p in world.layout.movables) if other.name != name]
     for _ in range(40):
         angle = rng.uniform(-np.pi, np.pi)
         shift = distance * np.array([np.cos(angle), np.sin(angle), 0.0])
