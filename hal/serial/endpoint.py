@@ -14,6 +14,22 @@ from .transport import Transport
 
 SIGNING_EPOCH = 1420070400  # 2015-01-01 UTC, MAVLink signing timestamps count 10 us from here
 HEARTBEAT_ID = 0
+V1_MARKER, V2_MARKER = 0xFE, 0xFD
+V1_HEADER_LEN, V2_HEADER_LEN, CRC_LEN, SIGNATURE_LEN = 6, 10, 2, 13
+IFLAG_SIGNED = 0x01
+
+
+def frame_size(buffer: bytes | bytearray, at: int = 0) -> int | None:
+    """Length of the MAVLink frame whose marker is at `at`: None until enough header bytes are
+    in, 0 when the header cannot start a frame (unknown incompatibility flags)."""
+    if buffer[at] == V1_MARKER:
+        return V1_HEADER_LEN + buffer[at + 1] + CRC_LEN if len(buffer) - at >= 2 else None
+    if len(buffer) - at < 3:
+        return None
+    length, flags = buffer[at + 1], buffer[at + 2]
+    if flags & ~IFLAG_SIGNED:
+        return 0
+    return V2_HEADER_LEN + length + CRC_LEN + (SIGNATURE_LEN if flags & IFLAG_SIGNED else 0)
 
 
 def read_signing_key(path: Path) -> bytes:
@@ -54,8 +70,19 @@ class FrameCounters:
         return FrameCounters(**{k: v + getattr(other, k) for k, v in vars(self).items()})
 
 
+def _next_marker(buffer: bytearray, start: int) -> int:
+    """Index of the first frame marker at or after `start`, or -1."""
+    found = [i for i in (buffer.find(V2_MARKER, start), buffer.find(V1_MARKER, start)) if i >= 0]
+    return min(found, default=-1)
+
+
 class MavEndpoint:
-    """Encodes and sends messages, and parses received bytes into accepted messages."""
+    """Encodes and sends messages, and parses received bytes into accepted messages.
+
+    Framing is done here rather than by pymavlink's parser, which skips a whole claimed frame
+    length after a damaged one and can stay out of step with a periodic stream for good: after a
+    damaged frame the search restarts one byte past its marker, so no intact frame is skipped.
+    """
 
     def __init__(self, dialect: ModuleType, transport: Transport, system_id: int,
                  component_id: int, key: bytes | None = None, link_id: int = 0) -> None:
@@ -64,7 +91,7 @@ class MavEndpoint:
         self.counters = FrameCounters()
         self._lock = threading.Lock()
         self.mav = dialect.MAVLink(self, srcSystem=system_id, srcComponent=component_id)
-        self.mav.robust_parsing = True
+        self._buffer = bytearray()
         self.set_key(key, link_id)
 
     def set_key(self, key: bytes | None, link_id: int = 0) -> None:
@@ -91,15 +118,44 @@ class MavEndpoint:
         return self.parse(data) if data else []
 
     def parse(self, data: bytes) -> list:
-        rejected_before = self.mav.signing.reject_count
-        accepted = []
-        for message in self.mav.parse_buffer(data) or []:
-            if message.get_type() != "BAD_DATA":
-                self.counters.received += 1
-                accepted.append(message)
-            elif "CRC" in message.reason:
-                self.counters.bad_crc += 1
-            elif "signature" not in message.reason:
+        """Messages accepted from `data` and the bytes held back from earlier calls."""
+        buffer = self._buffer
+        buffer.extend(data)
+        accepted, i = [], 0
+        while (i := _next_marker(buffer, i)) >= 0:
+            size = frame_size(buffer, i)
+            if size is None or len(buffer) - i < size:
+                break
+            if size == 0:
                 self.counters.bad_frames += 1
-        self.counters.rejected_signature += self.mav.signing.reject_count - rejected_before
+            message = self._decode(buffer[i:i + size]) if size else None
+            if message is None:
+                i += 1  # not a frame after all: look for one from the next byte on
+                continue
+            accepted.append(message)
+            i += size
+        del buffer[:len(buffer) if i < 0 else i]
         return accepted
+
+    def _decode(self, frame: bytearray):
+        """The accepted message in one whole frame, or None (counted as a bad frame unless it was a
+        message this dialect does not know). A frame that fails its
+        checksum or signature leaves the signing state as it was: pymavlink records a stream's
+        timestamp before it checks the signature, and a forged one would lock the stream out."""
+        signing = self.mav.signing
+        streams, rejected_before = dict(signing.stream_timestamps), signing.reject_count
+        try:
+            message = self.mav.decode(frame)
+        except self.dialect.MAVError as exc:
+            message, reason = None, str(exc)
+            if "CRC" in reason:
+                self.counters.bad_crc += 1
+            elif "signature" not in reason:
+                self.counters.bad_frames += 1
+        self.counters.rejected_signature += signing.reject_count - rejected_before
+        if message is None or not getattr(message, "_signed", False):
+            signing.stream_timestamps = streams
+        if message is None or isinstance(message, self.dialect.MAVLink_unknown):
+            return None
+        self.counters.received += 1
+        return message

@@ -6,12 +6,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from enum import StrEnum
 
+from .endpoint import CRC_LEN, IFLAG_SIGNED, SIGNATURE_LEN, V2_HEADER_LEN, V2_MARKER
 from .transport import Transport
-
-MAVLINK2_MARKER = 0xFD
-HEADER_LEN = 10
-CRC_LEN = 2
-SIGNATURE_LEN = 13
 
 
 class Fault(StrEnum):
@@ -34,9 +30,9 @@ class Framing:
 
 
 MAVLINK2 = Framing(
-    bytes([MAVLINK2_MARKER]), 3,
-    lambda h: HEADER_LEN + h[1] + CRC_LEN + (SIGNATURE_LEN if h[2] & 1 else 0),
-    lambda frame: HEADER_LEN + frame[1])
+    bytes([V2_MARKER]), 3,
+    lambda h: V2_HEADER_LEN + h[1] + CRC_LEN + (SIGNATURE_LEN if h[2] & IFLAG_SIGNED else 0),
+    lambda frame: V2_HEADER_LEN + frame[1])
 
 
 def split_frames(buffer: bytearray, framing: Framing = MAVLINK2) -> tuple[list[bytes], bytearray]:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import random
 import secrets
 
 import pytest
@@ -36,9 +37,9 @@ def endpoint(key: bytes | None, transport: Transport | None = None) -> MavEndpoi
     return MavEndpoint(dialect.common(), transport or Pipe(), 255, 190, key)
 
 
-def setpoint():
+def setpoint(vx: float = 0.3):
     return dialect.common().MAVLink_set_position_target_local_ned_message(
-        0, 1, 1, 8, 0x05E7, 0, 0, 0, 0.3, 0, 0, 0, 0, 0, 0, 0.1)
+        0, 1, 1, 8, 0x05E7, 0, 0, 0, vx, 0, 0, 0, 0, 0, 0, 0.1)
 
 
 def heartbeat():
@@ -79,6 +80,36 @@ def test_corrupted_checksums_and_truncated_frames_are_counted_not_raised():
     later = [truncated.parse(frames_from(sender, heartbeat())) for _ in range(3)]
     assert truncated.counters.bad_crc + truncated.counters.bad_frames >= 1
     assert later[-1] and later[-1][0].get_type() == "HEARTBEAT"  # the parser resynchronises
+
+
+def test_no_intact_frame_is_lost_after_a_burst_of_truncated_frames():
+    """Wherever a burst of half frames leaves the parser, every intact frame after it is accepted
+    (a parser that skips a damaged frame's claimed length can lose them, or stay out of step)."""
+    key, rng = secrets.token_bytes(32), random.Random(0)
+    sender = endpoint(key)
+    for _ in range(200):
+        burst = b"".join(damage(f, Fault.TRUNCATE) for f in split_frames(bytearray(
+            frames_from(sender, *[setpoint(), setpoint(), heartbeat()] * rng.randint(1, 3))))[0])
+        receiver = endpoint(key)
+        receiver.parse(burst[rng.randrange(len(burst)):])
+        speeds = [round(0.1 * k, 1) for k in range(1, 11)]
+        intact = frames_from(sender, *[m for vx in speeds for m in (setpoint(vx), heartbeat())])
+        flush = frames_from(sender, *[heartbeat()] * 10)  # a bogus frame header claims <= 280 bytes
+        received = receiver.parse(intact) + receiver.parse(flush)
+        assert [round(m.vx, 1) for m in received if m.get_type() != "HEARTBEAT"] == speeds
+
+
+def test_a_forged_frame_cannot_lock_the_genuine_sender_out():
+    """A frame with a good checksum but a wrong signature and a far-future timestamp is refused
+    without moving the stream's timestamp (else every genuine frame after it looks replayed)."""
+    key = secrets.token_bytes(32)
+    genuine, forger, receiver = endpoint(key), endpoint(bytes(32)), endpoint(key)
+    forger.mav.signing.timestamp += 10**12
+    assert len(receiver.parse(frames_from(genuine, setpoint()))) == 1
+    received = receiver.parse(frames_from(forger, heartbeat(), setpoint()))
+    assert [m.get_type() for m in received] == ["HEARTBEAT"]  # heartbeats may come unsigned
+    assert [m.get_type() for m in receiver.parse(frames_from(genuine, setpoint()))] == [
+        "SET_POSITION_TARGET_LOCAL_NED"]
 
 
 def test_fault_filter_keeps_partial_frames_until_they_complete():
