@@ -13,12 +13,18 @@ from vigil.hal.types import Frame
 @dataclass(frozen=True)
 class LocalisationConfig:
     min_points: int = 5  # fewer valid points give no estimate
-    trim: float = 0.03  # fraction of points cut at each end of every axis against outliers
+    trim: float = 0.03  # quantile at each end of every axis beyond which points may be outliers
+    # points farther than this beyond those quantiles are cut: a fraction of the span between
+    # them plus metres (0 and 0 cut every point beyond the quantiles, shrinking clean clouds)
+    outlier_fraction: float = 0.15
+    outlier_distance: float = 0.01
     max_points: int = 4000  # larger clouds are subsampled evenly
 
     def __post_init__(self) -> None:
         check(self.min_points >= 1, f"min_points: {self.min_points} must be >= 1")
         check(0.0 <= self.trim < 0.5, f"trim: {self.trim} is outside [0, 0.5)")
+        check(self.outlier_fraction >= 0.0, f"outlier_fraction: {self.outlier_fraction} must be >= 0")
+        check(self.outlier_distance >= 0.0, f"outlier_distance: {self.outlier_distance} m must be >= 0")
         check(self.max_points >= self.min_points, "max_points must be >= min_points")
 
 
@@ -81,8 +87,8 @@ def require_depth(frame: Frame) -> None:
 
 
 def localise(frame: Frame, mask: np.ndarray, config: LocalisationConfig) -> ObjectGeometry | None:
-    """Centre and extent of the world points under `mask`, with the outer `trim` cut per axis;
-    None when too few pixels have depth."""
+    """Centre and extent of the world points under `mask`, without the outliers beyond the `trim`
+    quantiles of each axis; None when too few pixels have depth."""
     points = frame.points_world(mask)
     if len(points) < config.min_points:
         return None
@@ -90,7 +96,8 @@ def localise(frame: Frame, mask: np.ndarray, config: LocalisationConfig) -> Obje
         points = points[:: int(np.ceil(len(points) / config.max_points))]
     if config.trim > 0:
         low, high = np.quantile(points, [config.trim, 1.0 - config.trim], axis=0)
-        kept = np.all((points >= low) & (points <= high), axis=1)
+        slack = config.outlier_fraction * (high - low) + config.outlier_distance
+        kept = np.all((points >= low - slack) & (points <= high + slack), axis=1)
         if kept.sum() >= config.min_points:
             points = points[kept]
     return ObjectGeometry.from_points(points)

@@ -8,7 +8,9 @@ temporal:
   batch: 10
   match_iou: 0.3
 localisation:
-  trim: 0.03
+  trim: 0.03              # quantile at each end of every axis beyond which points may be outliers
+  outlier_fraction: 0.15  # those farther beyond it than this fraction of the span between the quantiles
+  outlier_distance: 0.01  # plus this (m) are cut
 relations:
   close_distance: 0.25
   free_clearance: 0.05

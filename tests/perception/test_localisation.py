@@ -32,14 +32,18 @@ def test_floor_points_lie_on_the_floor():
     assert geometry.high[2] == pytest.approx(0.0, abs=1e-6)
 
 
-def test_trim_removes_outliers():
+def test_outliers_are_cut_but_a_clean_cloud_keeps_its_extent():
     frame = square_frame()
     depth = frame.depth.copy()
     depth[50, 70] = 0.1  # one stray point 0.9 m up
     frame = dataclasses.replace(frame, depth=depth)
     mask = frame.segmentation == 2
     assert localise(frame, mask, LocalisationConfig(trim=0.0)).high[2] == pytest.approx(0.9, abs=1e-6)
-    assert localise(frame, mask, LocalisationConfig(trim=0.01)).high[2] == pytest.approx(0.2, abs=1e-6)
+    geometry = localise(frame, mask, LocalisationConfig(trim=0.05))
+    assert geometry.high[2] == pytest.approx(0.2, abs=1e-6)
+    assert geometry.size[0] == pytest.approx(39 * 0.8 / INTRINSICS.fx, rel=1e-6)  # no edge column cut
+    shrunk = localise(frame, mask, LocalisationConfig(trim=0.05, outlier_fraction=0.0, outlier_distance=0.0))
+    assert shrunk.size[0] < geometry.size[0]  # cutting at the quantiles themselves shrinks the block
 
 
 def test_too_few_points_give_no_estimate():
