@@ -10,6 +10,7 @@ from typing import Any
 
 from vigil.io import write_json_atomic
 
+PROJECT_ROOT = Path(__file__).resolve().parent.parent
 RESULTS_DIR = Path("benchmarks/results")
 
 
@@ -23,12 +24,19 @@ def machine_info() -> dict[str, Any]:
             "python": platform.python_version(), "system": platform.platform()}
 
 
-def git_commit() -> str:
+def git_commit(root: Path = PROJECT_ROOT) -> str:
+    """The checked-out commit, with "+changes" when tracked files differ from it (results under
+    benchmarks/results do not count: a rerun rewrites them)."""
+    def git(*args: str) -> str:
+        done = subprocess.run(["git", *args], capture_output=True, text=True, check=True, cwd=root)
+        return done.stdout.strip()
+
     try:
-        return subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True,
-                              check=True).stdout.strip()
+        head = git("rev-parse", "--short", "HEAD")
+        changed = git("status", "--porcelain", "--untracked-files=no", "--", ".", ":!benchmarks/results")
     except (OSError, subprocess.CalledProcessError):
         return "unknown"
+    return f"{head}+changes" if changed else head
 
 
 def write_result(name: str, data: dict[str, Any], results_dir: Path = RESULTS_DIR) -> Path:
