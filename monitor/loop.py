@@ -149,8 +149,7 @@ class ExecutionMonitor:
         for attempt in range(self.config.max_replans + 1):
             state = self.belief()
             if goal <= state:
-                self.log.emit("subgoal_reached", subgoal=index, attempt=attempt)
-                return True
+                return self._reached(index, attempt, result)
             state = self._find_goal_objects(goal, state)
             template = self.selector.select(goal, state)
             try:
@@ -174,17 +173,11 @@ class ExecutionMonitor:
             )
             failure = self._execute(plan.steps)
             if failure is None:
-                result.reason = ""
-                self.log.emit("subgoal_reached", subgoal=index, attempt=attempt)
-                self._mark_recovered(result)
-                return True
+                return self._reached(index, attempt, result)
             result.failures.append(failure)
             self._recover(failure)
         if goal <= self.belief():  # the last recovery may have shown the goal reached after all
-            self.log.emit("subgoal_reached", subgoal=index, attempt=self.config.max_replans + 1)
-            self._mark_recovered(result)
-            result.reason = ""
-            return True
+            return self._reached(index, self.config.max_replans + 1, result)
         result.reason = f"sub-goal {index} not reached after {self.config.max_replans} re-plans" + (
             f" (last: {result.reason})" if result.reason else "")
         return False
@@ -355,6 +348,10 @@ class ExecutionMonitor:
         self.log.emit("search", object=name, reason=reason, found=found)
         return found
 
-    def _mark_recovered(self, result: MonitorResult) -> None:
+    def _reached(self, index: int, attempt: int, result: MonitorResult) -> bool:
+        """Log the sub-goal as reached; every failure on the way to it was recovered from."""
+        result.reason = ""
+        self.log.emit("subgoal_reached", subgoal=index, attempt=attempt)
         for failure in result.failures:
             failure.recovered = True
+        return True

@@ -95,6 +95,30 @@ def test_unreachable_subgoal_gives_up_and_stops_the_robot(tmp_path):
     assert "no plan reaches the goal" in result.reason and log.of("give_up")
 
 
+class LateSightedWorld(ScriptedWorld):
+    """The first view after the hand-over misses that the person holds the cup."""
+
+    def __init__(self, atoms):
+        super().__init__(atoms)
+        self.missed = False
+
+    def perceive(self, attend=()):
+        seen = super().perceive(attend)
+        if ("holding", PERSON, CUP) in seen and not self.missed:
+            self.missed = True
+            return seen - {("holding", PERSON, CUP)}
+        return seen
+
+
+def test_a_failure_is_recovered_when_the_next_look_shows_the_subgoal_reached(tmp_path):
+    monitor, log = _monitor(LateSightedWorld(START), tmp_path)
+    result = monitor.run(parse_task("collect the cup from the table and hand it to the person"))
+    assert result.success, result.reason
+    [failure] = result.failures
+    assert failure.phase == "postcondition" and ("holding", PERSON, CUP) in failure.expected
+    assert failure.recovered and len(result.plans) == 2  # no new plan: the look showed it done
+
+
 class NearSightedWorld(ScriptedWorld):
     """Items are seen only from next to the table they lie on; furniture from anywhere."""
 
