@@ -99,6 +99,16 @@ def test_no_intact_frame_is_lost_after_a_burst_of_truncated_frames():
         assert [round(m.vx, 1) for m in received if m.get_type() != "HEARTBEAT"] == speeds
 
 
+def test_mavlink1_heartbeats_between_junk_bytes_are_accepted():
+    sender = endpoint(None)
+    v1 = heartbeat().pack(sender.mav, force_mavlink1=True)
+    assert v1[0] == 0xFE
+    receiver = endpoint(None)
+    received = receiver.parse(b"\x00\x11" + v1 + v1)
+    assert [m.get_type() for m in received] == ["HEARTBEAT", "HEARTBEAT"]
+    assert receiver.counters.bad_crc == receiver.counters.bad_frames == 0
+
+
 def test_a_forged_frame_cannot_lock_the_genuine_sender_out():
     """A frame with a good checksum but a wrong signature and a far-future timestamp is refused
     without moving the stream's timestamp (else every genuine frame after it looks replayed)."""
