@@ -125,7 +125,12 @@ class MavEndpoint:
         while (i := _next_marker(buffer, i)) >= 0:
             size = frame_size(buffer, i)
             if size is None or len(buffer) - i < size:
-                break
+                later = self._intact_after(buffer, i)
+                if later is None:
+                    break  # most likely a frame still arriving: wait for the rest
+                self.counters.bad_frames += 1  # a stray marker claimed more bytes than came
+                i = later
+                continue
             if size == 0:
                 self.counters.bad_frames += 1
             message = self._decode(buffer[i:i + size]) if size else None
@@ -136,6 +141,32 @@ class MavEndpoint:
             i += size
         del buffer[:len(buffer) if i < 0 else i]
         return accepted
+
+    def _intact_after(self, buffer: bytearray, start: int) -> int | None:
+        """Where the first whole frame with a good checksum after `start` begins, or None. Such
+        a frame cannot lie inside one still arriving, so the marker at `start` was a stray one,
+        and waiting on the length it claims would hold intact frames back."""
+        i = start + 1
+        while (i := _next_marker(buffer, i)) >= 0:
+            size = frame_size(buffer, i)
+            if size is None:
+                return None
+            if size and len(buffer) - i >= size and self._checksum_ok(buffer[i:i + size]):
+                return i
+            i += 1
+        return None
+
+    def _checksum_ok(self, frame: bytearray) -> bool:
+        """Whether a whole frame's checksum matches its message's (without decoding it)."""
+        v1 = frame[0] == V1_MARKER
+        header = V1_HEADER_LEN if v1 else V2_HEADER_LEN
+        msg_id = frame[5] if v1 else frame[7] | frame[8] << 8 | frame[9] << 16
+        kind = self.dialect.mavlink_map.get(msg_id)
+        if kind is None:
+            return False
+        end = header + frame[1]
+        crc = self.dialect.x25crc(bytes(frame[1:end]) + bytes([kind.crc_extra])).crc
+        return crc == frame[end] | frame[end + 1] << 8
 
     def _decode(self, frame: bytearray):
         """The accepted message in one whole frame, or None (counted as a bad frame unless it was a

@@ -109,6 +109,17 @@ def test_mavlink1_heartbeats_between_junk_bytes_are_accepted():
     assert receiver.counters.bad_crc == receiver.counters.bad_frames == 0
 
 
+@pytest.mark.parametrize("stray", [b"\xfd\xff\x00", b"\xfe\xff"], ids=["v2", "v1"])
+def test_a_stray_marker_claiming_a_long_frame_does_not_hold_back_the_frames_after_it(stray):
+    receiver = endpoint(None)
+    received = receiver.parse(stray + frames_from(endpoint(None), setpoint(), heartbeat()))
+    assert [m.get_type() for m in received] == ["SET_POSITION_TARGET_LOCAL_NED", "HEARTBEAT"]
+    assert receiver.counters.bad_frames == 1
+    partial = frames_from(endpoint(None), heartbeat())
+    assert receiver.parse(partial[:-4]) == []  # a frame still arriving is waited for
+    assert [m.get_type() for m in receiver.parse(partial[-4:])] == ["HEARTBEAT"]
+
+
 def test_a_forged_frame_cannot_lock_the_genuine_sender_out():
     """A frame with a good checksum but a wrong signature and a far-future timestamp is refused
     without moving the stream's timestamp (else every genuine frame after it looks replayed)."""
