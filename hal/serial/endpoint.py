@@ -131,9 +131,11 @@ class MavEndpoint:
                 self.counters.bad_frames += 1  # a stray marker claimed more bytes than came
                 i = later
                 continue
-            if size == 0:
+            if size == 0:  # a header no frame can have
                 self.counters.bad_frames += 1
-            message = self._decode(buffer[i:i + size]) if size else None
+                message = None
+            else:
+                message = self._decode(buffer[i:i + size])
             if message is None:
                 i += 1  # not a frame after all: look for one from the next byte on
                 continue
@@ -170,9 +172,9 @@ class MavEndpoint:
 
     def _decode(self, frame: bytearray):
         """The accepted message in one whole frame, or None (counted as a bad frame unless it was a
-        message this dialect does not know). A frame that fails its
-        checksum or signature leaves the signing state as it was: pymavlink records a stream's
-        timestamp before it checks the signature, and a forged one would lock the stream out."""
+        message this dialect does not know). A frame that fails its checksum or signature leaves
+        the signing state as it was: pymavlink records a stream's timestamp before it checks the
+        signature, and a forged one would lock the stream out."""
         signing = self.mav.signing
         streams, rejected_before = dict(signing.stream_timestamps), signing.reject_count
         try:
