@@ -9,6 +9,8 @@ from vigil.config import check
 from vigil.perception.mental_map import MentalMapConfig
 from vigil.perception.sim_detector import DETECTABLE_CLASSES, SimDetectorConfig
 
+from .view_memory import ViewMemoryConfig
+
 SEARCH_TARGETS = DETECTABLE_CLASSES
 
 
@@ -45,6 +47,7 @@ class SearchEnvConfig:
     steps: ActionSteps = field(default_factory=ActionSteps)
     reward: RewardConfig = field(default_factory=RewardConfig)
     mental_map: MentalMapConfig = field(default_factory=MentalMapConfig)
+    view_memory: ViewMemoryConfig = field(default_factory=ViewMemoryConfig)
     detector: SimDetectorConfig = field(default_factory=SimDetectorConfig)
     robot_config: str = "search/robot"  # built-in name or path of the robot config
 

@@ -1,6 +1,7 @@
 """The paper's visual search as a TorchRL environment over any `hal.Robot` and `Detector`.
 
-Observation: the mental map (last N detection frames) and the target class (one-hot).
+Observation: the mental map (last N detection frames) and the target class (one-hot); with
+`view_memory` enabled, also where the search has looked and glimpsed its target.
 Eight discrete actions move the pan-tilt unit or the base. The reward follows the paper:
 50 * score**5 when the target's score exceeds 0.3, else -0.1. Training episodes last a fixed
 number of steps and go on after a detection; evaluation episodes end on success. An action
@@ -23,6 +24,7 @@ from vigil.perception.mental_map import MentalMap
 from .actions import SearchAction, apply_search_action
 from .config import RewardConfig, SearchEnvConfig
 from .scene import Scene
+from .view_memory import ViewMemory
 
 
 def search_reward(score: float, config: RewardConfig) -> float:
@@ -42,6 +44,7 @@ class VisualSearchEnv(EnvBase):
         self.robot, self.detector, self.scene, self.config = robot, detector, scene, config
         self.targets = config.targets
         self.mental_map = MentalMap(config.mental_map, detector.classes)
+        self.view_memory = ViewMemory(config.view_memory)
         self._rng = np.random.default_rng(0)
         self.target = self.targets[0]
         self.steps_taken = 0
@@ -63,6 +66,10 @@ class VisualSearchEnv(EnvBase):
             episode_seed=Unbounded(shape=(), dtype=torch.int64),
             step_count=Unbounded(shape=(1,), dtype=torch.int64),
         )
+        if self.config.view_memory.enabled:
+            self.observation_spec["view_memory"] = Unbounded(
+                shape=(self.config.view_memory.size,), dtype=torch.float32
+            )
         self.action_spec = OneHot(len(SearchAction))
         self.reward_spec = Unbounded(shape=(1,))
         flag = Categorical(2, shape=(1,), dtype=torch.bool)
@@ -76,6 +83,7 @@ class VisualSearchEnv(EnvBase):
         self.target = target
         self.steps_taken = 0
         self.mental_map.reset()
+        self.view_memory.reset()
         return self._observation(self._observe(), 0)
 
     def reset_input(self, episode_seed: int) -> TensorDict:
@@ -97,6 +105,7 @@ class VisualSearchEnv(EnvBase):
         self.target = str(rng.choice(candidates))
         self.detector.reset(episode_seed)
         self.mental_map.reset()
+        self.view_memory.reset()
         self._random_camera(rng)
         low, high = self.config.random_start_actions
         for _ in range(int(rng.integers(low, high + 1))):
@@ -143,13 +152,24 @@ class VisualSearchEnv(EnvBase):
         detections = self.detector.detect(frame)
         rendered = self.mental_map.render(detections, frame.depth.shape, frame.depth, self.target)
         self.mental_map.push(rendered)
+        if self.config.view_memory.enabled:
+            pan, tilt = self.robot.pan_tilt.angles()
+            heading = self.robot.base.odometry().yaw + pan
+            self.view_memory.update(heading, tilt, detections, self.target, frame.intrinsics)
         self.last_detections, self.last_frame = detections, frame
         return target_score(detections, self.target)
+
+    def _view_memory(self) -> torch.Tensor:
+        pan, tilt = self.robot.pan_tilt.angles()
+        return torch.from_numpy(self.view_memory.vector(
+            pan, tilt, self.robot.pan_tilt.pan_limits, self.robot.pan_tilt.tilt_limits,
+            self.steps_taken / self.config.episode_steps,
+        ))
 
     def _observation(self, score: float, episode_seed: int) -> TensorDict:
         target = torch.zeros(len(self.targets))
         target[self.targets.index(self.target)] = 1.0
-        return TensorDict(
+        observation = TensorDict(
             {
                 "mental_map": torch.from_numpy(self.mental_map.stack()),
                 "frame": torch.from_numpy(
@@ -163,3 +183,6 @@ class VisualSearchEnv(EnvBase):
             },
             batch_size=[],
         )
+        if self.config.view_memory.enabled:
+            observation["view_memory"] = self._view_memory()
+        return observation

@@ -9,9 +9,14 @@ from vigil.envs.visual_search import VisualSearchEnv
 from .qnet import MentalMapQNet, QNetConfig
 
 
+def vector_keys(env: VisualSearchEnv) -> list[str]:
+    """The vector observations the Q-network reads beside the mental map, in order."""
+    return ["target", *(["view_memory"] if env.config.view_memory.enabled else [])]
+
+
 def build_actor(env: VisualSearchEnv, config: QNetConfig) -> QValueActor:
     m = env.config.mental_map
-    qnet = MentalMapQNet(
-        m.history * m.channels_per_frame, m.size, len(env.targets), env.action_spec.shape[-1], config
-    )
-    return QValueActor(qnet, in_keys=["mental_map", "target"], spec=env.action_spec)
+    keys = vector_keys(env)
+    vector_size = sum(env.observation_spec[k].shape[-1] for k in keys)
+    qnet = MentalMapQNet(m.history * m.channels_per_frame, m.size, vector_size, env.action_spec.shape[-1], config)
+    return QValueActor(qnet, in_keys=["mental_map", *keys], spec=env.action_spec)

@@ -108,5 +108,5 @@ class GreedyQSearcher(Searcher):
 
     @torch.no_grad()
     def act(self, env, observation) -> SearchAction:
-        out = self.actor(observation.select("mental_map", "target").unsqueeze(0))
+        out = self.actor(observation.select(*self.actor.in_keys).unsqueeze(0))
         return SearchAction(int(out["action_value"].argmax()))

@@ -1,5 +1,6 @@
 """Q-networks over mental maps: the paper's 3 conv + ReLU and 2 fully connected layers, with
-the target class joined before the fully connected part; a dueling head as an option."""
+the target class (and any other vector input, such as the view memory) joined before the fully
+connected part; a dueling head as an option."""
 
 from __future__ import annotations
 
@@ -24,7 +25,7 @@ class QNetConfig:
 
 
 class MentalMapQNet(nn.Module):
-    def __init__(self, in_channels: int, size: int, n_targets: int, n_actions: int, config: QNetConfig):
+    def __init__(self, in_channels: int, size: int, vector_size: int, n_actions: int, config: QNetConfig):
         super().__init__()
         layers: list[nn.Module] = []
         channels = in_channels
@@ -43,14 +44,16 @@ class MentalMapQNet(nn.Module):
         with torch.no_grad():
             features = self.conv(torch.zeros(1, in_channels, size, size)).shape[-1]
         self.dueling = config.dueling
-        self.hidden = nn.Sequential(nn.Linear(features + n_targets, config.hidden), nn.ReLU())
+        self.hidden = nn.Sequential(nn.Linear(features + vector_size, config.hidden), nn.ReLU())
         self.advantage = nn.Linear(config.hidden, n_actions)
         self.value = nn.Linear(config.hidden, 1) if config.dueling else None
 
-    def forward(self, mental_map: torch.Tensor, target: torch.Tensor) -> torch.Tensor:
+    def forward(self, mental_map: torch.Tensor, *vectors: torch.Tensor) -> torch.Tensor:
+        """Q-values from the maps (..., C, H, W) and vectors (..., n), joined in order."""
         batch_shape = mental_map.shape[:-3]
         x = mental_map.reshape(-1, *mental_map.shape[-3:]).float().mul_(1.0 / 255.0)
-        h = self.hidden(torch.cat([self.conv(x), target.reshape(-1, target.shape[-1])], dim=-1))
+        flat = [v.reshape(-1, v.shape[-1]) for v in vectors]
+        h = self.hidden(torch.cat([self.conv(x), *flat], dim=-1))
         q = self.advantage(h)
         if self.value is not None:
             q = self.value(h) + q - q.mean(dim=-1, keepdim=True)

@@ -17,11 +17,15 @@ COLLECTOR_TRAJ = ("collector", "traj_ids")
 
 
 class FrameStackReplay:
+    """`vector_keys` are the small observations (the target, the view memory) stored as they
+    are, for each step and its successor."""
+
     def __init__(
-        self, capacity: int, history: int, channels_per_frame: int, gamma: float, n_steps: int = 1
+        self, capacity: int, history: int, channels_per_frame: int, gamma: float, n_steps: int = 1,
+        vector_keys: tuple[str, ...] = ("target",),
     ) -> None:
         self.capacity, self.history, self.channels = capacity, history, channels_per_frame
-        self.gamma, self.n_steps = gamma, n_steps
+        self.gamma, self.n_steps, self.vector_keys = gamma, n_steps, tuple(vector_keys)
         self.buffer = TensorDictReplayBuffer(storage=LazyTensorStorage(capacity))
         self._written = 0  # transitions ever written: the next uid
         self._last: dict[int, tuple[int, int]] = {}  # trajectory id -> (index, uid) of its last step
@@ -47,7 +51,8 @@ class FrameStackReplay:
             {
                 "frame": batch["frame"],
                 "next_frame": batch["next", "frame"],
-                "target": batch["target"],
+                **{key: batch[key] for key in self.vector_keys},
+                **{f"next_{key}": batch["next", key] for key in self.vector_keys},
                 "action": batch["action"],
                 "reward": reward_n,
                 "steps_to_next_obs": steps_n,
@@ -110,12 +115,12 @@ class FrameStackReplay:
         return TensorDict(
             {
                 "mental_map": obs,
-                "target": data["target"],
+                **{key: data[key] for key in self.vector_keys},
                 "action": data["action"],
                 "steps_to_next_obs": data["steps_to_next_obs"],
                 "next": {
                     "mental_map": torch.cat(next_frames, dim=-3),
-                    "target": data["target"],
+                    **{key: self._stored[f"next_{key}"][boot] for key in self.vector_keys},
                     "reward": data["reward"],
                     "terminated": data["terminated"],
                     "done": data["terminated"],

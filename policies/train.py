@@ -19,7 +19,7 @@ from vigil.checkpoint import load_checkpoint, save_checkpoint
 from vigil.config import ConfigError, to_dict
 from vigil.envs.factory import make_search_env
 
-from .actor import build_actor
+from .actor import build_actor, vector_keys
 from .augment import random_shift
 from .collectors import collects_elsewhere, make_collector
 from .config import SearchConfig
@@ -100,7 +100,8 @@ class SearchTrainer:
         )
         self.optimizer = torch.optim.Adam(self.loss.parameters(), lr=t.lr)
         m = config.env.mental_map
-        self.replay = FrameStackReplay(t.replay_size, m.history, m.channels_per_frame, t.gamma, t.n_steps)
+        self.replay = FrameStackReplay(t.replay_size, m.history, m.channels_per_frame, t.gamma, t.n_steps,
+                                       tuple(vector_keys(self.env)))
         self.steps = 0
         self.updates = 0
         self.history: list[dict[str, float]] = []

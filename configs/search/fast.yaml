@@ -1,10 +1,12 @@
 # A recipe for a small CPU budget, after the data-efficient DQN literature: double DQN with
 # a dueling head, 3-step returns, a larger replay, more updates per step, random-shift
 # augmentation and soft target updates. Mental maps draw the searched class salient (brighter
-# with its score) above the other classes.
+# with its score) above the other classes, at 64x64 (a third of the update cost of 84x84 here);
+# the view memory tells the policy where it has looked and glimpsed the target.
 env:
   episode_steps: 50
-  mental_map: {history: 15, size: 84}
+  mental_map: {history: 15, size: 64}
+  view_memory: {enabled: true, heading_bins: 12}
   # the paper's reward shape, scaled by 1/50 (score**5 in [0, 1], penalty -0.002): DQN learns
   # far better with rewards of order one (Mnih et al. clipped theirs to [-1, 1])
   reward: {scale: 1.0, penalty: -0.002}
@@ -12,7 +14,7 @@ qnet:
   conv: paper
   dueling: true
 train:
-  total_steps: 64000
+  total_steps: 150000
   frames_per_batch: 100
   replay_size: 100000
   learning_starts: 1000

@@ -14,7 +14,8 @@ from vigil.policies.replay import FrameStackReplay
 
 @pytest.fixture(scope="module")
 def collected():
-    config = from_dict(SearchEnvConfig, {"episode_steps": 12, "mental_map": {"history": 5, "size": 32}})
+    config = from_dict(SearchEnvConfig, {"episode_steps": 12, "mental_map": {"history": 5, "size": 32},
+                                         "view_memory": {"enabled": True}})
     env = make_search_env(config, seed=3)
     collector = Collector(env, None, frames_per_batch=30, total_frames=90)
     batches = [b.clone() for b in collector]
@@ -49,6 +50,26 @@ def test_sampled_next_stacks_match_and_n_step_rewards_add_up(collected):
         assert float(data["reward"][row]) == pytest.approx(expected, abs=1e-4)
     assert stored["frame"].shape[1:] == (1, 32, 32)
     assert sample["next", "mental_map"].shape == (64, 5, 32, 32)
+
+
+def test_vector_observations_are_sampled_with_their_n_step_successors(collected):
+    replay = FrameStackReplay(capacity=1000, history=5, channels_per_frame=1, gamma=0.9, n_steps=3,
+                              vector_keys=("target", "view_memory"))
+    for batch in collected:
+        replay.extend(batch)
+    flat = torch.cat([b.reshape(-1) for b in collected])
+    pairs = set()
+    for i in range(len(flat)):
+        for steps in (1, 2, 3):
+            if i + steps - 1 < len(flat):
+                successor = flat[i + steps - 1]["next", "view_memory"]
+                pairs.add((tuple(flat[i]["view_memory"].tolist()), tuple(successor.tolist()), steps))
+    sample = replay.sample(64)
+    assert sample["next", "target"].shape == (64, 13)
+    for row in range(64):
+        pair = (tuple(sample["view_memory"][row].tolist()), tuple(sample["next", "view_memory"][row].tolist()),
+                int(sample["steps_to_next_obs"][row]))
+        assert pair in pairs, row
 
 
 def test_overwritten_predecessors_read_as_empty_frames(collected):

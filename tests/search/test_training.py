@@ -42,6 +42,17 @@ def test_short_run_learns_checkpoints_and_resumes(tmp_path):
     assert (tmp_path / "policy.pt").is_file()
 
 
+def test_view_memory_reaches_the_q_network_in_training(tmp_path):
+    config = load_search_config("search/fast", {**SHORT, "env.view_memory.enabled": True,
+                                                "train.total_steps": 100})
+    trainer = SearchTrainer(config, tmp_path)
+    assert "view_memory" in trainer.actor.in_keys
+    trainer.train(progress=False)
+    sample = trainer.replay.sample(8)
+    assert sample["next", "view_memory"].shape == (8, config.env.view_memory.size)
+    assert trainer.updates > 0
+
+
 def test_two_worker_processes_collect_for_training(tmp_path):
     config = load_search_config("search/fast", {**SHORT, "train.workers": 2, "train.total_steps": 100})
     trainer = SearchTrainer(config, tmp_path)
