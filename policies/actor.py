@@ -18,5 +18,6 @@ def build_actor(env: VisualSearchEnv, config: QNetConfig) -> QValueActor:
     m = env.config.mental_map
     keys = vector_keys(env)
     vector_size = sum(env.observation_spec[k].shape[-1] for k in keys)
-    qnet = MentalMapQNet(m.history * m.channels_per_frame, m.size, vector_size, env.action_spec.shape[-1], config)
+    channels = m.history * m.channels_per_frame
+    qnet = MentalMapQNet(channels, m.size, vector_size, env.action_spec.shape[-1], config)
     return QValueActor(qnet, in_keys=["mental_map", *keys], spec=env.action_spec)

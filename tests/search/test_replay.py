@@ -67,8 +67,8 @@ def test_vector_observations_are_sampled_with_their_n_step_successors(collected)
     sample = replay.sample(64)
     assert sample["next", "target"].shape == (64, 13)
     for row in range(64):
-        pair = (tuple(sample["view_memory"][row].tolist()), tuple(sample["next", "view_memory"][row].tolist()),
-                int(sample["steps_to_next_obs"][row]))
+        pair = (tuple(sample["view_memory"][row].tolist()),
+                tuple(sample["next", "view_memory"][row].tolist()), int(sample["steps_to_next_obs"][row]))
         assert pair in pairs, row
 
 
