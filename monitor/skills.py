@@ -39,6 +39,8 @@ class SkillConfig:
     carry_tolerance: float = 0.05  # m from carry_position within which a holding arm counts as raised
     carry_joint_tolerance: float = 0.05  # rad from carry_joints within which an empty arm counts as raised
     carry_joints: tuple[float, ...] = (0.0, -0.2, 1.6, 0.0, 1.2, 0.0)  # raised empty arm; reach checks' seed
+    clear_view_joints: tuple[float, ...] = (0.35, -2.1, 2.0, 0.0, 0.8, 0.0)  # empty arm folded back out of
+    # the view of a camera tilted right down (the home pose shows below it)
     approach_height: float = 0.10  # m above a release point before moving onto it
     approach_heights: tuple[float, ...] = (0.10, 0.06, 0.03)  # m above a top-down grasp, tried in order
     side_approach_distances: tuple[float, ...] = (0.15, 0.10, 0.06)  # m back from a side grasp
@@ -69,6 +71,12 @@ class SkillConfig:
     release_clearance: float = 0.02  # m between an object's bottom and its support when released
     release_inset: float = 0.08  # m inside a surface's edge where what is placed on it is let go
     container_rim_height: float = 0.18  # m above a container's bottom (the toolbox's walls)
+    # m beyond a container's middle, away from the base, where what is put in it is let go: the near
+    # part of its bottom is hidden behind the near wall from where the robot stands
+    container_far_offset: float = 0.04
+    # m from the base's centre to a container's middle, at least, when checking what was let go in
+    # it: nearer, its bottom lies below the camera's view; much further, the near wall hides it
+    container_view_distance: float = 0.45
     handover_height: float = 1.05  # m, the person's hand
     handover_reach: float = 0.55  # m from the base's centre towards the person, at most
     handover_clearance: float = 0.05  # m kept between the offered object and the person's extent
@@ -85,6 +93,7 @@ class SkillConfig:
 
     def __post_init__(self) -> None:
         check(len(self.carry_joints) == 6, "carry_joints: need 6 values")
+        check(len(self.clear_view_joints) == 6, "clear_view_joints: need 6 values")
 
 
 class HalSkills:
@@ -527,8 +536,9 @@ class HalSkills:
     def _release_pose(self, item: str, support: str) -> Pose:
         """Where the grasp centre lets go: on a surface, its point nearest the base, well on
         it, the object's bottom just above the top; in a container, the object's middle over
-        the container's, its long side turned along the container's and its bottom just above
-        the rim (what is disposed of drops in whole, not onto the rim)."""
+        the container's (`container_far_offset` beyond it), its long side turned along the
+        container's and its bottom just above the rim (what is disposed of drops in whole, not
+        onto the rim)."""
         target, carried = self._geometry(support), self._geometry(item)
         grasp = self._current_grasp()
         drop = float(grasp.position[2] - carried.low[2])  # grasp centre above the object's bottom
@@ -538,7 +548,9 @@ class HalSkills:
             return Pose([*point, target.high[2] + drop + self.config.release_clearance], grasp.quaternion)
         turn = Pose.from_xyz_rpy((0.0, 0.0, 0.0), (0.0, 0.0, _alignment(carried, target)))
         offset = turn.apply(grasp.position - carried.middle)  # from the object's middle, turned with it
-        point = target.middle[:2] + offset[:2]
+        away = target.middle[:2] - self._base_pose().position[:2]
+        away *= self.config.container_far_offset / max(1e-6, float(np.linalg.norm(away)))
+        point = target.middle[:2] + away + offset[:2]
         top = target.low[2] + self.config.container_rim_height
         return Pose([*point, top + drop + self.config.release_clearance], (turn @ grasp).quaternion)
 
@@ -571,6 +583,18 @@ class HalSkills:
             self._slide_to(self._release_pose(item, support))  # straight down, not swinging into it
         self._release()
         self._slide_to(self._above(self._current_grasp(), self.config.approach_height))
+        if kind_of(support) == "container":
+            self._stand_back_to_look_inside(support)
+
+    def _stand_back_to_look_inside(self, container: str) -> None:
+        """Back off to `container_view_distance` and fold the empty arm out of the view, so that
+        the camera sees the container's bottom (the hand above it hides it)."""
+        middle = self._geometry(container).middle[:2]
+        here = self._base_pose().position[:2]
+        back = self.config.container_view_distance - float(np.linalg.norm(middle - here))
+        if back > 0:
+            self.navigator.back_off(back)
+        self.robot.arm.move_joints(self.config.clear_view_joints)
 
     @contextlib.contextmanager
     def _noting_blocked_side(self, name: str):

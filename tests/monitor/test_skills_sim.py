@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from vigil.hal import load_robot_config, make_robot
+from vigil.hal.motions import look_at
 from vigil.hal.sim.ground_truth import ground_truth
 from vigil.hal.sim.objects import TOOLBOX_LID_HALF
 from vigil.monitor.loop import SkillError
@@ -112,7 +113,7 @@ def test_a_tool_lying_in_the_shelf_is_picked_with_a_pitched_hand():
 
 
 @pytest.mark.parametrize("tool", ["hammer", "screwdriver"])
-def test_a_tool_from_the_table_is_dropped_into_the_open_toolbox(tool):
+def test_a_tool_from_the_table_is_dropped_into_the_open_toolbox_where_the_camera_sees_it(tool):
     from vigil.hal.sim.staging import seed_with
 
     layout = {"sim.layout.distractors_max": 0, "sim.layout.toolbox_lid_open": True}
@@ -129,5 +130,9 @@ def test_a_tool_from_the_table_is_dropped_into_the_open_toolbox(tool):
         robot.world.step(60)  # let it settle
         assert ("inside", item, "toolbox_0") in ground_truth(robot.world).relations
         assert ("hand_free", ROBOT) in skills.robot_state()
+        look_at(robot, robot.world.get(item).pose.position)  # where it is checked from: in view
+        frame = robot.camera.read()
+        shown = [i for i, n in frame.names.items() if n == item]
+        assert np.isin(frame.segmentation, shown).sum() >= 30
     finally:
         robot.close()
