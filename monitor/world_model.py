@@ -20,7 +20,7 @@ from vigil.hal import Robot
 from vigil.hal.errors import DeviceTimeoutError
 from vigil.hal.motions import look_at
 from vigil.hal.types import Frame
-from vigil.perception.localisation import ObjectGeometry
+from vigil.perception.localisation import ObjectGeometry, has_depth
 from vigil.perception.pipeline import PerceivedScene, Perception
 from vigil.perception.relations import FLOOR, RelationScene, SceneObject, Viewpoint, gap
 from vigil.perception.state import perceived_state
@@ -53,6 +53,7 @@ class WorldModelConfig:
     forget_unseen: bool = True
     visible_margin: int = 10  # pixels from the border within which an object counts as in view
     occlusion_margin: float = 0.15  # m nearer than an object at which a surface hides it
+    max_blind_views: int = 5  # batches in a row without any depth (camera blocked) before that is an error
 
     def __post_init__(self) -> None:
         check(self.batch_frames >= 1, f"batch_frames: {self.batch_frames} must be >= 1")
@@ -81,6 +82,7 @@ class PerceivedWorld:
         self.last_view: View | None = None
         self._held: tuple[str, np.ndarray] | None = None  # name, grasp point when last seen held
         self._lid_open = False  # what was last seen of the toolbox's lid
+        self._blind_views = 0  # batches in a row without any depth
 
     # -- what the skills ask -----------------------------------------------------------------
     def geometry(self, name: str) -> ObjectGeometry | None:
@@ -95,10 +97,24 @@ class PerceivedWorld:
         self._look(attend)
         frames = [self.robot.camera.read() for _ in range(self.config.batch_frames)]
         gripper = self._gripper_point()
-        scene = self.perception.perceive(frames, gripper)
-        forgotten = self._update(scene, frames[-1], gripper)
-        self.last_view = View(frames[-1], scene, forgotten)
-        return self.atoms(frames[-1], gripper)
+        sighted = [f for f in frames if has_depth(f)]
+        if not sighted:
+            return self._blind_view(frames[-1], gripper)
+        self._blind_views = 0
+        scene = self.perception.perceive(sighted, gripper)
+        forgotten = self._update(scene, sighted[-1], gripper)
+        self.last_view = View(sighted[-1], scene, forgotten)
+        return self.atoms(sighted[-1], gripper)
+
+    def _blind_view(self, frame: Frame, gripper: np.ndarray) -> frozenset[Atom]:
+        """A batch without depth anywhere (the camera against something nearer than its range):
+        nothing is seen and nothing forgotten; many in a row mean a camera that gives no depth."""
+        self._blind_views += 1
+        if self._blind_views >= self.config.max_blind_views:
+            raise ValueError(f"the camera gave no depth in {self._blind_views} views in a row: the world "
+                             "model needs an RGB-D camera (check serial.camera.source, or what blocks the view)")
+        self.last_view = View(frame, self.perception.relate([], frame, gripper))
+        return self.atoms(frame, gripper)
 
     def atoms(self, frame: Frame, gripper: np.ndarray) -> frozenset[Atom]:
         feels = self.robot.arm.gripper_state().holding

@@ -77,12 +77,18 @@ def principal_axis(points: np.ndarray) -> np.ndarray | None:
     return np.r_[axis, 0.0] / np.linalg.norm(axis)
 
 
+def has_depth(frame: Frame) -> bool:
+    """Some pixel of `frame` has depth (none has when the camera gives no depth, or stands
+    against something nearer than its range)."""
+    return frame.depth is not None and bool(np.any(frame.depth > 0))
+
+
 def require_depth(frame: Frame) -> None:
     """Raise a clear error for a frame that cannot be localised."""
     depth = frame.depth
     if depth is None or depth.shape != frame.rgb.shape[:2]:
         raise ValueError("3D localisation needs a depth image of the RGB image's size")
-    if not np.any(depth > 0):
+    if not has_depth(frame):
         raise ValueError("this frame has no valid depth (all zero): 3D localisation needs an RGB-D frame")
 
 

@@ -147,3 +147,19 @@ def test_a_lid_seen_open_stays_open_until_the_view_above_the_toolbox_shows_it_sh
         assert ("lid_open", "toolbox_0") not in world.atoms(frame, grip)  # the view above shows no lid
     finally:
         robot.close()
+
+
+def test_a_blocked_camera_sees_nothing_and_forgets_nothing_until_it_stays_blocked(fresh_scene, monkeypatch):
+    robot, world = fresh_scene
+    sim = robot.world
+    sim.set_base_pose(*approach_pose(sim, ITEM))
+    sim.step(5)
+    look_at(robot, sim.get(ITEM).pose.position)
+    seen = world.perceive()
+    assert ("found", ROBOT, ITEM) in seen
+    read = robot.camera.read
+    monkeypatch.setattr(robot.camera, "read", lambda: replace(read(), depth=np.zeros_like(read().depth)))
+    for _ in range(world.config.max_blind_views - 1):
+        assert ("found", ROBOT, ITEM) in world.perceive((ITEM,)) and not world.last_view.forgotten
+    with pytest.raises(ValueError, match="no depth in 5 views in a row"):
+        world.perceive((ITEM,))
