@@ -112,7 +112,8 @@ class PerceivedWorld:
         self._blind_views += 1
         if self._blind_views >= self.config.max_blind_views:
             raise ValueError(f"the camera gave no depth in {self._blind_views} views in a row: the world "
-                             "model needs an RGB-D camera (check serial.camera.source, or what blocks the view)")
+                             "model needs an RGB-D camera (check serial.camera.source, or what blocks "
+                             "the view)")
         self.last_view = View(frame, self.perception.relate([], frame, gripper))
         return self.atoms(frame, gripper)
 
