@@ -14,7 +14,7 @@ from vigil.config import check
 from vigil.envs.actions import SearchAction, apply_search_action
 from vigil.envs.config import ActionSteps
 from vigil.hal import HardwareError, Pose, Robot
-from vigil.hal.errors import UnreachablePoseError
+from vigil.hal.errors import DeviceTimeoutError, UnreachablePoseError
 from vigil.hal.motions import pitched_grasp_pose, side_grasp_pose, top_down_grasp_pose
 from vigil.perception.localisation import ObjectGeometry
 
@@ -588,13 +588,17 @@ class HalSkills:
 
     def _stand_back_to_look_inside(self, container: str) -> None:
         """Back off to `container_view_distance` and fold the empty arm out of the view, so that
-        the camera sees the container's bottom (the hand above it hides it)."""
+        the camera sees the container's bottom (the hand above it hides it). The fold passes
+        through the home pose; a fold that something blocks leaves the arm where it stopped (what
+        was let go is already in)."""
         middle = self._geometry(container).middle[:2]
         here = self._base_pose().position[:2]
         back = self.config.container_view_distance - float(np.linalg.norm(middle - here))
         if back > 0:
             self.navigator.back_off(back)
-        self.robot.arm.move_joints(self.config.clear_view_joints)
+        with contextlib.suppress(DeviceTimeoutError):
+            self._lower_arm()
+            self.robot.arm.move_joints(self.config.clear_view_joints)
 
     @contextlib.contextmanager
     def _noting_blocked_side(self, name: str):
