@@ -18,6 +18,7 @@ from torchrl.envs import EnvBase
 
 from vigil.hal import Robot
 from vigil.hal.errors import DeviceTimeoutError
+from vigil.hal.types import Frame
 from vigil.perception.detection import Detection, Detector
 from vigil.perception.mental_map import MentalMap
 
@@ -153,14 +154,16 @@ class VisualSearchEnv(EnvBase):
         rendered = self.mental_map.render(detections, frame.depth.shape, frame.depth, self.target)
         self.mental_map.push(rendered)
         if self.config.view_memory.enabled:
-            pan, tilt = self.robot.pan_tilt.angles()
-            heading = self.robot.base.odometry().yaw + pan
-            self.view_memory.update(heading, tilt, detections, self.target, frame.intrinsics)
+            self._memory_vector = self._remember_view(frame, detections)
         self.last_detections, self.last_frame = detections, frame
         return target_score(detections, self.target)
 
-    def _view_memory(self) -> torch.Tensor:
+    def _remember_view(self, frame: Frame, detections: list[Detection]) -> torch.Tensor:
+        """Record this view in the view memory (the head's angles read once); returns the
+        memory's vector after it."""
         pan, tilt = self.robot.pan_tilt.angles()
+        self.view_memory.update(self.robot.base.odometry().yaw + pan, tilt, detections, self.target,
+                                frame.intrinsics)
         return torch.from_numpy(self.view_memory.vector(
             pan, tilt, self.robot.pan_tilt.pan_limits, self.robot.pan_tilt.tilt_limits,
             self.steps_taken / self.config.episode_steps,
@@ -184,5 +187,5 @@ class VisualSearchEnv(EnvBase):
             batch_size=[],
         )
         if self.config.view_memory.enabled:
-            observation["view_memory"] = self._view_memory()
+            observation["view_memory"] = self._memory_vector
         return observation
