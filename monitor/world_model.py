@@ -115,9 +115,10 @@ class PerceivedWorld:
                              "model needs an RGB-D camera (check serial.camera.source, or what blocks "
                              "the view)")
         self.last_view = View(frame, self.perception.relate([], frame, gripper))
-        return self.atoms(frame, gripper)
+        return self.atoms(frame, gripper, sighted=False)
 
-    def atoms(self, frame: Frame, gripper: np.ndarray) -> frozenset[Atom]:
+    def atoms(self, frame: Frame, gripper: np.ndarray, sighted: bool = True) -> frozenset[Atom]:
+        """The atoms of L over the memory; `sighted`: the frame has depth, so it may show the lid shut."""
         feels = self.robot.arm.gripper_state().holding
         objects = {n: SceneObject(n, type_of(n), g) for n, g in self.memory.items()}
         # an open or empty hand holds nothing, whatever it is near (nor keeps anything from being Free)
@@ -138,7 +139,8 @@ class PerceivedWorld:
         atoms |= self._on_floor_by_elimination(held_by_robot, atoms)
         atoms |= self._person_holding(held_by_robot, atoms)
         atoms |= {a for a in self._robot_close_to(atoms) if a[2] not in held_by_robot}  # in hand, not near
-        self._see_lid(frame)
+        if sighted:
+            self._see_lid(frame)
         if self._lid_open:
             atoms.add(("lid_open", TOOLBOX))
         if held_by_robot:

@@ -144,6 +144,8 @@ def test_a_lid_seen_open_stays_open_until_the_view_above_the_toolbox_shows_it_sh
         world.memory["toolbox_0"] = short  # a view of its lower part only
         hidden = replace(frame, depth=np.full_like(frame.depth, 0.3))  # the carried object fills the view
         assert ("lid_open", "toolbox_0") in world.atoms(hidden, grip)
+        blind = replace(frame, depth=np.zeros_like(frame.depth))  # a camera without depth sees no lid shut
+        assert ("lid_open", "toolbox_0") in world._blind_view(blind, grip)
         assert ("lid_open", "toolbox_0") not in world.atoms(frame, grip)  # the view above shows no lid
     finally:
         robot.close()
