@@ -6,7 +6,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from enum import StrEnum
 
-from .endpoint import CRC_LEN, IFLAG_SIGNED, SIGNATURE_LEN, V2_HEADER_LEN, V2_MARKER
+from .endpoint import V2_HEADER_LEN, V2_MARKER, frame_size
 from .transport import Transport
 
 
@@ -25,14 +25,11 @@ class Framing:
 
     marker: bytes
     header: int  # bytes needed to know a frame's size
-    size: Callable[[bytes], int]  # frame size from its first `header` bytes
+    size: Callable[[bytes], int]  # frame size from its first `header` bytes, 0 if they start none
     checksum_at: Callable[[bytes], int]  # index of a checksum byte in a whole frame
 
 
-MAVLINK2 = Framing(
-    bytes([V2_MARKER]), 3,
-    lambda h: V2_HEADER_LEN + h[1] + CRC_LEN + (SIGNATURE_LEN if h[2] & IFLAG_SIGNED else 0),
-    lambda frame: V2_HEADER_LEN + frame[1])
+MAVLINK2 = Framing(bytes([V2_MARKER]), 3, frame_size, lambda frame: V2_HEADER_LEN + frame[1])
 
 
 def split_frames(buffer: bytearray, framing: Framing = MAVLINK2) -> tuple[list[bytes], bytearray]:
@@ -40,15 +37,16 @@ def split_frames(buffer: bytearray, framing: Framing = MAVLINK2) -> tuple[list[b
     pieces: list[bytes] = []
     i = 0
     while i < len(buffer):
-        if not buffer.startswith(framing.marker, i):
+        framed = buffer.startswith(framing.marker, i)
+        if framed and len(buffer) - i < framing.header:
+            break
+        size = framing.size(bytes(buffer[i:i + framing.header])) if framed else 0
+        if not size:  # other bytes, or a marker whose header starts no frame, up to the next marker
             j = buffer.find(framing.marker, i + 1)
             j = len(buffer) if j < 0 else j
             pieces.append(bytes(buffer[i:j]))
             i = j
             continue
-        if len(buffer) - i < framing.header:
-            break
-        size = framing.size(bytes(buffer[i:i + framing.header]))
         if len(buffer) - i < size:
             break
         pieces.append(bytes(buffer[i:i + size]))

@@ -82,6 +82,13 @@ def test_corrupted_checksums_and_truncated_frames_are_counted_not_raised():
     assert later[-1] and later[-1][0].get_type() == "HEARTBEAT"  # the parser resynchronises
 
 
+def test_a_marker_whose_header_starts_no_frame_is_split_off_as_other_bytes():
+    good = frames_from(endpoint(None), heartbeat())
+    stray = bytes([0xFD, 9, 0x80])  # incompatibility flags no MAVLink 2 frame carries
+    frames, rest = split_frames(bytearray(stray + good))
+    assert frames == [stray, good] and not rest
+
+
 def test_no_intact_frame_is_lost_after_a_burst_of_truncated_frames():
     """Wherever a burst of half frames leaves the parser, every intact frame after it is accepted
     (a parser that skips a damaged frame's claimed length can lose them, or stay out of step)."""
