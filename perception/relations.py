@@ -30,7 +30,8 @@ FLOOR = "floor_0"  # the floor instance, named like every other object (table_0,
 @dataclass(frozen=True)
 class RelationConfig:
     close_distance: float = 0.25  # m between extents for CloseTo
-    free_clearance: float = 0.05  # m around a movable object that no other movable may enter
+    free_clearance: float = 0.05  # m around a movable object's grasp region that no other movable may enter
+    grasp_radius: float = 0.04  # m from the centre, in the floor plane, where the fingers close on an object
     support_margin: float = 0.03  # m by which a centre may lie outside a support's footprint
     on_tolerance: float = 0.05  # m by which a bottom may lie above a support's top
     floor_height: float = 0.04  # m; bottoms lower than this rest on the floor
@@ -46,8 +47,9 @@ class RelationConfig:
     containers: tuple[str, ...] = ("toolbox",)
 
     def __post_init__(self) -> None:
-        for name in ("close_distance", "free_clearance", "support_margin", "on_tolerance", "floor_height",
-                     "inside_height", "under_tolerance", "front_margin", "side_margin", "holding_distance"):
+        for name in ("close_distance", "free_clearance", "grasp_radius", "support_margin", "on_tolerance",
+                     "floor_height", "inside_height", "under_tolerance", "front_margin", "side_margin",
+                     "holding_distance"):
             value = getattr(self, name)
             check(0.0 <= value <= 5.0, f"{name}: {value} m is outside [0, 5]")
         check(0.0 < self.overlap_fraction <= 1.0, f"overlap_fraction: {self.overlap_fraction} not in (0, 1]")
@@ -116,6 +118,13 @@ def gap(a: ObjectGeometry, b: ObjectGeometry) -> float:
     """Euclidean distance between two axis-aligned extents (0 when they touch or overlap)."""
     separation = np.maximum(0.0, np.maximum(a.low - b.high, b.low - a.high))
     return float(np.linalg.norm(separation))
+
+
+def _grasp_region(g: ObjectGeometry, radius: float) -> ObjectGeometry:
+    """The extent within `radius` of the centre in the floor plane, at full height."""
+    reach = np.array([radius, radius, np.inf])
+    low, high = np.maximum(g.low, g.centre - reach), np.minimum(g.high, g.centre + reach)
+    return ObjectGeometry(g.centre, low, high, g.axis)
 
 
 def _footprint_overlap(a: ObjectGeometry, b: ObjectGeometry) -> float:
@@ -220,9 +229,12 @@ class Relations:
         return gap(x.geometry, point) <= self.config.holding_distance
 
     def _free(self, x: SceneObject, scene: RelationScene) -> bool:
+        """Nothing else movable near the middle of x, where the hand closes on it (a long tool
+        whose end lies by a cup can still be grasped)."""
         c = self.config
+        grasped = _grasp_region(x.geometry, c.grasp_radius)
         return (x.label in c.movables and not self._holding(x, scene)
-                and all(gap(x.geometry, o.geometry) >= c.free_clearance for o in scene.objects.values()
+                and all(gap(grasped, o.geometry) >= c.free_clearance for o in scene.objects.values()
                         if o.name != x.name and o.label in c.movables))
 
     def _clear(self, y: SceneObject, scene: RelationScene) -> bool:

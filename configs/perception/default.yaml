@@ -14,6 +14,7 @@ localisation:
 relations:
   close_distance: 0.25
   free_clearance: 0.05
+  grasp_radius: 0.04
   on_tolerance: 0.05
   inside_height: 0.15
   front_margin: 0.05
