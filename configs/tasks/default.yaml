@@ -4,8 +4,8 @@ robot_config: backend/sim
 perception: perception/monitor
 seed: 0
 robot_overrides:
-  sim.layout.distractors_max: 0
-  sim.layout.yaw_jitter_deg: 5.0   # the navigator stands off axis-aligned extents   # one object of each class, so names are unambiguous
+  sim.layout.distractors_max: 0    # one object of each class, so names are unambiguous
+  sim.layout.yaw_jitter_deg: 5.0   # the navigator stands off axis-aligned extents
 world:
   batch_frames: 10
 monitor:
