@@ -43,6 +43,10 @@ class DetectorModelConfig:
     sampled_rois: int = 128  # proposals per image the box head learns from
     score_threshold: float = 0.3  # weaker detections are not reported
     threads: int = 2
+    # backbone normalisation: "batch" (torchvision's) or "group", which trains from random
+    # weights at small batches (Wu and He, 2018; He et al., "Rethinking ImageNet pre-training")
+    norm: str = "batch"
+    norm_groups: int = 8  # divides every width of MobileNetV3-Large
 
     def __post_init__(self) -> None:
         unknown = sorted(set(self.classes) - set(LANGUAGE_OBJECTS))
@@ -55,6 +59,8 @@ class DetectorModelConfig:
               "anchors_per_level: needs fpn_levels 4 (five FPN maps for the five anchor sizes)")
         check(self.fpn_channels > 0, f"fpn_channels: {self.fpn_channels} must be positive")
         check(0.0 <= self.score_threshold <= 1.0, f"score_threshold: {self.score_threshold} not in [0, 1]")
+        check(self.norm in ("batch", "group"), f"norm: {self.norm!r} is neither 'batch' nor 'group'")
+        check(self.norm_groups >= 1, f"norm_groups: {self.norm_groups} must be >= 1")
 
 
 def build_model(config: DetectorModelConfig) -> torch.nn.Module:
@@ -66,7 +72,7 @@ def build_model(config: DetectorModelConfig) -> torch.nn.Module:
     from torchvision.models.detection.faster_rcnn import FastRCNNPredictor, TwoMLPHead
     from torchvision.ops.feature_pyramid_network import LastLevelMaxPool
 
-    features = mobilenet_v3_large(weights=None, norm_layer=torch.nn.BatchNorm2d).features
+    features = mobilenet_v3_large(weights=None, norm_layer=_norm_layer(config)).features
     # the stem, each strided block and the last block (torchvision's mobilenet_backbone)
     strided = [i for i, block in enumerate(features) if getattr(block, "_is_cn", False)]
     stages = [0, *strided, len(features) - 1]
@@ -87,6 +93,12 @@ def build_model(config: DetectorModelConfig) -> torch.nn.Module:
         box_batch_size_per_image=config.sampled_rois,
         box_head=TwoMLPHead(backbone.out_channels * pooled**2, config.representation),
         box_predictor=FastRCNNPredictor(config.representation, len(config.classes) + 1))
+
+
+def _norm_layer(config: DetectorModelConfig):
+    if config.norm == "batch":
+        return torch.nn.BatchNorm2d
+    return lambda channels: torch.nn.GroupNorm(config.norm_groups, channels)
 
 
 def to_tensor(rgb: np.ndarray) -> torch.Tensor:

@@ -93,6 +93,19 @@ def test_fpn_levels_choose_the_backbone_strides(levels, strides):
     assert found == strides
 
 
+@pytest.mark.parametrize("norm, layer", [("batch", "BatchNorm2d"), ("group", "GroupNorm")])
+def test_the_backbone_normalises_as_configured(norm, layer):
+    from vigil.perception.learned_detector import build_model
+
+    kinds = {type(m).__name__ for m in build_model(DetectorModelConfig(norm=norm)).backbone.body.modules()}
+    assert layer in kinds and not {"BatchNorm2d", "GroupNorm"} - {layer} & kinds
+
+
+def test_an_unknown_normalisation_is_a_clear_error():
+    with pytest.raises(ConfigError, match="norm: 'layer' is neither 'batch' nor 'group'"):
+        DetectorModelConfig(norm="layer")
+
+
 def test_every_frame_of_a_batch_keeps_its_features_for_segmentation(trained, tmp_path):
     trainer, renders, holdout, _ = trained
     detector = LearnedDetector(trainer.export(tmp_path / "detector.pt", {}), feature_frames=3)
