@@ -96,7 +96,7 @@ class Navigator:
             line = np.array([x - o.x, y - o.y])
             normal = np.array([-line[1], line[0]]) / max(1e-6, float(np.linalg.norm(line)))
             detour = np.array([o.x, o.y]) + 0.5 * line + side * self.config.detour_offset * normal
-            waypoint = self._in_room(detour)
+            waypoint = self.in_room(detour)
             try:
                 self._drive_straight(*waypoint)
                 self._drive_straight(x, y)
@@ -186,7 +186,7 @@ class Navigator:
             goal[axis] = bound + sign * (gap + c.base_half_length)
             other = 1 - axis
             goal[other] = np.clip(goal[other], low[other], high[other])
-            inside = self._in_room(goal)
+            inside = self.in_room(goal)
             goal[other] = inside[other]
             if abs(inside[axis] - goal[axis]) > c.base_radius:
                 continue  # no room to stand there: against a wall
@@ -201,7 +201,7 @@ class Navigator:
         axis = int(np.argmax(np.abs(out)))
         return axis, 1.0 if out[axis] >= 0 else -1.0
 
-    def _in_room(self, point: np.ndarray) -> np.ndarray:
+    def in_room(self, point: np.ndarray) -> np.ndarray:
         """`point` moved inside the room, far enough from the walls for the base to turn there."""
         c = self.config
         room = np.asarray(c.room_centre, dtype=np.float64)

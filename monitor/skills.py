@@ -87,12 +87,15 @@ class SkillConfig:
     open_at_front: tuple[str, ...] = ("shelf",)  # furniture reached from a long side only
     leave_distance: float = 0.6  # m backed off when leaving an object of unknown extent
     leave_clearance: float = 0.85  # m from the base's centre to what it leaves (beyond CloseTo)
+    # directions tried in turn when the way straight out is blocked, degrees from it
+    leave_turns_deg: tuple[float, ...] = (0.0, 45.0, -45.0, 90.0, -90.0)
     open_fraction: float = 0.8  # of the gripper's opening above which the hand counts as open
     navigation: NavigationConfig = field(default_factory=NavigationConfig)
     search_steps: ActionSteps = field(default_factory=ActionSteps)
 
     def __post_init__(self) -> None:
         check(len(self.carry_joints) == 6, "carry_joints: need 6 values")
+        check(len(self.leave_turns_deg) > 0, "leave_turns_deg: need a direction (0: straight away)")
         check(len(self.clear_view_joints) == 6, "clear_view_joints: need 6 values")
 
 
@@ -248,8 +251,9 @@ class HalSkills:
                                  avoid=frozenset(self._blocked_sides.get(name, ())))
 
     def _leave(self, name: str) -> None:
-        """Move out to `leave_clearance` from the nearest point of `name`'s extent (backing off
-        `leave_distance` when there is no extent to move away from)."""
+        """Move out to `leave_clearance` from the nearest point of `name`'s extent, straight
+        away or, when that way is blocked, turned off it by each of `leave_turns_deg` (backing
+        off `leave_distance` when there is no extent to move away from)."""
         g = self.world.geometry(name) if type_of(name) != "floor" else None
         robot = self._base_pose().position[:2]
         nearest = robot if g is None else np.clip(robot, g.low[:2], g.high[:2])
@@ -257,8 +261,17 @@ class HalSkills:
         if np.linalg.norm(away) < 1e-3:  # no extent, or the robot stands over it
             self.navigator.back_off(self.config.leave_distance)
             return
-        target = nearest + away / np.linalg.norm(away) * self.config.leave_clearance
-        self.navigator.drive_to(float(target[0]), float(target[1]))
+        heading = float(np.arctan2(away[1], away[0]))
+        for turn in self.config.leave_turns_deg:
+            angle = heading + np.radians(turn)
+            target = self.navigator.in_room(nearest + self.config.leave_clearance * np.array(
+                [np.cos(angle), np.sin(angle)]))
+            try:
+                self.navigator.drive_to(float(target[0]), float(target[1]))
+                return
+            except DeviceTimeoutError as exc:
+                blocked = exc
+        raise blocked
 
     def _rise_arm(self) -> None:
         """Raise the arm: an empty hand to the raised joint pose (elbow up, clear of the

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from vigil.hal import load_robot_config, make_robot
+from vigil.hal.errors import DeviceTimeoutError
 from vigil.hal.motions import look_at
 from vigil.hal.sim.ground_truth import ground_truth
 from vigil.hal.sim.objects import TOOLBOX_LID_HALF
@@ -136,3 +137,30 @@ def test_a_tool_from_the_table_is_dropped_into_the_open_toolbox_where_the_camera
         assert np.isin(frame.segmentation, shown).sum() >= 30
     finally:
         robot.close()
+
+
+def test_a_leave_blocked_straight_out_goes_out_at_an_angle_and_fails_when_boxed_in(setup, monkeypatch):
+    robot, skills = setup
+    tried = []
+
+    def drive_to(x: float, y: float) -> None:
+        tried.append(np.array([x, y]))
+        if len(tried) < 3 or boxed_in:
+            raise DeviceTimeoutError("base", "blocked on the way: position not reached")
+
+    monkeypatch.setattr(skills.navigator, "drive_to", drive_to)
+    monkeypatch.setattr(skills.navigator, "in_room", lambda point: point)
+    boxed_in = False
+    skills.execute(_step("leave", "table_0"))
+    g = skills.world.geometry("table_0")
+    here = skills._base_pose().position[:2]
+    nearest = np.clip(here, g.low[:2], g.high[:2])
+    out = np.arctan2(*(here - nearest)[::-1])
+    turns = [np.degrees(np.angle(np.exp(1j * (np.arctan2(*(t - nearest)[::-1]) - out)))) for t in tried]
+    assert np.allclose(turns, [0.0, 45.0, -45.0], atol=1e-6)
+    assert np.allclose([np.linalg.norm(t - nearest) for t in tried], skills.config.leave_clearance)
+    tried.clear()
+    boxed_in = True
+    with pytest.raises(SkillError, match="blocked on the way"):
+        skills.execute(_step("leave", "table_0"))
+    assert len(tried) == len(skills.config.leave_turns_deg)
