@@ -73,6 +73,11 @@ class Failure:
     perceived: frozenset[Atom]
     recovered: bool = False
 
+    @property
+    def missing(self) -> frozenset[Atom]:
+        """Expected atoms that perception did not show."""
+        return frozenset(a for a in self.expected - self.perceived if source_of(a) == "perception")
+
 
 @dataclass
 class MonitorResult:
@@ -121,6 +126,10 @@ class ExecutionMonitor:
         self.config = config or MonitorConfig()
         self.in_progress: frozenset[Atom] = frozenset()  # durable actions started, not ended
         self.places: tuple[str, ...] = self.config.item_places  # searched from, in this order
+        # perceived atoms the last failure found missing: the next attempt neither plans from them
+        # nor skips an action that makes them hold, though a look may show them (at the edge of a
+        # relation's threshold, one look shows the robot close to the person and the next not)
+        self.doubted: frozenset[Atom] = frozenset()
 
     def belief(self) -> frozenset[Atom]:
         return belief(self.perception.perceive(), self.skills.robot_state(), self.in_progress, ROBOT)
@@ -129,6 +138,7 @@ class ExecutionMonitor:
         result = MonitorResult(success=False)
         self.log.emit("task", kind=task.kind, item=task.item, subgoals=[sorted(g) for g in task.subgoals])
         first = (task.source,) if task.source else ()
+        self.doubted = frozenset()
         self.places = first + tuple(p for p in self.config.item_places if p not in first)
         try:
             for index, goal in enumerate(task.subgoals):
@@ -147,7 +157,7 @@ class ExecutionMonitor:
 
     def _achieve(self, index: int, goal: frozenset[Atom], result: MonitorResult) -> bool:
         for attempt in range(self.config.max_replans + 1):
-            state = self.belief()
+            state = self.belief() - self.doubted
             if goal <= state:
                 return self._reached(index, attempt, result)
             state = self._find_goal_objects(goal, state)
@@ -160,6 +170,7 @@ class ExecutionMonitor:
                               error=str(exc),
                               state=sorted(a for a in state if names & set(a[1:])))
                 result.reason = str(exc)
+                self.doubted = frozenset()  # planning without them found no way either
                 self._search_goal_objects(goal)
                 continue
             result.plans.append((template.name, plan.actions))
@@ -172,6 +183,7 @@ class ExecutionMonitor:
                 planning_ms=round(plan.planning_ms, 2),
             )
             failure = self._execute(plan.steps)
+            self.doubted = frozenset() if failure is None else failure.missing
             if failure is None:
                 return self._reached(index, attempt, result)
             result.failures.append(failure)
@@ -237,7 +249,7 @@ class ExecutionMonitor:
     def _already_done(self, step: Step) -> bool:
         """An ecological action whose perceived effects hold already (a `leave` from something
         the robot is no longer close to); derived atoms are left to the next precondition check."""
-        if step.name.endswith(("_start", "_end")) or step.name == "localize":
+        if step.name.endswith(("_start", "_end")) or step.name == "localize" or step.adds & self.doubted:
             return False
         state = self._perceive_for(step)
         perceived = {a for a in step.adds | step.deletes if source_of(a) in ("perception", "robot")}

@@ -143,3 +143,30 @@ def test_an_item_not_seen_from_afar_is_searched_for_from_the_places_it_may_lie_o
     assert world.searched[:5] == [CUP, "shelf_0", CUP, "table_0", CUP]  # the task's source first
     found = [e["reason"] for e in log.of("search") if e["found"] and e["object"] == CUP]
     assert found[0] == "subgoal near table_0"
+
+
+class FlickeringWorld(ScriptedWorld):
+    """The robot stands at the edge of CloseTo the person: one look in three shows it close
+    until it approaches the person for real."""
+
+    def __init__(self, atoms):
+        super().__init__(atoms)
+        self.looks, self.approached = 0, False
+
+    def perceive(self, attend=()):
+        self.looks += 1
+        near = {("close_to", ROBOT, PERSON)} if self.looks % 3 == 1 and not self.approached else set()
+        return super().perceive(attend) | near
+
+    def execute(self, step):
+        super().execute(step)
+        self.approached |= step.action == ("approach", ROBOT, PERSON)
+
+
+def test_atoms_a_failure_found_missing_are_not_planned_from_on_a_flickering_look(tmp_path):
+    world = FlickeringWorld(START)
+    monitor, log = _monitor(world, tmp_path)
+    monitor.config = MonitorConfig(max_replans=5)
+    result = monitor.run(parse_task("collect the cup from the table and hand it to the person"))
+    assert result.success, result.reason
+    assert world.approached and len(result.failures) <= 2
