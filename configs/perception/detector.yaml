@@ -6,9 +6,10 @@ model:
   fpn_levels: 4           # stride-8 features for the small tools of L
   fpn_channels: 128       # half torchvision's width: the stride-8 level costs less than two levels did
   anchors_per_level: true # 16 px anchors on the stride-8 map, 256 px on the pooled one
+  norm: group             # batch norm at 4 images a batch stalled training from random weights
 renders:            # training layouts; 20% of them (whole layouts) are the validation split
   first_seed: 1000
-  layouts: 250
+  layouts: 500
   views_per_layout: 8
   held_fraction: 0.1
 holdout:            # unseen seeds, for the reported mAP@0.5
@@ -17,7 +18,7 @@ holdout:            # unseen seeds, for the reported mAP@0.5
   views_per_layout: 8
 train:
   iterations: 20000    # an upper bound: the time budget ends the run and drives the decay
-  time_budget_s: 2700
+  time_budget_s: 3600
   batch_size: 4
   learning_rate: 0.001
   warmup: 200
