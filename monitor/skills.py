@@ -80,7 +80,7 @@ class SkillConfig:
     handover_height: float = 1.05  # m, the person's hand
     handover_reach: float = 0.55  # m from the base's centre towards the person, at most
     handover_clearance: float = 0.05  # m kept between the offered object and the person's extent
-    # m from the base front to an object on the floor: in view, in reach, and well inside the world
+    # m from the base front to an object on the floor: in view, in reach, and 8 cm inside the world
     # model's close_distance: a stop a little short, or an extent seen thinner from near, still counts
     floor_standoff: float = 0.27
     person_standoff: float = 0.3  # m between the base's front and the person (room for the arm)

@@ -41,9 +41,7 @@ STILL_KINDS = ("surface", "fixture")
 @dataclass(frozen=True)
 class WorldModelConfig:
     batch_frames: int = 10  # frames per perception decision (the paper's batch)
-    # m between the base's footprint and an extent for CloseTo: beyond where an approach that stops
-    # blocked short of the person still arrives (the skills' person_standoff + blocked_arrival, 0.4)
-    close_distance: float = 0.45
+    close_distance: float = 0.35  # m between the base's footprint and an extent for CloseTo
     base_half_size: tuple[float, float] = (0.225, 0.19)  # m, the base's footprint (half length, width)
     lid_open_height: float = 0.22  # m; a toolbox extent taller than this has its lid up
     lid_view_height: float = 0.35  # m above the toolbox's bottom that must be in view to see its lid shut
