@@ -78,11 +78,11 @@ def test_collect_actions_hand_the_cup_to_the_person(setup):
     assert ("hand_free", ROBOT) in skills.robot_state()
 
 
-def test_actions_without_a_skill_or_a_location_fail_clearly(setup):
+def test_actions_without_a_skill_or_a_location_fail_clearly(setup, monkeypatch):
     robot, skills = setup
     with pytest.raises(SkillError, match="no skill carries out 'open_start'"):
         skills.execute(_step("open_start", "toolbox_0"))
-    skills.world = type("Blind", (), {"geometry": staticmethod(lambda name: None)})()
+    monkeypatch.setattr(skills, "world", type("Blind", (), {"geometry": staticmethod(lambda name: None)})())
     with pytest.raises(SkillError, match="brush_0 has not been located"):
         skills.execute(_step("approach", "brush_0"))
 
