@@ -183,9 +183,10 @@ class ExecutionMonitor:
                 planning_ms=round(plan.planning_ms, 2),
             )
             failure = self._execute(plan.steps)
-            self.doubted = frozenset() if failure is None else failure.missing
             if failure is None:
+                self.doubted = frozenset()
                 return self._reached(index, attempt, result)
+            self.doubted = failure.missing
             result.failures.append(failure)
             self._recover(failure)
         if goal <= self.belief():  # the last recovery may have shown the goal reached after all

@@ -7,6 +7,7 @@ import pytest
 
 from vigil.hal import load_robot_config, make_robot
 from vigil.hal.errors import DeviceTimeoutError
+from vigil.hal.geometry import wrap_angle
 from vigil.hal.motions import look_at
 from vigil.hal.sim.ground_truth import ground_truth
 from vigil.hal.sim.objects import TOOLBOX_LID_HALF
@@ -156,7 +157,7 @@ def test_a_leave_blocked_straight_out_goes_out_at_an_angle_and_fails_when_boxed_
     here = skills._base_pose().position[:2]
     nearest = np.clip(here, g.low[:2], g.high[:2])
     out = np.arctan2(*(here - nearest)[::-1])
-    turns = [np.degrees(np.angle(np.exp(1j * (np.arctan2(*(t - nearest)[::-1]) - out)))) for t in tried]
+    turns = [np.degrees(wrap_angle(np.arctan2(*(t - nearest)[::-1]) - out)) for t in tried]
     assert np.allclose(turns, [0.0, 45.0, -45.0], atol=1e-6)
     assert np.allclose([np.linalg.norm(t - nearest) for t in tried], skills.config.leave_clearance)
     tried.clear()
