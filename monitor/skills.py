@@ -252,8 +252,9 @@ class HalSkills:
 
     def _leave(self, name: str) -> None:
         """Move out to `leave_clearance` from the nearest point of `name`'s extent, straight
-        away or, when that way is blocked, turned off it by each of `leave_turns_deg` (backing
-        off `leave_distance` when there is no extent to move away from)."""
+        away or, when that way is blocked, turned off it by each of `leave_turns_deg`; ways the
+        room's walls cut short come last, least cut first (backing off `leave_distance` when
+        there is no extent to move away from)."""
         g = self.world.geometry(name) if type_of(name) != "floor" else None
         robot = self._base_pose().position[:2]
         nearest = robot if g is None else np.clip(robot, g.low[:2], g.high[:2])
@@ -262,10 +263,13 @@ class HalSkills:
             self.navigator.back_off(self.config.leave_distance)
             return
         heading = float(np.arctan2(away[1], away[0]))
+        ways = []  # (how much the walls cut the way short, where it ends)
         for turn in self.config.leave_turns_deg:
             angle = heading + np.radians(turn)
-            target = self.navigator.in_room(nearest + self.config.leave_clearance * np.array(
-                [np.cos(angle), np.sin(angle)]))
+            out = nearest + self.config.leave_clearance * np.array([np.cos(angle), np.sin(angle)])
+            inside = self.navigator.in_room(out)
+            ways.append((float(np.linalg.norm(inside - out)), inside))
+        for _, target in sorted(ways, key=lambda way: way[0]):
             try:
                 self.navigator.drive_to(float(target[0]), float(target[1]))
                 return

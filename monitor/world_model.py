@@ -21,7 +21,7 @@ from vigil.hal.errors import DeviceTimeoutError
 from vigil.hal.motions import look_at
 from vigil.hal.types import Frame
 from vigil.perception.localisation import ObjectGeometry, has_depth
-from vigil.perception.pipeline import PerceivedScene, Perception
+from vigil.perception.pipeline import PerceivedObject, PerceivedScene, Perception
 from vigil.perception.relations import FLOOR, RelationScene, SceneObject, Viewpoint, gap
 from vigil.perception.state import perceived_state
 
@@ -48,6 +48,9 @@ class WorldModelConfig:
     floor_inference_height: float = 0.3  # m; a free object lower than this lies on the floor
     at_hand_distance: float = 0.05  # m from the grasp point to a felt object's extent
     merge_margin: float = 0.3  # m; views of still furniture this close together are parts of one extent
+    # kinds so large that a near view often shows a part (a person's legs, not the arm held out):
+    # a view of them cut by the frame's border adds to the extent it overlaps
+    partial_view_kinds: tuple[str, ...] = ("person",)
     person_holding_distance: float = 0.45  # m from the person's seen extent (their arm's reach) to
     # an object in mid-air, resting on nothing and not in the robot's hand, for Holding
     forget_unseen: bool = True
@@ -188,9 +191,7 @@ class PerceivedWorld:
                 continue
             seen.add(obj.name)
             known = self.memory.get(obj.name)
-            still = (kind_of(obj.name) in STILL_KINDS and known is not None
-                     and known.overlaps(obj.geometry, self.config.merge_margin))
-            self.memory[obj.name] = known.merged(obj.geometry) if still else obj.geometry
+            self.memory[obj.name] = known.merged(obj.geometry) if self._part_of(known, obj) else obj.geometry
         forgotten = []
         if self.config.forget_unseen:
             unseen = [n for n in self.memory if n not in seen and n != held]
@@ -210,6 +211,17 @@ class PerceivedWorld:
             self._lid_open = True
         elif self._should_see(np.r_[toolbox.middle[:2], toolbox.low[2] + self.config.lid_view_height], frame):
             self._lid_open = False
+
+    def _part_of(self, known: ObjectGeometry | None, seen: PerceivedObject) -> bool:
+        """The view `seen` shows a part of the `known` extent: furniture near it, or a large
+        thing overlapping it and cut by the frame's border."""
+        if known is None:
+            return False
+        kind = kind_of(seen.name)
+        if kind in STILL_KINDS:
+            return known.overlaps(seen.geometry, self.config.merge_margin)
+        return (kind in self.config.partial_view_kinds and known.overlaps(seen.geometry)
+                and _cut_by_border(seen.mask, self.config.visible_margin))
 
     def _should_see(self, point: np.ndarray, frame: Frame) -> bool:
         """`point` lies in view and nothing nearer hides it."""
@@ -262,3 +274,10 @@ class PerceivedWorld:
         if any(("close_to", ROBOT, n) in close for n in on_floor):
             close.add(("close_to", ROBOT, FLOOR))
         return close
+
+
+def _cut_by_border(mask: np.ndarray, margin: int) -> bool:
+    """The mask reaches within `margin` pixels of the image's border."""
+    inner = np.zeros_like(mask)
+    inner[margin:-margin, margin:-margin] = True
+    return bool((mask & ~inner).any())

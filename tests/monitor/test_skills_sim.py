@@ -165,3 +165,22 @@ def test_a_leave_blocked_straight_out_goes_out_at_an_angle_and_fails_when_boxed_
     with pytest.raises(SkillError, match="blocked on the way"):
         skills.execute(_step("leave", "table_0"))
     assert len(tried) == len(skills.config.leave_turns_deg)
+
+
+def test_a_leave_whose_way_straight_out_the_walls_cut_short_goes_out_another_way(setup, monkeypatch):
+    robot, skills = setup
+    tried = []
+    monkeypatch.setattr(skills.navigator, "drive_to", lambda x, y: tried.append(np.array([x, y])))
+    g = skills.world.geometry("table_0")
+    here = skills._base_pose().position[:2]
+    nearest = np.clip(here, g.low[:2], g.high[:2])
+    straight = nearest + skills.config.leave_clearance * (here - nearest) / np.linalg.norm(here - nearest)
+
+    def in_room(point: np.ndarray) -> np.ndarray:  # a wall halfway out, straight ahead only
+        return (point + nearest) / 2 if np.allclose(point, straight) else point
+
+    monkeypatch.setattr(skills.navigator, "in_room", in_room)
+    skills.execute(_step("leave", "table_0"))
+    assert len(tried) == 1
+    assert not np.allclose(tried[0], straight)
+    assert np.isclose(np.linalg.norm(tried[0] - nearest), skills.config.leave_clearance)

@@ -165,3 +165,28 @@ def test_a_blocked_camera_sees_nothing_and_forgets_nothing_until_it_stays_blocke
         assert ("found", ROBOT, ITEM) in world.perceive((ITEM,)) and not world.last_view.forgotten
     with pytest.raises(ValueError, match="no depth in 5 views in a row"):
         world.perceive((ITEM,))
+
+
+def test_a_near_view_of_part_of_a_person_adds_to_their_extent_a_whole_or_distant_one_replaces_it(fresh_scene):
+    from types import SimpleNamespace
+
+    robot, world = fresh_scene
+    frame = robot.camera.read()
+    grip = world._gripper_point()
+    whole = ObjectGeometry(np.array([1.0, 0.0, 0.8]), np.array([0.8, -0.2, 0.0]), np.array([1.3, 0.2, 1.7]))
+    legs = ObjectGeometry(np.array([0.9, 0.0, 0.4]), np.array([0.8, -0.2, 0.0]), np.array([0.95, 0.2, 0.8]))
+    cut, inside = np.zeros(frame.depth.shape, dtype=bool), np.zeros(frame.depth.shape, dtype=bool)
+    cut[:80, 100:140] = True  # reaches the top of the frame
+    inside[60:120, 100:140] = True
+
+    def see(geometry: ObjectGeometry, mask: np.ndarray) -> ObjectGeometry:
+        world.memory = {"person_0": whole}
+        seen = SimpleNamespace(name="person_0", geometry=geometry, mask=mask)
+        world._update(SimpleNamespace(objects=[seen]), frame, grip)
+        return world.memory["person_0"]
+
+    merged = see(legs, cut)
+    assert np.allclose(merged.low, whole.low) and np.allclose(merged.high, whole.high)
+    assert np.allclose(see(legs, inside).high, legs.high)  # all of them in view: they are what is seen
+    walked = legs.shifted(np.array([1.5, 0.0, 0.0]))
+    assert np.allclose(see(walked, cut).low, walked.low)  # a part seen elsewhere: they walked off
