@@ -59,7 +59,7 @@ class SkillConfig:
     fingertip_clearance: float = 0.005  # m kept between a pitched hand's fingertips and the support
     finger_reach: float = 0.05  # m from the grasp centre to the fingertips
     palm_offset: float = 0.05  # m from the grasp centre back to the palm's face
-    palm_clearance: float = 0.01  # m kept between the palm and a wide object grasped from the side
+    palm_clearance: float = 0.025  # m kept between the palm and a wide object grasped from the side
     covered_standoff: float = 0.15  # m further back from a covering support: room for the pitched hand
     entry_margin: float = 0.05  # m outside a covering support's extent where the hand lines up
     entry_min_reach: float = 0.4  # m from the base's centre, at least, to where the hand lines up
