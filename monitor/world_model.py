@@ -45,12 +45,15 @@ class WorldModelConfig:
     base_half_size: tuple[float, float] = (0.225, 0.19)  # m, the base's footprint (half length, width)
     lid_open_height: float = 0.22  # m; a toolbox extent taller than this has its lid up
     lid_view_height: float = 0.35  # m above the toolbox's bottom that must be in view to see its lid shut
+    lid_view_bottom: float = 0.1  # m; a toolbox extent starting higher is a view of its top part only
     floor_inference_height: float = 0.3  # m; a free object lower than this lies on the floor
     at_hand_distance: float = 0.05  # m from the grasp point to a felt object's extent
     merge_margin: float = 0.3  # m; views of still furniture this close together are parts of one extent
     # kinds so large that a near view often shows a part (a person's legs, not the arm held out):
-    # a view of them cut by the frame's border adds to the extent it overlaps
+    # a view of them cut by the frame's border and inside the known extent (within
+    # `part_margin`) keeps that extent; any other view replaces it (they move)
     partial_view_kinds: tuple[str, ...] = ("person",)
+    part_margin: float = 0.05  # m
     person_holding_distance: float = 0.45  # m from the person's seen extent (their arm's reach) to
     # an object in mid-air, resting on nothing and not in the robot's hand, for Holding
     forget_unseen: bool = True
@@ -190,8 +193,7 @@ class PerceivedWorld:
             if obj.name == held and _distance(gripper, obj.geometry) > self.config.at_hand_distance:
                 continue
             seen.add(obj.name)
-            known = self.memory.get(obj.name)
-            self.memory[obj.name] = known.merged(obj.geometry) if self._part_of(known, obj) else obj.geometry
+            self.memory[obj.name] = self._remembered(self.memory.get(obj.name), obj)
         forgotten = []
         if self.config.forget_unseen:
             unseen = [n for n in self.memory if n not in seen and n != held]
@@ -201,27 +203,32 @@ class PerceivedWorld:
         return forgotten
 
     def _see_lid(self, frame: Frame) -> None:
-        """An open lid shows as a tall toolbox. A short one means a shut lid only when the line
-        of sight reaches the place above it where an open lid would stand: a view of part of the
-        toolbox, or one blocked by the hand, leaves the belief as it was."""
-        toolbox = self.memory.get(TOOLBOX)
+        """An open lid shows as a tall toolbox. A short one means a shut lid only when it reaches
+        down to the floor and the line of sight reaches the place above it where an open lid
+        would stand: a view of part of the toolbox (its top behind the hand), or one blocked by
+        the hand, leaves the belief as it was."""
+        toolbox, c = self.memory.get(TOOLBOX), self.config
         if toolbox is None:
             return
-        if toolbox.size[2] > self.config.lid_open_height:
+        if toolbox.size[2] > c.lid_open_height:
             self._lid_open = True
-        elif self._should_see(np.r_[toolbox.middle[:2], toolbox.low[2] + self.config.lid_view_height], frame):
+        elif toolbox.low[2] <= c.lid_view_bottom and self._should_see(
+                np.r_[toolbox.middle[:2], toolbox.low[2] + c.lid_view_height], frame):
             self._lid_open = False
 
-    def _part_of(self, known: ObjectGeometry | None, seen: PerceivedObject) -> bool:
-        """The view `seen` shows a part of the `known` extent: furniture near it, or a large
-        thing overlapping it and cut by the frame's border."""
+    def _remembered(self, known: ObjectGeometry | None, seen: PerceivedObject) -> ObjectGeometry:
+        """The extent kept after a view: still furniture adds each view near it to its extent;
+        a large thing keeps its extent when the view is of a part of it, cut by the frame's
+        border; anything else is where it is seen now."""
         if known is None:
-            return False
-        kind = kind_of(seen.name)
-        if kind in STILL_KINDS:
-            return known.overlaps(seen.geometry, self.config.merge_margin)
-        return (kind in self.config.partial_view_kinds and known.overlaps(seen.geometry)
-                and _cut_by_border(seen.mask, self.config.visible_margin))
+            return seen.geometry
+        kind, c = kind_of(seen.name), self.config
+        if kind in STILL_KINDS and known.overlaps(seen.geometry, c.merge_margin):
+            return known.merged(seen.geometry)
+        if (kind in c.partial_view_kinds and known.contains(seen.geometry, c.part_margin)
+                and _cut_by_border(seen.mask, c.visible_margin)):
+            return known
+        return seen.geometry
 
     def _should_see(self, point: np.ndarray, frame: Frame) -> bool:
         """`point` lies in view and nothing nearer hides it."""

@@ -58,6 +58,10 @@ class ObjectGeometry:
         """The extents meet, or come within `margin` (m) of each other."""
         return bool(np.all(self.low <= other.high + margin) and np.all(other.low <= self.high + margin))
 
+    def contains(self, other: ObjectGeometry, margin: float = 0.0) -> bool:
+        """`other`'s extent lies inside this one, widened by `margin` (m)."""
+        return bool(np.all(other.low >= self.low - margin) and np.all(other.high <= self.high + margin))
+
     def merged(self, other: ObjectGeometry) -> ObjectGeometry:
         """One extent over both views of the same still object (each may show only part of
         it); its centre is the middle of that extent."""

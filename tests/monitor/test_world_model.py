@@ -146,6 +146,10 @@ def test_a_lid_seen_open_stays_open_until_the_view_above_the_toolbox_shows_it_sh
         assert ("lid_open", "toolbox_0") in world.atoms(hidden, grip)
         blind = replace(frame, depth=np.zeros_like(frame.depth))  # a camera without depth sees no lid shut
         assert ("lid_open", "toolbox_0") in world._blind_view(blind, grip)
+        top = ObjectGeometry(seen.centre, np.r_[seen.low[:2], seen.high[2] - 0.1], seen.high)
+        world.memory["toolbox_0"] = top  # a view of its top part only, the rest behind the hand
+        assert ("lid_open", "toolbox_0") in world.atoms(frame, grip)
+        world.memory["toolbox_0"] = short
         assert ("lid_open", "toolbox_0") not in world.atoms(frame, grip)  # the view above shows no lid
     finally:
         robot.close()
@@ -167,7 +171,7 @@ def test_a_blocked_camera_sees_nothing_and_forgets_nothing_until_it_stays_blocke
         world.perceive((ITEM,))
 
 
-def test_a_near_view_of_part_of_a_person_adds_to_their_extent_a_whole_or_distant_one_replaces_it(fresh_scene):
+def test_a_near_view_of_part_of_a_person_keeps_their_extent_a_whole_or_other_one_replaces_it(fresh_scene):
     from types import SimpleNamespace
 
     robot, world = fresh_scene
@@ -185,8 +189,10 @@ def test_a_near_view_of_part_of_a_person_adds_to_their_extent_a_whole_or_distant
         world._update(SimpleNamespace(objects=[seen]), frame, grip)
         return world.memory["person_0"]
 
-    merged = see(legs, cut)
-    assert np.allclose(merged.low, whole.low) and np.allclose(merged.high, whole.high)
+    kept = see(legs, cut)
+    assert np.allclose(kept.low, whole.low) and np.allclose(kept.high, whole.high)
     assert np.allclose(see(legs, inside).high, legs.high)  # all of them in view: they are what is seen
     walked = legs.shifted(np.array([1.5, 0.0, 0.0]))
     assert np.allclose(see(walked, cut).low, walked.low)  # a part seen elsewhere: they walked off
+    stepped = legs.shifted(np.array([0.0, 0.15, 0.0]))
+    assert np.allclose(see(stepped, cut).high, stepped.high)  # a part beyond the extent: they stepped
