@@ -284,7 +284,8 @@ class PerceivedWorld:
 
 
 def _cut_by_border(mask: np.ndarray, margin: int) -> bool:
-    """The mask reaches within `margin` pixels of the image's border."""
+    """The mask has pixels fewer than `margin` pixels from the image's border."""
+    h, w = mask.shape
     inner = np.zeros_like(mask)
-    inner[margin:-margin, margin:-margin] = True
+    inner[margin:h - margin, margin:w - margin] = True
     return bool((mask & ~inner).any())
