@@ -38,3 +38,12 @@ def test_malformed_yaml_is_reported(tmp_path):
     path.write_text("backend: [sim\n")
     with pytest.raises(ConfigError, match="not valid YAML"):
         load_robot_config(path)
+
+
+def test_an_empty_config_file_is_an_error_not_the_defaults(tmp_path):
+    path = tmp_path / "robot.yaml"
+    path.write_text("")
+    with pytest.raises(ConfigError, match="the file is empty"):
+        load_robot_config(path)
+    path.write_text("{}\n")
+    assert load_robot_config(path).backend == load_robot_config().backend

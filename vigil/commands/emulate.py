@@ -39,6 +39,7 @@ def run(args: argparse.Namespace) -> int:
     from vigil.config import replace, to_dict
     from vigil.hal import load_robot_config
     from vigil.hal.serial.emulators import loopback_config, make_emulators
+    from vigil.io import write_bytes_atomic
 
     fault = Fault(args.fault) if args.fault else None
     folder = args.dir.resolve()
@@ -51,12 +52,14 @@ def run(args: argparse.Namespace) -> int:
     if sapien:
         config = replace(config, {"serial.camera.sequence": str(camera_dir)})
     driver_config = folder / "robot.yaml"
-    driver_config.write_text(yaml.safe_dump(json.loads(json.dumps(to_dict(config), default=str)),
-                                            sort_keys=False))
+    driver_config.unlink(missing_ok=True)  # a stale one would say the drivers may connect
     if sapien:
         print("starting the simulated world (the first render compiles shaders)...")
     emulators = make_emulators(config, camera_dir if sapien else None)
     with emulators:
+        # Written whole, once every device listens: its appearance says the drivers may connect.
+        write_bytes_atomic(driver_config, yaml.safe_dump(
+            json.loads(json.dumps(to_dict(config), default=str)), sort_keys=False).encode())
         for device in emulators.devices:
             print(f"{device.name}: emulated on {device.link.port}")
         print(f"drivers: use --config {driver_config} (backend: serial); Ctrl-C to stop")
