@@ -69,6 +69,10 @@ class FaultInjector:
         self._set_miss_rates(self._miss_rates)
         self.skills.go_to(x, y)
 
+    def look_from_another_side(self, name: str) -> None:
+        self._set_miss_rates(self._miss_rates)
+        self.skills.look_from_another_side(name)
+
     # -- faults --------------------------------------------------------------------------
     def _inject(self, step: Step) -> None:
         from vigil.hal.sim.faults import move_person, push_aside, slip_after

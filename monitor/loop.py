@@ -20,6 +20,9 @@ from .planner import Atom, Planner, PlanningError, Step
 from .selection import PlanSelector
 from .tasks import PERSON, ROBOT, Task
 
+# actions that put an item on or in their last argument (each a start and an end)
+PUTTING_ACTIONS = frozenset({"place", "put_inside", "dispose"})
+
 
 class Perception(Protocol):
     def perceive(self, attend: tuple[str, ...] = ()) -> frozenset[Atom]:
@@ -48,6 +51,10 @@ class Skills(Protocol):
     def go_to(self, x: float, y: float) -> None:
         """Drive to the world point (x, y), to search from there; raises SkillError."""
 
+    def look_from_another_side(self, name: str) -> None:
+        """Stand at a side of object `name` not yet looked from, to look at (or into) it;
+        raises SkillError when no side is left."""
+
 
 @dataclass(frozen=True)
 class MonitorConfig:
@@ -59,9 +66,16 @@ class MonitorConfig:
     # world (x, y) points searched from when nothing else found the object: far objects are
     # detected only from nearer (here, the room's middle)
     vantage_points: tuple[tuple[float, float], ...] = ((0.0, 0.0),)
+    # other sides of the place an item was being put on or in that it is looked for from, when
+    # not seen from where it was let go (the near wall of a container hides part of its bottom)
+    other_sides: int = 2
+    # actions whose failure has the robot approach their last object again (from another side:
+    # the skills' choice) rather than retry from where it stands
+    approach_again_after: tuple[str, ...] = ("hand_over_end",)
 
     def __post_init__(self) -> None:
         check(self.max_replans >= 0, "max_replans must be >= 0")
+        check(self.other_sides >= 0, "other_sides must be >= 0")
 
 
 @dataclass
@@ -186,7 +200,7 @@ class ExecutionMonitor:
             if failure is None:
                 self.doubted = frozenset()
                 return self._reached(index, attempt, result)
-            self.doubted = failure.missing
+            self.doubted = failure.missing | self._stood_wrong(failure)
             result.failures.append(failure)
             self._recover(failure)
         if goal <= self.belief():  # the last recovery may have shown the goal reached after all
@@ -194,6 +208,14 @@ class ExecutionMonitor:
         result.reason = f"sub-goal {index} not reached after {self.config.max_replans} re-plans" + (
             f" (last: {result.reason})" if result.reason else "")
         return False
+
+    def _stood_wrong(self, failure: Failure) -> frozenset[Atom]:
+        """CloseTo the failed action's last object, when that action is one of
+        `approach_again_after`: where the robot stood did not do (the person did not take
+        what was held out from there), so the next plan approaches again."""
+        if failure.action[0] not in self.config.approach_again_after:
+            return frozenset()
+        return frozenset({("close_to", ROBOT, failure.action[-1])})
 
     def _search_goal_objects(self, goal: frozenset[Atom]) -> None:
         for name in _searchable(_objects_of(goal)):
@@ -306,18 +328,41 @@ class ExecutionMonitor:
         return Failure(step.action, item, phase, frozenset(wanted), perceived)
 
     def _recover(self, failure: Failure) -> None:
-        """Forget the interrupted action, then look for the objects it involved."""
+        """Forget the interrupted action, then look for the objects it involved (an item let
+        go on or in a place also from that place's other sides)."""
         self.in_progress = frozenset()
         if self.config.search_on_failure:
-            for name in _searchable(failure.action[1:]):
-                self._search(name, "recovery")
+            name, *args = failure.action
+            let_go = ("hand_free", ROBOT) in self.skills.robot_state()
+            target = args[-1] if let_go and name.rsplit("_", 1)[0] in PUTTING_ACTIONS else None
+            for searched in _searchable(args):
+                self._search(searched, "recovery", around=target)
 
-    def _search(self, name: str, reason: str) -> bool:
-        """Search for `name` from here; then, for an item, from each place it may lie on; then
-        from each vantage point."""
+    def _search(self, name: str, reason: str, around: str | None = None) -> bool:
+        """Search for `name` from here; then, for an item, from the other sides of `around`,
+        from each place it may lie on, and from each vantage point."""
+        item = kind_of(name) == "item"
         return (self._search_here(name, reason)
-                or (kind_of(name) == "item" and self._search_from_places(name, reason))
+                or (item and around is not None and self._search_around(name, reason, around))
+                or (item and self._search_from_places(name, reason))
                 or self._search_from_vantage_points(name, reason))
+
+    def _search_around(self, name: str, reason: str, place: str) -> bool:
+        """Look at `place` for `name` from up to `other_sides` other sides of it (a look, not a
+        search: the search policy would turn away from it). A side that shows it is a new view,
+        not another look at a relation's threshold: what it shows of `name` is no longer doubted."""
+        for _ in range(self.config.other_sides):
+            try:
+                self.skills.look_from_another_side(place)
+            except SkillError as exc:
+                self.log.emit("skill_error", action=["look_from_another_side", place], error=str(exc))
+                return False
+            found = ("found", ROBOT, name) in self.perception.perceive((place,))
+            self.log.emit("search", object=name, reason=f"{reason} around {place}", found=found)
+            if found:
+                self.doubted = frozenset(a for a in self.doubted if name not in a[1:])
+                return True
+        return False
 
     def _search_from_places(self, name: str, reason: str) -> bool:
         """Approach each place (located first) and search for `name` there."""

@@ -105,6 +105,8 @@ class HalSkills:
         self.config = config or SkillConfig()
         self.navigator = Navigator(robot, self.config.navigation)
         self._blocked_sides: dict[str, set[tuple[int, float]]] = {}  # where arm work got stuck, per object
+        self._looked_from: dict[str, set[tuple[int, float]]] = {}  # sides looked from, per object
+        self._offered_from: dict[str, set[tuple[int, float]]] = {}  # sides of a person held out to
         self.focus: str | None = None  # the task's item, set by whoever runs the task
         self._handlers: dict[str, Callable[..., None]] = {
             "approach": self._approach,
@@ -163,6 +165,23 @@ class HalSkills:
             self.navigator.drive_to(x, y)
         except HardwareError as exc:
             raise SkillError(f"go_to({x:.2f}, {y:.2f}): {exc}") from exc
+
+    def look_from_another_side(self, name: str) -> None:
+        """Stand off `name` at a side it was not looked at from before (nor where the robot
+        stands now), facing it; look into a container from `container_view_distance`."""
+        g = self._geometry(name)
+        looked = self._looked_from.setdefault(name, set())
+        looked.add(self.navigator.side_of(g.low, g.high))
+        try:
+            self.navigator.stand_off(g.low, g.high, None, avoid=frozenset(looked))
+            side = self.navigator.side_of(g.low, g.high)
+            if side in looked:
+                raise SkillError(f"no other side of {name} to look from: the others are blocked")
+            looked.add(side)
+            if kind_of(name) == "container":
+                self._stand_back_to_look_inside(name)
+        except HardwareError as exc:
+            raise SkillError(f"look_from_another_side({name}): {exc}") from exc
 
     def _arm_raised(self, holding: bool) -> bool:
         """An empty arm in the raised joint pose, or a holding hand up at the carry position."""
@@ -246,9 +265,10 @@ class HalSkills:
         standoff = self.config.person_standoff if person else self.navigator.config.standoff
         if on_it and self._covered(focus, name):
             standoff += self.config.covered_standoff
+        avoid = self._blocked_sides.get(name, set()) | self._offered_from.get(name, set())
         self.navigator.stand_off(g.low, g.high, focus.centre if on_it else None, standoff + extra,
                                  long_sides_only=type_of(name) in self.config.open_at_front,
-                                 avoid=frozenset(self._blocked_sides.get(name, ())))
+                                 avoid=frozenset(avoid))
 
     def _leave(self, name: str) -> None:
         """Move out to `leave_clearance` from the nearest point of `name`'s extent, straight
@@ -629,8 +649,12 @@ class HalSkills:
             raise
 
     def _offer(self, item: str, person: str) -> None:
-        """Hold the object out towards the person, at arm's length or short of their extent."""
+        """Hold the object out towards the person, at arm's length or short of their extent.
+        The side of the person it is held out from is remembered: approached again (the person
+        did not take it), the robot goes to another side."""
         offer = self._within_reach(lambda: self._offer_pose(person), person)
+        g = self._geometry(person)
+        self._offered_from.setdefault(person, set()).add(self.navigator.side_of(g.low, g.high))
         self._move_grasp_to(offer)
 
     def _offer_pose(self, person: str) -> Pose:

@@ -6,7 +6,7 @@ from __future__ import annotations
 from vigil.monitor.belief import ROBOT_STATE, source_of
 from vigil.monitor.events import EventLog
 from vigil.monitor.library import kind_of
-from vigil.monitor.loop import ExecutionMonitor, MonitorConfig
+from vigil.monitor.loop import ExecutionMonitor, MonitorConfig, SkillError
 from vigil.monitor.planner import Planner
 from vigil.monitor.selection import trained_selector
 from vigil.monitor.tasks import PERSON, ROBOT, parse_task
@@ -170,3 +170,107 @@ def test_atoms_a_failure_found_missing_are_not_planned_from_on_a_flickering_look
     result = monitor.run(parse_task("collect the cup from the table and hand it to the person"))
     assert result.success, result.reason
     assert world.approached and len(result.failures) <= 2
+
+
+TOOL, TOOLBOX = "screwdriver_0", "toolbox_0"
+TOOL_ON_TABLE = {("hand_free", ROBOT), ("hand_open", ROBOT), ("on", TOOL, "table_0"), ("free", ROBOT, TOOL)}
+
+
+def _put_away(world, tmp_path):
+    monitor, log = _monitor(world, tmp_path)
+    result = monitor.run(parse_task("put away the screwdriver in the toolbox"))
+    assert result.success, result.reason
+    return result, log
+
+
+class NearWallWorld(ScriptedWorld):
+    """What is disposed of lands behind the toolbox's near wall: neither perception nor the
+    search sees it there until the robot looks from another side of the toolbox."""
+
+    def __init__(self, atoms):
+        super().__init__(atoms)
+        self.disposed, self.looked_from = False, []
+
+    def hidden(self) -> bool:
+        return self.disposed and not self.looked_from
+
+    def perceive(self, attend=()):
+        seen = super().perceive(attend)
+        return seen - {("inside", TOOL, TOOLBOX), ("found", ROBOT, TOOL)} if self.hidden() else seen
+
+    def search(self, name):
+        if name == TOOL and self.hidden():
+            self.searched.append(name)
+            return False
+        return super().search(name)
+
+    def execute(self, step):
+        super().execute(step)
+        self.disposed |= step.name == "dispose_end"
+
+    def look_from_another_side(self, name):
+        self.looked_from.append(name)
+
+
+def test_an_item_let_go_out_of_sight_is_looked_for_from_another_side_of_its_container(tmp_path):
+    world = NearWallWorld(TOOL_ON_TABLE)
+    result, log = _put_away(world, tmp_path)
+    [failure] = result.failures
+    assert failure.action[0] == "dispose_end" and failure.recovered
+    assert world.looked_from == [TOOLBOX]
+    found = [e["reason"] for e in log.of("search") if e["found"] and e["object"] == TOOL]
+    assert found[-1] == "recovery around toolbox_0" and not log.of("no_plan")
+
+
+class BesideThePersonWorld(ScriptedWorld):
+    """The person comes to the robot once it holds the cup: from then on it always looks close
+    to them. Held out from where the robot happens to stand, the cup falls to the floor; the
+    person takes it once the robot has approached them."""
+
+    def __init__(self, atoms):
+        super().__init__(atoms)
+        self.approached = self.person_came = False
+
+    def perceive(self, attend=()):
+        return super().perceive(attend) | ({("close_to", ROBOT, PERSON)} if self.person_came else set())
+
+    def execute(self, step):
+        self.approached |= step.action == ("approach", ROBOT, PERSON)
+        self.person_came |= step.name == "grasp_end"
+        if step.name == "hand_over_end" and not self.approached:
+            self.atoms -= {("holding", ROBOT, CUP), ("found", ROBOT, CUP)}
+            self.atoms |= {("on", CUP, "floor_0"), ("hand_free", ROBOT), ("hand_open", ROBOT),
+                           ("free", ROBOT, CUP)}
+            return
+        super().execute(step)
+
+
+def test_a_hand_over_the_person_did_not_take_is_tried_again_after_approaching_them(tmp_path):
+    world = BesideThePersonWorld(START)
+    monitor, log = _monitor(world, tmp_path)
+    result = monitor.run(parse_task("collect the cup from the table and hand it to the person"))
+    assert result.success, result.reason
+    [failure] = result.failures
+    assert failure.action[0] == "hand_over_end" and failure.recovered
+    assert world.approached and ("holding", PERSON, CUP) in world.atoms
+
+
+class FumblingNearWallWorld(NearWallWorld):
+    """As NearWallWorld, but the first dispose is blocked before the hand lets go."""
+
+    def __init__(self, atoms):
+        super().__init__(atoms)
+        self.blocked = True
+
+    def execute(self, step):
+        if step.name == "dispose_end" and self.blocked:
+            self.blocked = False
+            raise SkillError("dispose_end: [arm] joint target not reached")
+        super().execute(step)
+
+
+def test_a_tool_still_in_the_hand_is_not_looked_for_around_the_container(tmp_path):
+    world = FumblingNearWallWorld(TOOL_ON_TABLE)
+    result, _ = _put_away(world, tmp_path)
+    assert [f.phase for f in result.failures] == ["skill", "postcondition"]
+    assert world.looked_from == [TOOLBOX]  # only once the hand had let go

@@ -184,3 +184,18 @@ def test_a_leave_whose_way_straight_out_the_walls_cut_short_goes_out_another_way
     assert len(tried) == 1
     assert not np.allclose(tried[0], straight)
     assert np.isclose(np.linalg.norm(tried[0] - nearest), skills.config.leave_clearance)
+
+
+def test_looking_from_another_side_goes_to_a_side_not_looked_from_and_fails_when_none_is_left(
+        setup, monkeypatch):
+    robot, skills = setup
+    g = skills.world.geometry("table_0")
+    before = skills.navigator.side_of(g.low, g.high)
+    skills.look_from_another_side("table_0")
+    assert skills.navigator.side_of(g.low, g.high) != before
+    here = skills._base_pose()
+    to_table = np.clip(here.position[:2], g.low[:2], g.high[:2]) - here.position[:2]
+    assert float(here.rotation[:2, 0] @ to_table) > 0.9 * np.linalg.norm(to_table)  # facing it
+    monkeypatch.setattr(skills.navigator, "stand_off", lambda *args, **kwargs: None)  # stays put
+    with pytest.raises(SkillError, match="no other side of table_0"):
+        skills.look_from_another_side("table_0")
