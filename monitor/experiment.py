@@ -14,6 +14,7 @@ from typing import Any
 
 import numpy as np
 
+from vigil.bench import git_commit
 from vigil.config import replace
 from vigil.io import write_json_atomic
 
@@ -81,8 +82,10 @@ def run_protocol(base: RunConfig, runs: int, results_path: Path, workers: int = 
                  progress: Callable[[dict], None] | None = None) -> list[dict[str, Any]]:
     """Run every trial not yet in `results_path` (a JSON list, rewritten atomically after each
     run, so a killed experiment resumes where it stopped) on `workers` processes; returns all
-    run summaries. Each run's event log goes to a folder beside `results_path`."""
+    run summaries, each new one stamped with the commit it ran on (a resumed experiment may mix
+    versions). Each run's event log goes to a folder beside `results_path`."""
     done = json.loads(results_path.read_text()) if results_path.is_file() else []
+    commit = git_commit()
     keys = {r["key"] for r in done}
     events_dir = results_path.with_suffix("")
     events_dir.mkdir(parents=True, exist_ok=True)
@@ -92,13 +95,13 @@ def run_protocol(base: RunConfig, runs: int, results_path: Path, workers: int = 
         with context.Pool(workers) as pool:
             rows = pool.imap_unordered(_run_trial_args, pending)
             for row in rows:
-                done.append(row)
+                done.append({**row, "commit": commit})
                 write_json_atomic(results_path, done)
                 if progress:
                     progress(row)
         return done
     for args in pending:
-        done.append(run_trial(*args))
+        done.append({**run_trial(*args), "commit": commit})
         write_json_atomic(results_path, done)
         if progress:
             progress(done[-1])
@@ -131,6 +134,7 @@ def statistics(rows: list[dict[str, Any]]) -> dict[str, Any]:
         "planning_ms_per_subgoal": float(np.sum(planning) / subgoals) if subgoals else 0.0,
         "mean_duration_s": float(np.mean([r["duration_s"] for r in rows])) if rows else 0.0,
         "crashed_runs": sum(bool(r.get("crashed")) for r in rows),
+        "runs_by_commit": dict(Counter(r.get("commit", "unrecorded") for r in rows)),
     }
 
 

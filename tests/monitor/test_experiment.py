@@ -53,10 +53,13 @@ def test_a_killed_experiment_resumes_where_it_stopped(tmp_path, monkeypatch):
         return _row(trial.task, True, []) | {"key": trial.key, "fault": trial.fault}
 
     monkeypatch.setattr(experiment, "run_trial", fake_trial)
+    monkeypatch.setattr(experiment, "git_commit", lambda: "aaa1111")
     path = tmp_path / "runs.json"
     with contextlib.suppress(RuntimeError):
         experiment.run_protocol(RunConfig(), 1, path)
     assert len(json.loads(path.read_text())) == 2
     calls.clear()
+    monkeypatch.setattr(experiment, "git_commit", lambda: "bbb2222+changes")  # resumed on other code
     rows = experiment.run_protocol(RunConfig(), 1, path)
     assert len(rows) == 11 and len(calls) == 9 and len({r["key"] for r in rows}) == 11
+    assert statistics(rows)["runs_by_commit"] == {"aaa1111": 2, "bbb2222+changes": 9}
