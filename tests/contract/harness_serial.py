@@ -22,6 +22,9 @@ class SerialHarness:
     """Starts every device emulator on a pty pair, then builds and connects the serial robot."""
 
     name = "serial"
+    # relative; the links and the real-time plant run on wall-clock time, and on a loaded
+    # two-core machine a stop has landed 0.2 s late (a 90 degree turn read 100 degrees)
+    motion_tolerance = 0.15
 
     def __init__(self) -> None:
         self._folder = tempfile.TemporaryDirectory(prefix="vigil-contract-")

@@ -15,6 +15,7 @@ class SimHarness:
     """Builds a connected simulated robot; stages scenes through simulation-only access."""
 
     name = "sim"
+    motion_tolerance = 0.05  # relative; simulated time: only the controllers' settling
 
     def __init__(self) -> None:
         config = load_robot_config("backend/sim", {"sim.seed": CONTRACT_SEED,

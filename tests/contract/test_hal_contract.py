@@ -14,16 +14,16 @@ def _settled(robot):
     return robot.base.odometry()
 
 
-def test_base_drives_half_a_metre_and_turns_ninety_degrees(robot):
+def test_base_drives_half_a_metre_and_turns_ninety_degrees(harness, robot):
     start = robot.base.odometry()
     robot.base.drive(0.25, 0.0, 2.0)
     forward = _settled(robot)
     distance = np.hypot(forward.x - start.x, forward.y - start.y)
-    assert distance == pytest.approx(0.5, rel=0.05)
+    assert distance == pytest.approx(0.5, rel=harness.motion_tolerance)
     robot.base.drive(0.0, np.pi / 4, 2.0)
     turned = _settled(robot)
     turn = (turned.yaw - forward.yaw + np.pi) % (2 * np.pi) - np.pi
-    assert turn == pytest.approx(np.pi / 2, rel=0.05)
+    assert turn == pytest.approx(np.pi / 2, rel=harness.motion_tolerance)
     assert np.hypot(turned.x - forward.x, turned.y - forward.y) < 0.02
 
 
