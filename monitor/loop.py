@@ -333,8 +333,9 @@ class ExecutionMonitor:
         self.in_progress = frozenset()
         if self.config.search_on_failure:
             name, *args = failure.action
-            let_go = ("hand_free", ROBOT) in self.skills.robot_state()
-            target = args[-1] if let_go and name.rsplit("_", 1)[0] in PUTTING_ACTIONS else None
+            putting = name.rsplit("_", 1)[0] in PUTTING_ACTIONS
+            let_go = putting and ("hand_free", ROBOT) in self.skills.robot_state()  # read only then
+            target = args[-1] if let_go else None
             for searched in _searchable(args):
                 self._search(searched, "recovery", around=target)
 
