@@ -107,6 +107,7 @@ class HalSkills:
         self._blocked_sides: dict[str, set[tuple[int, float]]] = {}  # where arm work got stuck, per object
         self._looked_from: dict[str, set[tuple[int, float]]] = {}  # sides looked from, per object
         self._offered_from: dict[str, set[tuple[int, float]]] = {}  # sides of a person held out to
+        self._failed_grasps: dict[str, set[str]] = {}  # grasp kinds tried in vain, per item
         self.focus: str | None = None  # the task's item, set by whoever runs the task
         self._handlers: dict[str, Callable[..., None]] = {
             "approach": self._approach,
@@ -355,17 +356,30 @@ class HalSkills:
         steps = max(1, int(np.ceil(np.linalg.norm(end - start) / self.config.slide_step)))
         return [start + f * (end - start) for f in np.linspace(0.0, 1.0, steps + 1)[1:]]
 
-    def _grasp_and_approach(self, g: ObjectGeometry, support: str) -> tuple[Pose, Pose]:
-        """A grasp of the extent `g` and a pose to come onto it from, both within reach: from
-        the side, half-way up, for raised objects taller than `side_grasp_height`; pitched from
-        the front for flat ones lying along the view on furniture and any under a shelf's board
-        (a straight arm over a table, or a vertical hand under a board, would hit it); else
-        from above."""
+    def _grasp_kinds(self, g: ObjectGeometry, support: str) -> tuple[str, ...]:
+        """The grasps that suit the extent `g`, best first: from the side, half-way up, for
+        raised objects taller than `side_grasp_height`; pitched from the front for flat ones
+        lying along the view on furniture and any under a shelf's board (a straight arm over a
+        table, or a vertical hand under a board, would hit it), then from above, under the
+        board as far as its room allows; else from above."""
         if self._upright(g):
-            return self._side_grasp(g)
+            return ("side",)
         if self._pitched(g, support):
-            return self._pitched_grasp(g)
-        return self._top_down_grasp(g)
+            return ("pitched", "top_down")
+        return ("top_down",)
+
+    def _grasp_kind(self, item: str, support: str) -> str:
+        """The best grasp of `item` not yet tried in vain, or the best again once all were."""
+        kinds = self._grasp_kinds(self._geometry(item), support)
+        failed = self._failed_grasps.setdefault(item, set())
+        if failed >= set(kinds):
+            failed.clear()
+        return next(k for k in kinds if k not in failed)
+
+    def _grasp_and_approach(self, g: ObjectGeometry, kind: str) -> tuple[Pose, Pose]:
+        """A grasp of `kind` of the extent `g` and a pose to come onto it from, both within reach."""
+        grasps = {"side": self._side_grasp, "pitched": self._pitched_grasp, "top_down": self._top_down_grasp}
+        return grasps[kind](g)
 
     def _pitched(self, g: ObjectGeometry, support: str) -> bool:
         """Grasped pitched from the front: lying on furniture, under a covering support or
@@ -384,16 +398,16 @@ class HalSkills:
         under = self.world.geometry(support) if type_of(support) != "floor" else None
         return under is not None and bool(under.high[2] > g.high[2] + self.config.overhang_clearance)
 
-    def _entry(self, g: ObjectGeometry, support: str, above: Pose) -> Pose | None:
+    def _entry(self, g: ObjectGeometry, support: str, above: Pose, kind: str) -> Pose | None:
         """Where the hand lines up before coming in along its approach axis: behind the side
         grasp's start on an open support; outside the support, level with the grasp's start,
-        for a pitched grasp or under a covering support; None for a grasp from above."""
+        for a pitched grasp or under a covering support; None for a grasp from above in the open."""
         covered = self._covered(g, support)
-        if self._upright(g) and not covered:
+        if kind == "side" and not covered:
             return Pose(above.position - self.config.side_entry_back * above.rotation[:, 2], above.quaternion)
-        if not (self._upright(g) or self._pitched(g, support)):
+        if kind == "top_down" and not covered:
             return None
-        back = -above.rotation[:2, 2] / max(1e-6, float(np.linalg.norm(above.rotation[:2, 2])))
+        back = -self._toward(g)
         distance = _way_out(self._geometry(support), above.position[:2], back, self.config.entry_margin)
         ahead = float((self._base_pose().position[:2] - above.position[:2]) @ back)  # from the base
         distance = min(distance, max(0.0, ahead - self.config.entry_min_reach))  # not over the base
@@ -495,28 +509,33 @@ class HalSkills:
     def _reach_and_close(self, item: str, support: str) -> None:
         """Reach the grasp and close the hand. A hand blocked on the way in draws back and
         tries once more after standing off the support again, level with the object (which
-        may have been pushed)."""
+        may have been pushed). A grasp blocked or closed on nothing is not the first tried
+        next time: the next best one is."""
         try:
-            above = self._reach(item, support)
+            above, kind = self._reach(item, support)
         except HardwareError:
             self._approach(support)
             try:
-                above = self._reach(item, support)
+                above, kind = self._reach(item, support)
             except HardwareError as exc:
                 raise SkillError(f"the hand was blocked reaching {item}: {exc}") from exc
         if not self.robot.arm.close_gripper().holding:
+            self._failed_grasps[item].add(kind)
             self._retreat(above)
             raise SkillError(f"the gripper closed on nothing at {item}")
 
-    def _reach(self, item: str, support: str) -> Pose:
-        """Bring the open hand onto the grasp of `item`; returns the pose it came in from.
-        Blocked on the way, it draws back there before raising the hardware error."""
+    def _reach(self, item: str, support: str) -> tuple[Pose, str]:
+        """Bring the open hand onto the grasp of `item`; returns the pose it came in from and
+        the kind of grasp.
+        Blocked on the way, it draws back there, notes the grasp as tried in vain and raises
+        the hardware error."""
+        kind = self._grasp_kind(item, support)
         grasp, above = self._within_reach(
-            lambda: self._grasp_and_approach(self._geometry(item), support), support)
+            lambda: self._grasp_and_approach(self._geometry(item), kind), support)
         g = self._geometry(item)
         self.robot.arm.open_gripper()
         try:
-            entry = self._entry(g, support, above)
+            entry = self._entry(g, support, above, kind)
             if entry is not None and self._reachable(entry):  # line up further out, then come in
                 self._move_grasp_to(entry)
                 self._slide_to(above)
@@ -526,9 +545,10 @@ class HalSkills:
                 self._move_grasp_to(above)
             self._slide_to(grasp)
         except HardwareError:
+            self._failed_grasps[item].add(kind)
             self._retreat(above)
             raise
-        return above
+        return above, kind
 
     def _retreat(self, pose: Pose) -> None:
         """Open the hand and draw it back to `pose`, as far as the arm gets."""

@@ -11,6 +11,7 @@ from vigil.hal.geometry import wrap_angle
 from vigil.hal.motions import look_at
 from vigil.hal.sim.ground_truth import ground_truth
 from vigil.hal.sim.objects import TOOLBOX_LID_HALF
+from vigil.hal.sim.staging import seed_with
 from vigil.monitor.loop import SkillError
 from vigil.monitor.planner import Step
 from vigil.monitor.skills import HalSkills
@@ -89,8 +90,6 @@ def test_actions_without_a_skill_or_a_location_fail_clearly(setup, monkeypatch):
 
 
 def test_a_tool_lying_in_the_shelf_is_picked_with_a_pitched_hand():
-    from vigil.hal.sim.staging import seed_with
-
     config = load_robot_config("backend/sim", {"sim.layout.distractors_max": 0})
     seed = seed_with(config.sim.layout, "hammer", ("shelf_0",), 0)
     robot = make_robot(load_robot_config("backend/sim", {"sim.seed": seed, "sim.layout.distractors_max": 0}))
@@ -101,7 +100,7 @@ def test_a_tool_lying_in_the_shelf_is_picked_with_a_pitched_hand():
         g = skills.world.geometry("hammer_0")
         assert not skills._upright(g) and skills._covered(g, "shelf_0")
         skills.execute(_step("approach", "shelf_0"))
-        grasp, before = skills._grasp_and_approach(g, "shelf_0")
+        grasp, before = skills._grasp_and_approach(g, skills._grasp_kind("hammer_0", "shelf_0"))
         approach = grasp.rotation[:, 2]
         assert approach[2] == pytest.approx(-np.sin(np.deg2rad(skills.config.pitched_grasp_deg)), abs=1e-6)
         assert abs(float(grasp.rotation[:, 1] @ g.axis)) < 1e-6  # closing across the handle
@@ -116,8 +115,6 @@ def test_a_tool_lying_in_the_shelf_is_picked_with_a_pitched_hand():
 
 @pytest.mark.parametrize("tool", ["hammer", "screwdriver"])
 def test_a_tool_from_the_table_is_dropped_into_the_open_toolbox_where_the_camera_sees_it(tool):
-    from vigil.hal.sim.staging import seed_with
-
     layout = {"sim.layout.distractors_max": 0, "sim.layout.toolbox_lid_open": True}
     seed = seed_with(load_robot_config("backend/sim", layout).sim.layout, tool, ("table_0",), 0)
     robot = make_robot(load_robot_config("backend/sim", {**layout, "sim.seed": seed})).connect()
@@ -199,3 +196,37 @@ def test_looking_from_another_side_goes_to_a_side_not_looked_from_and_fails_when
     monkeypatch.setattr(skills.navigator, "stand_off", lambda *args, **kwargs: None)  # stays put
     with pytest.raises(SkillError, match="no other side of table_0"):
         skills.look_from_another_side("table_0")
+
+
+class RaisedGeometry(GroundTruthGeometry):
+    """Ground truth with one object remembered `lift` higher than it lies: a grasp there
+    closes on air (stands in for a localisation error)."""
+
+    def __init__(self, world, name: str, lift: float) -> None:
+        super().__init__(world)
+        self.name, self.lift = name, lift
+
+    def geometry(self, name: str) -> ObjectGeometry | None:
+        g = super().geometry(name)
+        return g.shifted(np.array([0.0, 0.0, self.lift])) if name == self.name and self.lift else g
+
+
+def test_a_grasp_that_closed_on_nothing_gives_way_to_the_next_kind_next_time():
+    config = load_robot_config("backend/sim", {"sim.layout.distractors_max": 0})
+    seed = seed_with(config.sim.layout, "hammer", ("shelf_0",), 0)
+    robot = make_robot(load_robot_config("backend/sim", {"sim.seed": seed, "sim.layout.distractors_max": 0}))
+    robot.connect()
+    try:
+        world = RaisedGeometry(robot.world, "hammer_0", 0.08)
+        skills = HalSkills(robot, world)
+        skills.focus = "hammer_0"
+        skills.execute(_step("approach", "shelf_0"))
+        kinds = []
+        for _ in range(2):
+            kinds.append(skills._grasp_kind("hammer_0", "shelf_0"))
+            with pytest.raises(SkillError, match="closed on nothing"):
+                skills.execute(_step("grasp_start", "hammer_0", "shelf_0"))
+        assert kinds == ["pitched", "top_down"]  # under the board: pitched first, then from above
+        assert ("holding", "robot", "hammer_0") not in ground_truth(robot.world).relations
+    finally:
+        robot.close()
