@@ -47,7 +47,10 @@ class WorldModelConfig:
     lid_view_height: float = 0.35  # m above the toolbox's bottom that must be in view to see its lid shut
     lid_view_bottom: float = 0.1  # m; a toolbox extent starting higher is a view of its top part only
     floor_inference_height: float = 0.3  # m; a free object lower than this lies on the floor
-    at_hand_distance: float = 0.05  # m from the grasp point to a felt object's extent
+    at_hand_distance: float = 0.05  # m from the grasp point to a view of the held object in the hand
+    # m from the grasp point to the extent of an item the hand feels, at most: the hand hides the
+    # part it holds, and a view of a long object held off its middle shows its far end only
+    felt_distance: float = 0.2
     merge_margin: float = 0.3  # m; views of still furniture this close together are parts of one extent
     # kinds so large that a near view often shows a part (a person's legs, not the arm held out):
     # a view of them cut by the frame's border and inside the known extent (within
@@ -241,10 +244,10 @@ class PerceivedWorld:
         return measured <= 0 or measured >= depth - self.config.occlusion_margin
 
     def _at_hand(self, gripper: np.ndarray) -> list[str]:
-        """The item whose extent comes nearest the grasp point, within `at_hand_distance` (a
-        long object's centre may lie far from where it is held)."""
+        """The item whose extent comes nearest the grasp point, within `felt_distance` (a long
+        object's centre may lie far from where it is held)."""
         near = sorted((_distance(gripper, g), n) for n, g in self.memory.items() if kind_of(n) == "item")
-        return [n for d, n in near[:1] if d <= self.config.at_hand_distance]
+        return [n for d, n in near[:1] if d <= self.config.felt_distance]
 
     def _on_floor_by_elimination(self, held_by_robot: set[str], atoms: set[Atom]) -> set[Atom]:
         """An object low in the room that rests on nothing perceived lies on the floor (its

@@ -106,6 +106,19 @@ def test_what_the_hand_feels_is_the_item_whose_extent_reaches_it(fresh_scene, mo
     assert not any(a[0] == "holding" for a in world.atoms(frame, grip))
 
 
+def test_a_felt_item_seen_by_its_far_end_only_is_held_a_farther_one_is_not(fresh_scene, monkeypatch):
+    robot, world = fresh_scene
+    grip = world._gripper_point()
+    far_end = ObjectGeometry(grip + [0.1, 0.15, 0.0], grip + [0.09, 0.14, -0.005], grip + [0.13, 0.2, 0.005])
+    frame = robot.camera.read()
+    monkeypatch.setattr(robot.arm, "gripper_state", lambda: GripperState(0.06, True, True))
+    world.memory = {"spanner_0": far_end, "cup_0": far_end.shifted(np.array([0.0, 0.15, 0.0]))}
+    atoms = world.atoms(frame, grip)
+    assert ("holding", ROBOT, "spanner_0") in atoms and ("holding", ROBOT, "cup_0") not in atoms
+    world.memory = {"cup_0": far_end.shifted(np.array([0.0, 0.15, 0.0]))}  # 0.3 m off: not what it holds
+    assert not any(a[0] == "holding" for a in world.atoms(frame, grip))
+
+
 def test_a_held_item_stays_held_and_at_the_hand_whatever_a_view_makes_of_it(fresh_scene, monkeypatch):
     from types import SimpleNamespace
 
