@@ -172,10 +172,10 @@ class HalSkills:
         stands now), facing it; look into a container from `container_view_distance`."""
         g = self._geometry(name)
         looked = self._looked_from.setdefault(name, set())
-        looked.add(self.navigator.side_of(g.low, g.high))
+        looked.add(self._side_of(name))
         try:
             self.navigator.stand_off(g.low, g.high, None, avoid=frozenset(looked))
-            side = self.navigator.side_of(g.low, g.high)
+            side = self._side_of(name)
             if side in looked:
                 raise SkillError(f"no other side of {name} to look from: the others are blocked")
             looked.add(side)
@@ -199,6 +199,11 @@ class HalSkills:
         if geometry is None:
             raise SkillError(f"{name} has not been located: search for it first")
         return geometry
+
+    def _side_of(self, name: str) -> tuple[int, float]:
+        """The side (axis, sign) of located `name`'s extent the base stands at."""
+        g = self._geometry(name)
+        return self.navigator.side_of(g.low, g.high)
 
     def _base_pose(self) -> Pose:
         return self.robot.base.odometry().pose()
@@ -628,8 +633,7 @@ class HalSkills:
     def _hover_over(self, item: str, support: str) -> None:
         """Hold the object over where it is let go, first moving to another side of `support`
         when work from this one was blocked before (an open lid in the way)."""
-        g = self._geometry(support)
-        if self.navigator.side_of(g.low, g.high) in self._blocked_sides.get(support, ()):
+        if self._side_of(support) in self._blocked_sides.get(support, ()):
             self._approach(support)
         with self._noting_blocked_side(support):
             self._face(self._release_pose(item, support).position[:2])  # it may lie to the side
@@ -663,9 +667,8 @@ class HalSkills:
         try:
             yield
         except HardwareError:
-            g = self.world.geometry(name)
-            if g is not None:
-                self._blocked_sides.setdefault(name, set()).add(self.navigator.side_of(g.low, g.high))
+            if self.world.geometry(name) is not None:
+                self._blocked_sides.setdefault(name, set()).add(self._side_of(name))
             raise
 
     def _offer(self, item: str, person: str) -> None:
@@ -673,8 +676,7 @@ class HalSkills:
         The side of the person it is held out from is remembered: approached again (the person
         did not take it), the robot goes to another side."""
         offer = self._within_reach(lambda: self._offer_pose(person), person)
-        g = self._geometry(person)
-        self._offered_from.setdefault(person, set()).add(self.navigator.side_of(g.low, g.high))
+        self._offered_from.setdefault(person, set()).add(self._side_of(person))
         self._move_grasp_to(offer)
 
     def _offer_pose(self, person: str) -> Pose:
