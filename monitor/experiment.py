@@ -7,7 +7,7 @@ from __future__ import annotations
 import json
 import multiprocessing
 from collections import Counter, defaultdict
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -90,22 +90,22 @@ def run_protocol(base: RunConfig, runs: int, results_path: Path, workers: int = 
     events_dir = results_path.with_suffix("")
     events_dir.mkdir(parents=True, exist_ok=True)
     pending = [(base, t, events_dir) for t in trials(runs) if t.key not in keys]
-    if workers > 1:
-        context = multiprocessing.get_context("spawn")  # SAPIEN's renderer does not survive fork
-        with context.Pool(workers) as pool:
-            rows = pool.imap_unordered(_run_trial_args, pending)
-            for row in rows:
-                done.append({**row, "commit": commit})
-                write_json_atomic(results_path, done)
-                if progress:
-                    progress(row)
-        return done
-    for args in pending:
-        done.append({**run_trial(*args), "commit": commit})
+    for row in _finished(pending, workers):
+        done.append({**row, "commit": commit})
         write_json_atomic(results_path, done)
         if progress:
             progress(done[-1])
     return done
+
+
+def _finished(pending: list[tuple[RunConfig, Trial, Path]], workers: int) -> Iterator[dict[str, Any]]:
+    """The summaries of the pending trials, as they finish, on `workers` processes."""
+    if workers == 1:
+        yield from map(_run_trial_args, pending)
+        return
+    context = multiprocessing.get_context("spawn")  # SAPIEN's renderer does not survive fork
+    with context.Pool(workers) as pool:
+        yield from pool.imap_unordered(_run_trial_args, pending)
 
 
 def statistics(rows: list[dict[str, Any]]) -> dict[str, Any]:
