@@ -32,6 +32,9 @@ class WorldModel(Protocol):
     def geometry(self, name: str) -> ObjectGeometry | None:
         """Where `name` was last perceived (world frame), or None."""
 
+    def forget(self, name: str) -> None:
+        """Drop where `name` was perceived: the hand found it is not there."""
+
 
 @dataclass(frozen=True)
 class SkillConfig:
@@ -515,7 +518,8 @@ class HalSkills:
         """Reach the grasp and close the hand. A hand blocked on the way in draws back and
         tries once more after standing off the support again, level with the object (which
         may have been pushed). A grasp blocked or closed on nothing is not the first tried
-        next time: the next best one is."""
+        next time: the next best one is; closed on nothing, the item is forgotten where it
+        was believed to lie."""
         try:
             above, kind = self._reach(item, support)
         except HardwareError:
@@ -527,6 +531,7 @@ class HalSkills:
         if not self.robot.arm.close_gripper().holding:
             self._failed_grasps[item].add(kind)
             self._retreat(above)
+            self.world.forget(item)  # to be looked for again, not grasped at the same spot
             raise SkillError(f"the gripper closed on nothing at {item}")
 
     def _reach(self, item: str, support: str) -> tuple[Pose, str]:

@@ -98,6 +98,10 @@ class PerceivedWorld:
         self._follow_hand()
         return self.memory.get(name)
 
+    def forget(self, name: str) -> None:
+        """Drop `name` from the memory (the hand closed where it was believed to be)."""
+        self.memory.pop(name, None)
+
     # -- what the monitor asks -----------------------------------------------------------------
     def perceive(self, attend: tuple[str, ...] = ()) -> frozenset[Atom]:
         """Look at `attend` (object names, ROBOT for the hand), perceive a batch, update the

@@ -25,6 +25,10 @@ class GroundTruthGeometry:
 
     def __init__(self, world) -> None:
         self.world = world
+        self.forgotten: list[str] = []  # what the skills asked to forget (the truth stays known)
+
+    def forget(self, name: str) -> None:
+        self.forgotten.append(name)
 
     def geometry(self, name: str) -> ObjectGeometry | None:
         obj = self.world.get(name)
@@ -227,6 +231,7 @@ def test_a_grasp_that_closed_on_nothing_gives_way_to_the_next_kind_next_time():
             with pytest.raises(SkillError, match="closed on nothing"):
                 skills.execute(_step("grasp_start", "hammer_0", "shelf_0"))
         assert kinds == ["pitched", "top_down"]  # under the board: pitched first, then from above
+        assert world.forgotten == ["hammer_0", "hammer_0"]  # to be searched for again each time
         assert ("holding", "robot", "hammer_0") not in ground_truth(robot.world).relations
     finally:
         robot.close()

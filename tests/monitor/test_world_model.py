@@ -209,3 +209,14 @@ def test_a_near_view_of_part_of_a_person_keeps_their_extent_a_whole_or_other_one
     assert np.allclose(see(walked, cut).low, walked.low)  # a part seen elsewhere: they walked off
     stepped = legs.shifted(np.array([0.0, 0.15, 0.0]))
     assert np.allclose(see(stepped, cut).high, stepped.high)  # a part beyond the extent: they stepped
+
+
+def test_a_forgotten_item_is_no_longer_found_until_seen_again(fresh_scene):
+    robot, world = fresh_scene
+    grip = world._gripper_point()
+    world.memory = {ITEM: ObjectGeometry(grip + 1.0, grip + 0.95, grip + 1.05)}
+    frame = robot.camera.read()
+    assert ("found", ROBOT, ITEM) in world.atoms(frame, grip)
+    world.forget(ITEM)
+    world.forget(ITEM)  # forgetting twice is no error
+    assert ("found", ROBOT, ITEM) not in world.atoms(frame, grip)
