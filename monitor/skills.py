@@ -516,17 +516,19 @@ class HalSkills:
 
     def _reach_and_close(self, item: str, support: str) -> None:
         """Reach the grasp and close the hand. A hand blocked on the way in draws back and
-        tries once more after standing off the support again, level with the object (which
-        may have been pushed). A grasp blocked or closed on nothing is not the first tried
-        next time: the next best one is; closed on nothing, the item is forgotten where it
-        was believed to lie."""
+        tries the same grasp once more after standing off the support again, level with the
+        object (which may have been pushed). A grasp blocked twice or closed on nothing is
+        not the first tried next time: the next best one is; closed on nothing, the item is
+        forgotten where it was believed to lie."""
+        kind = self._grasp_kind(item, support)
         try:
-            above, kind = self._reach(item, support)
+            above = self._reach(item, support, kind)
         except HardwareError:
             self._approach(support)
             try:
-                above, kind = self._reach(item, support)
+                above = self._reach(item, support, kind)
             except HardwareError as exc:
+                self._failed_grasps[item].add(kind)
                 raise SkillError(f"the hand was blocked reaching {item}: {exc}") from exc
         if not self.robot.arm.close_gripper().holding:
             self._failed_grasps[item].add(kind)
@@ -534,12 +536,9 @@ class HalSkills:
             self.world.forget(item)  # to be looked for again, not grasped at the same spot
             raise SkillError(f"the gripper closed on nothing at {item}")
 
-    def _reach(self, item: str, support: str) -> tuple[Pose, str]:
-        """Bring the open hand onto the grasp of `item`; returns the pose it came in from and
-        the kind of grasp.
-        Blocked on the way, it draws back there, notes the grasp as tried in vain and raises
-        the hardware error."""
-        kind = self._grasp_kind(item, support)
+    def _reach(self, item: str, support: str, kind: str) -> Pose:
+        """Bring the open hand onto the grasp of `kind` of `item`; returns the pose it came in
+        from. Blocked on the way, it draws back there before raising the hardware error."""
         grasp, above = self._within_reach(
             lambda: self._grasp_and_approach(self._geometry(item), kind), support)
         g = self._geometry(item)
@@ -555,10 +554,9 @@ class HalSkills:
                 self._move_grasp_to(above)
             self._slide_to(grasp)
         except HardwareError:
-            self._failed_grasps[item].add(kind)
             self._retreat(above)
             raise
-        return above, kind
+        return above
 
     def _retreat(self, pose: Pose) -> None:
         """Open the hand and draw it back to `pose`, as far as the arm gets."""

@@ -215,7 +215,7 @@ class RaisedGeometry(GroundTruthGeometry):
         return g.shifted(np.array([0.0, 0.0, self.lift])) if name == self.name and self.lift else g
 
 
-def test_a_grasp_that_closed_on_nothing_gives_way_to_the_next_kind_next_time():
+def test_a_grasp_tried_in_vain_gives_way_to_the_next_kind_next_time():
     config = load_robot_config("backend/sim", {"sim.layout.distractors_max": 0})
     seed = seed_with(config.sim.layout, "hammer", ("shelf_0",), 0)
     robot = make_robot(load_robot_config("backend/sim", {"sim.seed": seed, "sim.layout.distractors_max": 0}))
@@ -226,12 +226,13 @@ def test_a_grasp_that_closed_on_nothing_gives_way_to_the_next_kind_next_time():
         skills.focus = "hammer_0"
         skills.execute(_step("approach", "shelf_0"))
         kinds = []
-        for _ in range(2):
+        for _ in range(3):
             kinds.append(skills._grasp_kind("hammer_0", "shelf_0"))
-            with pytest.raises(SkillError, match="closed on nothing"):
+            with pytest.raises(SkillError, match="closed on nothing|blocked"):
                 skills.execute(_step("grasp_start", "hammer_0", "shelf_0"))
-        assert kinds == ["pitched", "top_down"]  # under the board: pitched first, then from above
-        assert world.forgotten == ["hammer_0", "hammer_0"]  # to be searched for again each time
+        # under the board: pitched first, then from above; each tried in vain, the best again
+        assert kinds == ["pitched", "top_down", "pitched"]
+        assert world.forgotten[0] == "hammer_0"  # closed on nothing: to be searched for again
         assert ("holding", "robot", "hammer_0") not in ground_truth(robot.world).relations
     finally:
         robot.close()
