@@ -93,28 +93,33 @@ def test_actions_without_a_skill_or_a_location_fail_clearly(setup, monkeypatch):
         skills.execute(_step("approach", "brush_0"))
 
 
-def test_a_tool_lying_in_the_shelf_is_picked_with_a_pitched_hand():
+@pytest.fixture
+def hammer_on_the_shelf():
+    """A robot in a world with a hammer lying on a shelf's board, and no distractors."""
     config = load_robot_config("backend/sim", {"sim.layout.distractors_max": 0})
     seed = seed_with(config.sim.layout, "hammer", ("shelf_0",), 0)
     robot = make_robot(load_robot_config("backend/sim", {"sim.seed": seed, "sim.layout.distractors_max": 0}))
     robot.connect()
-    try:
-        skills = HalSkills(robot, GroundTruthGeometry(robot.world))
-        skills.focus = "hammer_0"
-        g = skills.world.geometry("hammer_0")
-        assert not skills._upright(g) and skills._covered(g, "shelf_0")
-        skills.execute(_step("approach", "shelf_0"))
-        grasp, before = skills._grasp_and_approach(g, skills._grasp_kind("hammer_0", "shelf_0"))
-        approach = grasp.rotation[:, 2]
-        assert approach[2] == pytest.approx(-np.sin(np.deg2rad(skills.config.pitched_grasp_deg)), abs=1e-6)
-        assert abs(float(grasp.rotation[:, 1] @ g.axis)) < 1e-6  # closing across the handle
-        tips = grasp.position + skills.config.finger_reach * approach
-        assert tips[2] >= g.low[2]  # the fingertips stay above the board
-        for name in ("open_hand", "grasp_start", "grasp_end"):
-            skills.execute(_step(name, *(("hammer_0", "shelf_0") if name != "open_hand" else ())))
-        assert ("holding", "robot", "hammer_0") in ground_truth(robot.world).relations
-    finally:
-        robot.close()
+    yield robot
+    robot.close()
+
+
+def test_a_tool_lying_in_the_shelf_is_picked_with_a_pitched_hand(hammer_on_the_shelf):
+    robot = hammer_on_the_shelf
+    skills = HalSkills(robot, GroundTruthGeometry(robot.world))
+    skills.focus = "hammer_0"
+    g = skills.world.geometry("hammer_0")
+    assert not skills._upright(g) and skills._covered(g, "shelf_0")
+    skills.execute(_step("approach", "shelf_0"))
+    grasp, before = skills._grasp_and_approach(g, skills._grasp_kind("hammer_0", "shelf_0"))
+    approach = grasp.rotation[:, 2]
+    assert approach[2] == pytest.approx(-np.sin(np.deg2rad(skills.config.pitched_grasp_deg)), abs=1e-6)
+    assert abs(float(grasp.rotation[:, 1] @ g.axis)) < 1e-6  # closing across the handle
+    tips = grasp.position + skills.config.finger_reach * approach
+    assert tips[2] >= g.low[2]  # the fingertips stay above the board
+    for name in ("open_hand", "grasp_start", "grasp_end"):
+        skills.execute(_step(name, *(("hammer_0", "shelf_0") if name != "open_hand" else ())))
+    assert ("holding", "robot", "hammer_0") in ground_truth(robot.world).relations
 
 
 @pytest.mark.parametrize("tool", ["hammer", "screwdriver"])
@@ -215,24 +220,18 @@ class RaisedGeometry(GroundTruthGeometry):
         return g.shifted(np.array([0.0, 0.0, self.lift])) if name == self.name and self.lift else g
 
 
-def test_a_grasp_tried_in_vain_gives_way_to_the_next_kind_next_time():
-    config = load_robot_config("backend/sim", {"sim.layout.distractors_max": 0})
-    seed = seed_with(config.sim.layout, "hammer", ("shelf_0",), 0)
-    robot = make_robot(load_robot_config("backend/sim", {"sim.seed": seed, "sim.layout.distractors_max": 0}))
-    robot.connect()
-    try:
-        world = RaisedGeometry(robot.world, "hammer_0", 0.08)
-        skills = HalSkills(robot, world)
-        skills.focus = "hammer_0"
-        skills.execute(_step("approach", "shelf_0"))
-        kinds = []
-        for _ in range(3):
-            kinds.append(skills._grasp_kind("hammer_0", "shelf_0"))
-            with pytest.raises(SkillError, match="closed on nothing|blocked"):
-                skills.execute(_step("grasp_start", "hammer_0", "shelf_0"))
-        # under the board: pitched first, then from above; each tried in vain, the best again
-        assert kinds == ["pitched", "top_down", "pitched"]
-        assert world.forgotten[0] == "hammer_0"  # closed on nothing: to be searched for again
-        assert ("holding", "robot", "hammer_0") not in ground_truth(robot.world).relations
-    finally:
-        robot.close()
+def test_a_grasp_tried_in_vain_gives_way_to_the_next_kind_next_time(hammer_on_the_shelf):
+    robot = hammer_on_the_shelf
+    world = RaisedGeometry(robot.world, "hammer_0", 0.08)
+    skills = HalSkills(robot, world)
+    skills.focus = "hammer_0"
+    skills.execute(_step("approach", "shelf_0"))
+    kinds = []
+    for _ in range(3):
+        kinds.append(skills._grasp_kind("hammer_0", "shelf_0"))
+        with pytest.raises(SkillError, match="closed on nothing|blocked"):
+            skills.execute(_step("grasp_start", "hammer_0", "shelf_0"))
+    # under the board: pitched first, then from above; each tried in vain, the best again
+    assert kinds == ["pitched", "top_down", "pitched"]
+    assert world.forgotten[0] == "hammer_0"  # closed on nothing: to be searched for again
+    assert ("holding", "robot", "hammer_0") not in ground_truth(robot.world).relations
