@@ -35,6 +35,7 @@ class NavigationConfig:
     stall_time: float = 3.0  # s without progress after which a motion counts as blocked
     stall_progress: float = 0.02  # m or rad that count as progress
     blocked_arrival: float = 0.1  # m; a base blocked this near its stand-off point counts as there
+    round_clearance: float = 0.1  # m kept between the turning base and the extent it goes round
 
     def __post_init__(self) -> None:
         check(self.speed > 0 and self.turn_rate > 0, "speed and turn_rate must be > 0")
@@ -149,20 +150,24 @@ class Navigator:
         error = HardwareError("base", "no side of the object leaves room to stand")
         for goal, axis, sign in self._standing_points(faces, focus_xy, low, high, standoff):
             try:
-                self._stand_at(goal, axis, sign)
+                self._stand_at(goal, axis, sign, (low, high))
                 return
             except DeviceTimeoutError as blocked:  # someone or something stands there: try the next face
                 error = blocked
         raise error
 
-    def _stand_at(self, goal: np.ndarray, axis: int, sign: float) -> None:
-        """Drive to `goal`, coming in square to the face from the room's side of it, and face it."""
+    def _stand_at(self, goal: np.ndarray, axis: int, sign: float,
+                  extent: tuple[np.ndarray, np.ndarray] | None = None) -> None:
+        """Drive to `goal`, coming in square to the face from the room's side of it, and face it;
+        the way there goes round `extent` (low, high), the object approached, when it is between."""
         o = self.robot.base.odometry()
         entry = goal.copy()
         entry[axis] += sign * self.config.entry_distance
         if sign * ((o.x, o.y)[axis] - entry[axis]) < 0:  # the robot is nearer the face than the entry point
             with contextlib.suppress(DeviceTimeoutError):  # something stands there: go straight for the goal
-                self.drive_to(float(entry[0]), float(entry[1]))
+                way = self.way_round(np.array([o.x, o.y]), entry[:2], *extent) if extent else []
+                for point in [*way, entry]:
+                    self.drive_to(float(point[0]), float(point[1]))
         try:
             self.drive_to(float(goal[0]), float(goal[1]))
         except DeviceTimeoutError:
@@ -193,6 +198,30 @@ class Navigator:
             points.append((inside[axis] != goal[axis], goal, axis, sign))
         return [(goal, axis, sign) for _, goal, axis, sign in sorted(points, key=lambda p: p[0])]
 
+    def way_round(self, start: np.ndarray, end: np.ndarray,
+                  low: np.ndarray, high: np.ndarray) -> list[np.ndarray]:
+        """Waypoints from `start` to `end` (x, y) that keep the base clear of the extent (low,
+        high): none when the straight way is clear, else corners of the extent widened for the
+        turning base, on the shorter way round that stays in the room (none when neither does)."""
+        c = self.config
+        body = np.asarray(low[:2]) - c.base_half_length, np.asarray(high[:2]) + c.base_half_length
+        if not _crosses(start, end, *body):
+            return []
+        widen = c.base_radius + c.round_clearance
+        lo, hi = np.asarray(low[:2]) - widen, np.asarray(high[:2]) + widen
+        ring = [np.array(p) for p in ((lo[0], lo[1]), (hi[0], lo[1]), (hi[0], hi[1]), (lo[0], hi[1]))]
+        ways = []
+        for first in range(4):
+            for turn in (1, -1):
+                for stop in range(1, 4):
+                    way = [ring[(first + turn * k) % 4] for k in range(stop)]
+                    legs = list(zip([start, *way], [*way, end], strict=True))
+                    if not any(_crosses(a, b, *body) for a, b in legs):
+                        ways.append((sum(float(np.linalg.norm(b - a)) for a, b in legs), way))
+                        break
+        ways = [(length, way) for length, way in ways if all(np.allclose(self.in_room(p), p) for p in way)]
+        return min(ways, key=lambda w: w[0])[1] if ways else []
+
     def side_of(self, low: np.ndarray, high: np.ndarray) -> tuple[int, float]:
         """The side (axis, sign) of the extent (low, high) the base stands at."""
         o = self.robot.base.odometry()
@@ -211,3 +240,17 @@ class Navigator:
     def back_off(self, distance: float) -> None:
         speed = self.config.speed / 2
         self.robot.base.drive(-speed, 0.0, distance / speed)
+
+
+def _crosses(start: np.ndarray, end: np.ndarray, low: np.ndarray, high: np.ndarray) -> bool:
+    """The segment from `start` to `end` (x, y) passes through the open box (low, high)."""
+    t0, t1 = 0.0, 1.0
+    d = np.asarray(end, dtype=np.float64) - start
+    for axis in (0, 1):
+        if abs(d[axis]) < 1e-12:
+            if not low[axis] < start[axis] < high[axis]:
+                return False
+            continue
+        a, b = sorted(((low[axis] - start[axis]) / d[axis], (high[axis] - start[axis]) / d[axis]))
+        t0, t1 = max(t0, a), min(t1, b)
+    return t0 < t1

@@ -40,7 +40,7 @@ def test_a_blocked_side_gives_way_to_the_next_and_all_blocked_raises(monkeypatch
     nav = navigator()
     tried = []
 
-    def blocked_first(goal, axis, sign):
+    def blocked_first(goal, axis, sign, extent):
         tried.append((axis, sign))
         if len(tried) == 1:
             raise DeviceTimeoutError("base", "blocked on the way: position not reached")
@@ -49,9 +49,25 @@ def test_a_blocked_side_gives_way_to_the_next_and_all_blocked_raises(monkeypatch
     nav.stand_off(np.array([1.0, 1.0, 0.0]), np.array([1.2, 1.3, 0.1]))
     assert len(tried) == 2 and tried[0] != tried[1]
 
-    def always_blocked(goal, axis, sign):
+    def always_blocked(goal, axis, sign, extent):
         raise DeviceTimeoutError("base", "blocked on the way: position not reached")
 
     monkeypatch.setattr(nav, "_stand_at", always_blocked)
     with pytest.raises(DeviceTimeoutError, match="blocked"):
         nav.stand_off(np.array([1.0, 1.0, 0.0]), np.array([1.2, 1.3, 0.1]))
+
+
+def test_the_way_to_the_far_side_of_an_object_goes_round_it_the_shorter_way():
+    nav, c = navigator(), NavigationConfig()
+    low, high = np.array([1.7, -0.23, 0.0]), np.array([2.0, 0.23, 0.44])  # a toolbox
+    start, end = np.array([1.4, 0.0]), np.array([2.9 - 0.6, -0.1])  # from its -x side to beyond its +x side
+    way = nav.way_round(start, end, low, high)
+    widened = c.base_radius + c.round_clearance
+    assert len(way) == 2 and all(p[1] == pytest.approx(low[1] - widened) for p in way)  # round the -y corners
+    assert nav.way_round(start, np.array([1.4, 1.0]), low, high) == []  # nothing between: straight
+
+
+def test_no_way_round_an_object_whose_both_sides_touch_the_walls():
+    nav = navigator()
+    low, high = np.array([-0.3, -3.0, 0.0]), np.array([0.3, 3.0, 0.5])  # a wall-to-wall barrier
+    assert nav.way_round(np.array([-1.0, 0.0]), np.array([1.0, 0.0]), low, high) == []
