@@ -15,8 +15,8 @@ from vigil.envs.actions import SearchAction, apply_search_action
 from vigil.envs.config import ActionSteps
 from vigil.hal import HardwareError, Pose, Robot
 from vigil.hal.errors import DeviceTimeoutError, UnreachablePoseError
-from vigil.hal.motions import pitched_grasp_pose, side_grasp_pose, top_down_grasp_pose
-from vigil.perception.localisation import ObjectGeometry
+from vigil.hal.motions import look_at, pitched_grasp_pose, side_grasp_pose, top_down_grasp_pose
+from vigil.perception.localisation import ObjectGeometry, in_sight
 
 from .library import kind_of, type_of
 from .loop import SkillError
@@ -80,6 +80,15 @@ class SkillConfig:
     # m from the base's centre to a container's middle, at least, when checking what was let go in
     # it: nearer, its bottom lies below the camera's view; much further, the near wall hides it
     container_view_distance: float = 0.45
+    # looking into a container: points over its bottom, `interior_inset` m inside its extent on an
+    # `interior_grid` square grid; seeing fewer than `interior_seen_fraction` of those in view (not
+    # within `interior_border` pixels of the frame's edge, nor hidden by anything more than
+    # `interior_occlusion` m nearer) means something stands between, e.g. a lid opened towards the robot
+    interior_inset: float = 0.05
+    interior_grid: int = 4
+    interior_seen_fraction: float = 0.5
+    interior_border: int = 5
+    interior_occlusion: float = 0.05
     handover_height: float = 1.05  # m, the person's hand
     handover_reach: float = 0.55  # m from the base's centre towards the person, at most
     handover_clearance: float = 0.05  # m kept between the offered object and the person's extent
@@ -649,6 +658,11 @@ class HalSkills:
         self._slide_to(self._above(self._current_grasp(), self.config.approach_height))
         if kind_of(support) == "container":
             self._stand_back_to_look_inside(support)
+            if self._interior_hidden(support):  # the lid stands here: work and look from another side
+                self._blocked_sides.setdefault(support, set()).add(self._side_of(support))
+                self._looked_from.pop(support, None)  # what is inside changed: every side is worth a look
+                with contextlib.suppress(SkillError):  # what was let go is in; a view of it is recovery's
+                    self.look_from_another_side(support)
 
     def _stand_back_to_look_inside(self, container: str) -> None:
         """Back off to `container_view_distance` and fold the empty arm out of the view, so that
@@ -663,6 +677,19 @@ class HalSkills:
         with contextlib.suppress(DeviceTimeoutError):
             self._lower_arm()
             self.robot.arm.move_joints(self.config.clear_view_joints)
+
+    def _interior_hidden(self, container: str) -> bool:
+        """From where the robot stands, too little of the container's bottom in view is seen."""
+        g, c = self._geometry(container), self.config
+        low, high = g.low[:2] + c.interior_inset, g.high[:2] - c.interior_inset
+        xs, ys = (np.linspace(low[i], high[i], c.interior_grid) for i in (0, 1))
+        points = np.array([(x, y, g.low[2]) for x in xs for y in ys])
+        with contextlib.suppress(DeviceTimeoutError):
+            look_at(self.robot, points.mean(axis=0))
+        frame = self.robot.camera.read()
+        sight = [in_sight(frame, p, c.interior_border, c.interior_occlusion) for p in points]
+        in_view = [seen for seen in sight if seen is not None]
+        return bool(in_view) and sum(in_view) < c.interior_seen_fraction * len(in_view)
 
     @contextlib.contextmanager
     def _noting_blocked_side(self, name: str):

@@ -20,7 +20,7 @@ from vigil.hal import Robot
 from vigil.hal.errors import DeviceTimeoutError
 from vigil.hal.motions import look_at
 from vigil.hal.types import Frame
-from vigil.perception.localisation import ObjectGeometry, has_depth
+from vigil.perception.localisation import ObjectGeometry, has_depth, in_sight
 from vigil.perception.pipeline import PerceivedObject, PerceivedScene, Perception
 from vigil.perception.relations import FLOOR, RelationScene, SceneObject, Viewpoint, gap
 from vigil.perception.state import perceived_state
@@ -239,13 +239,7 @@ class PerceivedWorld:
 
     def _should_see(self, point: np.ndarray, frame: Frame) -> bool:
         """`point` lies in view and nothing nearer hides it."""
-        (u, v), depth = frame.project(point)
-        h, w = frame.depth.shape
-        m = self.config.visible_margin
-        if depth <= 0 or not (m <= u < w - m and m <= v < h - m):
-            return False
-        measured = float(frame.depth[int(v), int(u)])
-        return measured <= 0 or measured >= depth - self.config.occlusion_margin
+        return in_sight(frame, point, self.config.visible_margin, self.config.occlusion_margin) is True
 
     def _at_hand(self, gripper: np.ndarray) -> list[str]:
         """The item whose extent comes nearest the grasp point, within `felt_distance` (a long

@@ -87,6 +87,18 @@ def has_depth(frame: Frame) -> bool:
     return frame.depth is not None and bool(np.any(frame.depth > 0))
 
 
+def in_sight(frame: Frame, point: np.ndarray, border: int, occlusion: float) -> bool | None:
+    """Whether nothing more than `occlusion` (m) nearer hides the world `point` from the camera
+    (a pixel without depth hides nothing); None when it lies out of view or within `border`
+    pixels of the frame's edge."""
+    (u, v), depth = frame.project(np.asarray(point, dtype=np.float64))
+    h, w = frame.depth.shape
+    if depth <= 0 or not (border <= u < w - border and border <= v < h - border):
+        return None
+    measured = float(frame.depth[int(v), int(u)])
+    return bool(measured <= 0 or measured >= depth - occlusion)
+
+
 def require_depth(frame: Frame) -> None:
     """Raise a clear error for a frame that cannot be localised."""
     depth = frame.depth

@@ -235,3 +235,23 @@ def test_a_grasp_tried_in_vain_gives_way_to_the_next_kind_next_time(hammer_on_th
     assert kinds == ["pitched", "top_down", "pitched"]
     assert world.forgotten[0] == "hammer_0"  # closed on nothing: to be searched for again
     assert ("holding", "robot", "hammer_0") not in ground_truth(robot.world).relations
+
+
+def test_a_lid_pushed_back_over_the_toolbox_hides_its_bottom_from_the_hinge_side_not_the_front():
+    robot = make_robot(load_robot_config(
+        "backend/sim", {"sim.layout.toolbox_lid_open": True, "sim.layout.distractors_max": 0})).connect()
+    try:
+        skills = HalSkills(robot, GroundTruthGeometry(robot.world))
+        robot.world.set_lid(1.5)  # short of upright: where an arm reaching over it leaves it
+        box = robot.world.get("toolbox_0").pose
+        back = box.rotation[:2, 1]  # the hinge runs along the lid's back edge, local +y
+        robot.arm.move_joints(skills.config.clear_view_joints)
+        seen_from = {}
+        for side, sign in (("hinge", 1.0), ("front", -1.0)):
+            x, y = box.position[:2] + sign * skills.config.container_view_distance * back
+            robot.world.set_base_pose(x, y, float(np.arctan2(-sign * back[1], -sign * back[0])))
+            robot.world.step(5)
+            seen_from[side] = not skills._interior_hidden("toolbox_0")
+        assert seen_from == {"hinge": False, "front": True}
+    finally:
+        robot.close()
