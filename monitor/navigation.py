@@ -157,7 +157,7 @@ class Navigator:
         raise error
 
     def _stand_at(self, goal: np.ndarray, axis: int, sign: float,
-                  extent: tuple[np.ndarray, np.ndarray] | None = None) -> None:
+                  extent: tuple[np.ndarray, np.ndarray]) -> None:
         """Drive to `goal`, coming in square to the face from the room's side of it, and face it;
         the way there goes round `extent` (low, high), the object approached, when it is between."""
         o = self.robot.base.odometry()
@@ -165,8 +165,7 @@ class Navigator:
         entry[axis] += sign * self.config.entry_distance
         if sign * ((o.x, o.y)[axis] - entry[axis]) < 0:  # the robot is nearer the face than the entry point
             with contextlib.suppress(DeviceTimeoutError):  # something stands there: go straight for the goal
-                way = self.way_round(np.array([o.x, o.y]), entry[:2], *extent) if extent else []
-                for point in [*way, entry]:
+                for point in [*self.way_round(np.array([o.x, o.y]), entry[:2], *extent), entry]:
                     self.drive_to(float(point[0]), float(point[1]))
         try:
             self.drive_to(float(goal[0]), float(goal[1]))
@@ -204,11 +203,12 @@ class Navigator:
         high): none when the straight way is clear, else corners of the extent widened for the
         turning base, on the shorter way round that stays in the room (none when neither does)."""
         c = self.config
-        body = np.asarray(low[:2]) - c.base_half_length, np.asarray(high[:2]) + c.base_half_length
+        low, high = np.asarray(low[:2]), np.asarray(high[:2])
+        body = low - c.base_half_length, high + c.base_half_length
         if not _crosses(start, end, *body):
             return []
         widen = c.base_radius + c.round_clearance
-        lo, hi = np.asarray(low[:2]) - widen, np.asarray(high[:2]) + widen
+        lo, hi = low - widen, high + widen
         ring = [np.array(p) for p in ((lo[0], lo[1]), (hi[0], lo[1]), (hi[0], hi[1]), (lo[0], hi[1]))]
         ways = []
         for first in range(4):
@@ -216,10 +216,10 @@ class Navigator:
                 for stop in range(1, 4):
                     way = [ring[(first + turn * k) % 4] for k in range(stop)]
                     legs = list(zip([start, *way], [*way, end], strict=True))
-                    if not any(_crosses(a, b, *body) for a, b in legs):
+                    in_room = all(np.allclose(self.in_room(p), p) for p in way)
+                    if in_room and not any(_crosses(a, b, *body) for a, b in legs):
                         ways.append((sum(float(np.linalg.norm(b - a)) for a, b in legs), way))
                         break
-        ways = [(length, way) for length, way in ways if all(np.allclose(self.in_room(p), p) for p in way)]
         return min(ways, key=lambda w: w[0])[1] if ways else []
 
     def side_of(self, low: np.ndarray, high: np.ndarray) -> tuple[int, float]:
