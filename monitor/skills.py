@@ -272,7 +272,8 @@ class HalSkills:
             g = self._geometry(self.focus) if self.focus else None
             if g is None:
                 raise SkillError("approaching the floor needs the object of the task located on it")
-            self.navigator.stand_off(g.low, g.high, None, self.config.floor_standoff + extra)
+            avoid = frozenset(self._blocked_sides.get(self.focus, set()))
+            self.navigator.stand_off(g.low, g.high, None, self.config.floor_standoff + extra, avoid=avoid)
             return
         g = self._geometry(name)
         focus = self.world.geometry(self.focus) if self.focus else None
@@ -527,15 +528,17 @@ class HalSkills:
         """Reach the grasp and close the hand. A hand blocked on the way in draws back and
         tries the same grasp once more after standing off the support again, level with the
         object (which may have been pushed). A grasp blocked twice or closed on nothing is
-        not the first tried next time: the next best one is; closed on nothing, the item is
-        forgotten where it was believed to lie."""
+        not the first tried next time: the next best one is, from another side of the support
+        (of the item, on the floor) where there is one; closed on nothing, the item is forgotten
+        where it was believed to lie."""
         kind = self._grasp_kind(item, support)
         try:
             above = self._reach(item, support, kind)
         except HardwareError:
             self._approach(support)
             try:
-                above = self._reach(item, support, kind)
+                with self._noting_blocked_side(item if type_of(support) == "floor" else support):
+                    above = self._reach(item, support, kind)
             except HardwareError as exc:
                 self._failed_grasps[item].add(kind)
                 raise SkillError(f"the hand was blocked reaching {item}: {exc}") from exc

@@ -7,7 +7,7 @@ import pytest
 
 from vigil.hal import load_robot_config, make_robot
 from vigil.hal.errors import DeviceTimeoutError
-from vigil.hal.geometry import wrap_angle
+from vigil.hal.geometry import Pose, wrap_angle
 from vigil.hal.motions import look_at
 from vigil.hal.sim.ground_truth import ground_truth
 from vigil.hal.sim.objects import TOOLBOX_LID_HALF
@@ -253,5 +253,36 @@ def test_a_lid_pushed_back_over_the_toolbox_hides_its_bottom_from_the_hinge_side
             robot.world.step(5)
             seen_from[side] = not skills._interior_hidden("toolbox_0")
         assert seen_from == {"hinge": False, "front": True}
+    finally:
+        robot.close()
+
+
+@pytest.mark.parametrize("support", ["table_0", "floor_0"])
+def test_a_grasp_blocked_twice_is_tried_next_from_another_side(support, monkeypatch):
+    config = load_robot_config("backend/sim", {"sim.layout.distractors_max": 0})
+    seed = seed_with(config.sim.layout, "spanner", ("table_0",), 0)
+    robot = make_robot(load_robot_config("backend/sim", {"sim.seed": seed, "sim.layout.distractors_max": 0}))
+    try:
+        robot.connect()
+        if support == "floor_0":  # dropped in the open, a metre ahead of the robot
+            spanner, base = robot.world.get("spanner_0"), robot.world.base_pose()
+            spot = base.position + 1.0 * base.rotation[:, 0]
+            lying = np.r_[spot[:2], 0.02 - spanner.spec.bounds()[0][2]]
+            spanner.set_pose(Pose(lying, spanner.pose.quaternion))
+            robot.world.step(30)
+        skills = HalSkills(robot, GroundTruthGeometry(robot.world))
+        skills.focus = "spanner_0"
+        site = skills.world.geometry("spanner_0" if support == "floor_0" else support)
+        skills.execute(_step("approach", support))
+        first = skills.navigator.side_of(site.low, site.high)
+
+        def blocked(*args):
+            raise DeviceTimeoutError("arm", "joint target not reached within 10.00 s")
+
+        monkeypatch.setattr(skills, "_reach", blocked)
+        with pytest.raises(SkillError, match="hand was blocked"):
+            skills.execute(_step("grasp_start", "spanner_0", support))
+        skills.execute(_step("approach", support))
+        assert skills.navigator.side_of(site.low, site.high) != first
     finally:
         robot.close()
