@@ -655,8 +655,15 @@ class HalSkills:
             self._move_grasp_to(self._hover_pose(item, support))
 
     def _lower_and_release(self, item: str, support: str) -> None:
-        with self._noting_blocked_side(support):
-            self._slide_to(self._release_pose(item, support))  # straight down, not swinging into it
+        """Lower the object straight down onto or into `support` (not swinging into it) and let
+        go; blocked on the way down with the hand over a container's opening, it lets go there:
+        the object drops in."""
+        try:
+            with self._noting_blocked_side(support):
+                self._slide_to(self._release_pose(item, support))
+        except HardwareError:
+            if kind_of(support) != "container" or not self._over_opening(support):
+                raise
         self._release()
         self._slide_to(self._above(self._current_grasp(), self.config.approach_height))
         if kind_of(support) == "container":
@@ -666,6 +673,12 @@ class HalSkills:
                 self._looked_from.pop(support, None)  # what is inside changed: every side is worth a look
                 with contextlib.suppress(SkillError):  # what was let go is in; a view of it is recovery's
                     self.look_from_another_side(support)
+
+    def _over_opening(self, container: str) -> bool:
+        """The grasp centre is over the container's bottom, `interior_inset` inside its extent."""
+        g, inset = self._geometry(container), self.config.interior_inset
+        point = self._current_grasp().position[:2]
+        return bool(np.all(point >= g.low[:2] + inset) and np.all(point <= g.high[:2] - inset))
 
     def _stand_back_to_look_inside(self, container: str) -> None:
         """Back off to `container_view_distance` and fold the empty arm out of the view, so that
@@ -731,7 +744,12 @@ class HalSkills:
         raise SkillError(f"cannot hold the object out towards {person} with this grasp")
 
     def _release(self, *args: str) -> None:
-        self.robot.arm.open_gripper()
+        """Open the hand; fingers that something stops short of fully open have still let go."""
+        try:
+            self.robot.arm.open_gripper()
+        except DeviceTimeoutError:
+            if self.robot.arm.gripper_state().holding:
+                raise
 
     def _release_and_retract(self, *args: str) -> None:
         """Let go, then draw the hand back and down so the camera sees what it left behind."""

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -122,8 +124,23 @@ def test_a_tool_lying_in_the_shelf_is_picked_with_a_pitched_hand(hammer_on_the_s
     assert ("holding", "robot", "hammer_0") in ground_truth(robot.world).relations
 
 
-@pytest.mark.parametrize("tool", ["hammer", "screwdriver"])
-def test_a_tool_from_the_table_is_dropped_into_the_open_toolbox_where_the_camera_sees_it(tool):
+def _blocked_half_way_down(skills, monkeypatch) -> None:
+    """Moves of the hand straight down stop half-way, as when what it holds meets something."""
+    slide = skills._slide_to
+
+    def half_way(pose):
+        start = skills._current_grasp().position
+        if pose.position[2] < start[2] - 0.05:
+            slide(Pose((start + pose.position) / 2, pose.quaternion))
+            raise DeviceTimeoutError("arm", "joint target not reached within 10.00 s")
+        slide(pose)
+
+    monkeypatch.setattr(skills, "_slide_to", half_way)
+
+
+@pytest.mark.parametrize("tool, blocked", [("hammer", False), ("screwdriver", False), ("spanner", True)])
+def test_a_tool_from_the_table_is_dropped_into_the_open_toolbox_where_the_camera_sees_it(tool, blocked,
+                                                                                         monkeypatch):
     layout = {"sim.layout.distractors_max": 0, "sim.layout.toolbox_lid_open": True}
     seed = seed_with(load_robot_config("backend/sim", layout).sim.layout, tool, ("table_0",), 0)
     robot = make_robot(load_robot_config("backend/sim", {**layout, "sim.seed": seed})).connect()
@@ -134,6 +151,8 @@ def test_a_tool_from_the_table_is_dropped_into_the_open_toolbox_where_the_camera
         for name, *args in [("approach", "table_0"), ("open_hand",), ("grasp_start", item, "table_0"),
                             ("grasp_end", item, "table_0"), ("leave", "table_0"), ("approach", "toolbox_0"),
                             ("dispose_start", item, "toolbox_0"), ("dispose_end", item, "toolbox_0")]:
+            if name == "dispose_end" and blocked:  # let go where the hand stops, over the opening
+                _blocked_half_way_down(skills, monkeypatch)
             skills.execute(_step(name, *args))
         robot.world.step(60)  # let it settle
         assert ("inside", item, "toolbox_0") in ground_truth(robot.world).relations
@@ -286,3 +305,20 @@ def test_a_grasp_blocked_twice_is_tried_next_from_another_side(support, monkeypa
         assert skills.navigator.side_of(site.low, site.high) != first
     finally:
         robot.close()
+
+
+@pytest.mark.parametrize("let_go", [True, False])
+def test_fingers_stopped_short_of_open_still_release_unless_the_hand_holds_on(setup, monkeypatch, let_go):
+    robot, skills = setup
+    state = robot.arm.gripper_state()
+
+    def stopped_short(wait: bool = True):
+        raise DeviceTimeoutError("arm", "gripper target not reached within 3.00 s")
+
+    monkeypatch.setattr(robot.arm, "open_gripper", stopped_short)
+    monkeypatch.setattr(robot.arm, "gripper_state", lambda: dataclasses.replace(state, holding=not let_go))
+    if let_go:
+        skills._release()
+    else:
+        with pytest.raises(DeviceTimeoutError, match="gripper target"):
+            skills._release()
