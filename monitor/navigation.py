@@ -1,9 +1,11 @@
 """Base motions from odometry alone: turn to a heading, drive to a point, stand off an object.
-No map and no obstacle avoidance: the monitor approaches objects the visual search has found."""
+No map: the ways round objects come from the extents the monitor has perceived."""
 
 from __future__ import annotations
 
 import contextlib
+import heapq
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -131,12 +133,14 @@ class Navigator:
 
     def stand_off(self, low: np.ndarray, high: np.ndarray, focus: np.ndarray | None = None,
                   standoff: float | None = None, long_sides_only: bool = False,
-                  avoid: frozenset[tuple[int, float]] = frozenset()) -> None:
+                  avoid: frozenset[tuple[int, float]] = frozenset(),
+                  obstacles: Sequence[tuple[np.ndarray, np.ndarray]] = ()) -> None:
         """Stop in front of a side of an object's extent (low, high), level with `focus` (a point
         on it to reach, e.g. an item on a table), facing the object: sides facing the room
         before those facing a wall, nearest `focus` first; only at a long side for furniture
         open at its front only. When the way to one side is blocked, the next side is tried;
-        sides in `avoid` (axis, sign), where work was blocked before, come last."""
+        sides in `avoid` (axis, sign), where work was blocked before, come last. The way there
+        goes round the object and the `obstacles` (extents low, high) between."""
         centre = (low[:2] + high[:2]) / 2
         focus_xy = centre if focus is None else np.asarray(focus[:2], dtype=np.float64)
         room = np.asarray(self.config.room_centre, dtype=np.float64)
@@ -150,23 +154,25 @@ class Navigator:
         error = HardwareError("base", "no side of the object leaves room to stand")
         for goal, axis, sign in self._standing_points(faces, focus_xy, low, high, standoff):
             try:
-                self._stand_at(goal, axis, sign, (low, high))
+                self._stand_at(goal, axis, sign, [(low, high), *obstacles])
                 return
             except DeviceTimeoutError as blocked:  # someone or something stands there: try the next face
                 error = blocked
         raise error
 
     def _stand_at(self, goal: np.ndarray, axis: int, sign: float,
-                  extent: tuple[np.ndarray, np.ndarray]) -> None:
+                  extents: Sequence[tuple[np.ndarray, np.ndarray]]) -> None:
         """Drive to `goal`, coming in square to the face from the room's side of it, and face it;
-        the way there goes round `extent` (low, high), the object approached, when it is between."""
+        the way there goes round the `extents` (low, high) between."""
         o = self.robot.base.odometry()
+        here = np.array([o.x, o.y])
         entry = goal.copy()
         entry[axis] += sign * self.config.entry_distance
-        if sign * ((o.x, o.y)[axis] - entry[axis]) < 0:  # the robot is nearer the face than the entry point
-            with contextlib.suppress(DeviceTimeoutError):  # something stands there: go straight for the goal
-                for point in [*self.way_round(np.array([o.x, o.y]), entry[:2], *extent), entry]:
-                    self.drive_to(float(point[0]), float(point[1]))
+        square = sign * (here[axis] - entry[axis]) < 0  # the robot is nearer the face than the entry point
+        with contextlib.suppress(DeviceTimeoutError):  # something stands there: go straight for the goal
+            way = self.way_round(here, entry[:2] if square else goal[:2], extents)
+            for point in [*way, *([entry] if square else [])]:
+                self.drive_to(float(point[0]), float(point[1]))
         try:
             self.drive_to(float(goal[0]), float(goal[1]))
         except DeviceTimeoutError:
@@ -198,29 +204,30 @@ class Navigator:
         return [(goal, axis, sign) for _, goal, axis, sign in sorted(points, key=lambda p: p[0])]
 
     def way_round(self, start: np.ndarray, end: np.ndarray,
-                  low: np.ndarray, high: np.ndarray) -> list[np.ndarray]:
-        """Waypoints from `start` to `end` (x, y) that keep the base clear of the extent (low,
-        high): none when the straight way is clear, else corners of the extent widened for the
-        turning base, on the shorter way round that stays in the room (none when neither does)."""
+                  extents: Sequence[tuple[np.ndarray, np.ndarray]]) -> list[np.ndarray]:
+        """Waypoints from `start` to `end` (x, y) that keep the base clear of the extents (low,
+        high): none when the straight way is clear, else the shortest way by corners of the
+        extents widened for the turning base, in the room (none when there is no such way).
+        An extent the base stands in at either end is left out: it drives away from or up to it."""
         c = self.config
-        low, high = np.asarray(low[:2]), np.asarray(high[:2])
-        body = low - c.base_half_length, high + c.base_half_length
-        if not _crosses(start, end, *body):
+        boxes = [(np.asarray(low[:2], dtype=np.float64), np.asarray(high[:2], dtype=np.float64))
+                 for low, high in extents]
+        bodies = [(low - c.base_half_length, high + c.base_half_length) for low, high in boxes]
+        kept = [not (_inside(start, *b) or _inside(end, *b)) for b in bodies]
+        bodies = [b for b, keep in zip(bodies, kept, strict=True) if keep]
+
+        def clear(a: np.ndarray, b: np.ndarray) -> bool:
+            return not any(_crosses(a, b, *body) for body in bodies)
+
+        if clear(start, end):
             return []
         widen = c.base_radius + c.round_clearance
-        lo, hi = low - widen, high + widen
-        ring = [np.array(p) for p in ((lo[0], lo[1]), (hi[0], lo[1]), (hi[0], hi[1]), (lo[0], hi[1]))]
-        ways = []
-        for first in range(4):
-            for turn in (1, -1):
-                for stop in range(1, 4):
-                    way = [ring[(first + turn * k) % 4] for k in range(stop)]
-                    legs = list(zip([start, *way], [*way, end], strict=True))
-                    in_room = all(np.allclose(self.in_room(p), p) for p in way)
-                    if in_room and not any(_crosses(a, b, *body) for a, b in legs):
-                        ways.append((sum(float(np.linalg.norm(b - a)) for a, b in legs), way))
-                        break
-        return min(ways, key=lambda w: w[0])[1] if ways else []
+        corners = [p for (low, high), keep in zip(boxes, kept, strict=True) if keep
+                   for p in _corners(low - widen, high + widen)]
+        corners = [p for p in corners
+                   if np.allclose(self.in_room(p), p) and not any(_inside(p, *b) for b in bodies)]
+        return _shortest_way(np.asarray(start, dtype=np.float64), np.asarray(end, dtype=np.float64),
+                             corners, clear)
 
     def side_of(self, low: np.ndarray, high: np.ndarray) -> tuple[int, float]:
         """The side (axis, sign) of the extent (low, high) the base stands at."""
@@ -254,3 +261,41 @@ def _crosses(start: np.ndarray, end: np.ndarray, low: np.ndarray, high: np.ndarr
         a, b = sorted(((low[axis] - start[axis]) / d[axis], (high[axis] - start[axis]) / d[axis]))
         t0, t1 = max(t0, a), min(t1, b)
     return t0 < t1
+
+
+def _inside(point: np.ndarray, low: np.ndarray, high: np.ndarray) -> bool:
+    """`point` (x, y) lies in the open box (low, high)."""
+    return bool(np.all(np.asarray(point[:2]) > low) and np.all(np.asarray(point[:2]) < high))
+
+
+def _corners(low: np.ndarray, high: np.ndarray) -> list[np.ndarray]:
+    return [np.array(p) for p in ((low[0], low[1]), (high[0], low[1]), (high[0], high[1]), (low[0], high[1]))]
+
+
+def _shortest_way(start: np.ndarray, end: np.ndarray, corners: list[np.ndarray],
+                  clear: Callable[[np.ndarray, np.ndarray], bool]) -> list[np.ndarray]:
+    """The corners on the shortest way from `start` to `end` whose legs are all `clear`
+    (Dijkstra over the visibility graph); none when there is no such way."""
+    points = [start, *corners, end]
+    goal = len(points) - 1
+    distance, previous, done = {0: 0.0}, {}, set()
+    frontier = [(0.0, 0)]
+    while frontier:
+        d, i = heapq.heappop(frontier)
+        if i in done:
+            continue
+        if i == goal:
+            way = []
+            while i in previous:
+                i = previous[i]
+                way.append(points[i])
+            return way[::-1][1:]
+        done.add(i)
+        for j in range(1, len(points)):
+            if j in done or not clear(points[i], points[j]):
+                continue
+            dj = d + float(np.linalg.norm(points[j] - points[i]))
+            if dj < distance.get(j, np.inf):
+                distance[j], previous[j] = dj, i
+                heapq.heappush(frontier, (dj, j))
+    return []

@@ -35,6 +35,9 @@ class WorldModel(Protocol):
     def forget(self, name: str) -> None:
         """Drop where `name` was perceived: the hand found it is not there."""
 
+    def known(self) -> dict[str, ObjectGeometry]:
+        """Everything perceived so far, by name (world frame)."""
+
 
 @dataclass(frozen=True)
 class SkillConfig:
@@ -186,7 +189,8 @@ class HalSkills:
         looked = self._looked_from.setdefault(name, set())
         looked.add(self._side_of(name))
         try:
-            self.navigator.stand_off(g.low, g.high, None, avoid=frozenset(looked))
+            self.navigator.stand_off(g.low, g.high, None, avoid=frozenset(looked),
+                                     obstacles=self._obstacles(name))
             side = self._side_of(name)
             if side in looked:
                 raise SkillError(f"no other side of {name} to look from: the others are blocked")
@@ -216,6 +220,12 @@ class HalSkills:
         """The side (axis, sign) of located `name`'s extent the base stands at."""
         g = self._geometry(name)
         return self.navigator.side_of(g.low, g.high)
+
+    def _obstacles(self, target: str) -> list[tuple[np.ndarray, np.ndarray]]:
+        """Extents (low, high) of what the base goes round on its way to `target`: the furniture,
+        fixtures and people perceived so far (items are on them or small)."""
+        return [(g.low, g.high) for name, g in self.world.known().items()
+                if name != target and kind_of(name) != "item" and type_of(name) != "floor"]
 
     def _base_pose(self) -> Pose:
         return self.robot.base.odometry().pose()
@@ -273,7 +283,8 @@ class HalSkills:
             if g is None:
                 raise SkillError("approaching the floor needs the object of the task located on it")
             avoid = frozenset(self._blocked_sides.get(self.focus, set()))
-            self.navigator.stand_off(g.low, g.high, None, self.config.floor_standoff + extra, avoid=avoid)
+            self.navigator.stand_off(g.low, g.high, None, self.config.floor_standoff + extra, avoid=avoid,
+                                     obstacles=self._obstacles(self.focus))
             return
         g = self._geometry(name)
         focus = self.world.geometry(self.focus) if self.focus else None
@@ -287,7 +298,7 @@ class HalSkills:
         avoid = self._blocked_sides.get(name, set()) | self._offered_from.get(name, set())
         self.navigator.stand_off(g.low, g.high, focus.centre if on_it else None, standoff + extra,
                                  long_sides_only=type_of(name) in self.config.open_at_front,
-                                 avoid=frozenset(avoid))
+                                 avoid=frozenset(avoid), obstacles=self._obstacles(name))
 
     def _leave(self, name: str) -> None:
         """Move out to `leave_clearance` from the nearest point of `name`'s extent, straight

@@ -102,6 +102,10 @@ class PerceivedWorld:
         """Drop `name` from the memory (the hand closed where it was believed to be)."""
         self.memory.pop(name, None)
 
+    def known(self) -> dict[str, ObjectGeometry]:
+        self._follow_hand()
+        return dict(self.memory)
+
     # -- what the monitor asks -----------------------------------------------------------------
     def perceive(self, attend: tuple[str, ...] = ()) -> frozenset[Atom]:
         """Look at `attend` (object names, ROBOT for the hand), perceive a batch, update the

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from vigil.hal.errors import DeviceTimeoutError
-from vigil.monitor.navigation import NavigationConfig, Navigator
+from vigil.monitor.navigation import NavigationConfig, Navigator, _crosses
 
 
 class StillBase:
@@ -61,13 +61,31 @@ def test_the_way_to_the_far_side_of_an_object_goes_round_it_the_shorter_way():
     nav, c = navigator(), NavigationConfig()
     low, high = np.array([1.7, -0.23, 0.0]), np.array([2.0, 0.23, 0.44])  # a toolbox
     start, end = np.array([1.4, 0.0]), np.array([2.9 - 0.6, -0.1])  # from its -x side to beyond its +x side
-    way = nav.way_round(start, end, low, high)
+    way = nav.way_round(start, end, [(low, high)])
     widened = c.base_radius + c.round_clearance
     assert len(way) == 2 and all(p[1] == pytest.approx(low[1] - widened) for p in way)  # round the -y corners
-    assert nav.way_round(start, np.array([1.4, 1.0]), low, high) == []  # nothing between: straight
+    assert nav.way_round(start, np.array([1.4, 1.0]), [(low, high)]) == []  # nothing between: straight
 
 
 def test_no_way_round_an_object_whose_both_sides_touch_the_walls():
     nav = navigator()
     low, high = np.array([-0.3, -3.0, 0.0]), np.array([0.3, 3.0, 0.5])  # a wall-to-wall barrier
-    assert nav.way_round(np.array([-1.0, 0.0]), np.array([1.0, 0.0]), low, high) == []
+    assert nav.way_round(np.array([-1.0, 0.0]), np.array([1.0, 0.0]), [(low, high)]) == []
+
+
+def test_the_way_goes_round_other_furniture_between_and_leaves_out_what_the_base_stands_in():
+    nav, c = navigator(), NavigationConfig()
+    table = np.array([1.0, -0.5, 0.0]), np.array([1.8, 0.5, 0.75])
+    chair = np.array([-0.8, -0.35, 0.0]), np.array([-0.4, 0.25, 0.9])  # between the robot and the table
+    start = np.array([-2.0, 0.0])
+    end = np.array([1.0 - c.standoff - c.base_half_length - c.entry_distance, 0.1])  # the table's entry
+    way = nav.way_round(start, end, [table, chair])
+    assert len(way) == 2
+    legs = list(zip([start, *way], [*way, end], strict=True))
+    for low, high in (table, chair):
+        body = low[:2] - c.base_half_length, high[:2] + c.base_half_length
+        assert not any(_crosses(a, b, *body) for a, b in legs)
+    # standing by the chair, the way to the table's far side goes round the table, not the chair
+    way = nav.way_round(np.array([-0.5, 0.0]), np.array([2.3, 0.0]), [table, chair])
+    widened = c.base_radius + c.round_clearance
+    assert [p[0] for p in way] == pytest.approx([1.0 - widened, 1.8 + widened])

@@ -32,6 +32,9 @@ class GroundTruthGeometry:
     def forget(self, name: str) -> None:
         self.forgotten.append(name)
 
+    def known(self) -> dict[str, ObjectGeometry]:
+        return {name: self.geometry(name) for name in self.world.layout.active_names}
+
     def geometry(self, name: str) -> ObjectGeometry | None:
         obj = self.world.get(name)
         low, high = obj.spec.bounds()
