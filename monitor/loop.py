@@ -22,6 +22,7 @@ from .tasks import PERSON, ROBOT, Task
 
 # actions that put an item on or in their last argument (each a start and an end)
 PUTTING_ACTIONS = frozenset({"place", "put_inside", "dispose"})
+PLACING_RELATIONS = frozenset({"on", "inside", "under"})  # (relation, item, place): where an item lies
 
 
 class Perception(Protocol):
@@ -185,7 +186,7 @@ class ExecutionMonitor:
                               state=sorted(a for a in state if names & set(a[1:])))
                 result.reason = str(exc)
                 self.doubted = frozenset()  # planning without them found no way either
-                self._search_goal_objects(goal)
+                self._search_goal_objects(goal, state)
                 continue
             result.plans.append((template.name, plan.actions))
             self.log.emit(
@@ -217,8 +218,15 @@ class ExecutionMonitor:
             return frozenset()
         return frozenset({("close_to", ROBOT, failure.action[-1])})
 
-    def _search_goal_objects(self, goal: frozenset[Atom]) -> None:
+    def _search_goal_objects(self, goal: frozenset[Atom], state: frozenset[Atom]) -> None:
+        """No plan from what is perceived: look at each item of the sub-goal from another side
+        of the furniture it was seen by (the same view would show the same again), else
+        search for it; search for the goal's other objects."""
         for name in _searchable(_objects_of(goal)):
+            place = next((a[2] for a in sorted(state)
+                          if a[0] in PLACING_RELATIONS and a[1] == name and a[2] != FLOOR), None)
+            if kind_of(name) == "item" and place and self._search_around(name, "no_plan", place):
+                continue
             self._search(name, "no_plan")
 
     def _find_goal_objects(self, goal: frozenset[Atom], state: frozenset[Atom]) -> frozenset[Atom]:

@@ -274,3 +274,30 @@ def test_a_tool_still_in_the_hand_is_not_looked_for_around_the_container(tmp_pat
     result, _ = _put_away(world, tmp_path)
     assert [f.phase for f in result.failures] == ["skill", "postcondition"]
     assert world.looked_from == [TOOLBOX]  # only once the hand had let go
+
+
+class MisplacedWorld(ScriptedWorld):
+    """From where the robot first stands, the cup on the table is perceived under it; another
+    side of the table shows it on it."""
+
+    def __init__(self, atoms):
+        super().__init__(atoms)
+        self.looked_from: list[str] = []
+
+    def perceive(self, attend=()):
+        seen = super().perceive(attend)
+        if self.looked_from:
+            return seen
+        return seen - {("on", CUP, "table_0")} | {("under", CUP, "table_0")}
+
+    def look_from_another_side(self, name):
+        self.looked_from.append(name)
+
+
+def test_with_no_plan_from_what_is_seen_the_items_place_is_looked_at_from_another_side(tmp_path):
+    world = MisplacedWorld(START | {("found", ROBOT, "table_0")})
+    monitor, log = _monitor(world, tmp_path)
+    result = monitor.run(parse_task("collect the cup from the table and hand it to the person"))
+    assert result.success, result.reason
+    assert log.of("no_plan") and world.looked_from == ["table_0"]
+    assert [e["reason"] for e in log.of("search") if e["object"] == CUP][-1] == "no_plan around table_0"
