@@ -78,18 +78,46 @@ def _run_trial_args(args: tuple[RunConfig, Trial, Path]) -> dict[str, Any]:
     return run_trial(*args)
 
 
-def run_protocol(base: RunConfig, runs: int, results_path: Path, workers: int = 1,
+def rerun_selection(rows: list[dict[str, Any]], runs: int, control_every: int) -> list[Trial]:
+    """The protocol trials that failed in `rows`, then every `control_every`-th one that
+    passed: a control, where what a change breaks shows."""
+    by_key = {r["key"]: r for r in rows}
+    done = [t for t in trials(runs) if t.key in by_key]
+    failed = [t for t in done if not by_key[t.key]["success"]]
+    passed = [t for t in done if by_key[t.key]["success"]]
+    return failed + passed[::control_every]
+
+
+def compare_rerun(before: list[dict[str, Any]], after: list[dict[str, Any]]) -> dict[str, Any]:
+    """The rerun trials' statistics beside the same trials' earlier rows, and which trials
+    changed outcome."""
+    old = {r["key"]: r for r in before}
+    earlier = [old[r["key"]] for r in after]
+    outcome = {r["key"]: (bool(old[r["key"]]["success"]), bool(r["success"])) for r in after}
+    return {
+        "before": statistics(earlier),
+        "after": statistics(after),
+        "failed_before": sum(not was for was, _ in outcome.values()),
+        "control_runs": sum(was for was, _ in outcome.values()),
+        "fixed": sorted(k for k, (was, now) in outcome.items() if now and not was),
+        "broken": sorted(k for k, (was, now) in outcome.items() if was and not now),
+        "still_failing": sorted(k for k, (was, now) in outcome.items() if not (was or now)),
+    }
+
+
+def run_protocol(base: RunConfig, selected: list[Trial], results_path: Path, workers: int = 1,
                  progress: Callable[[dict], None] | None = None) -> list[dict[str, Any]]:
-    """Run every trial not yet in `results_path` (a JSON list, rewritten atomically after each
-    run, so a killed experiment resumes where it stopped) on `workers` processes; returns all
-    run summaries, each new one stamped with the commit it ran on (a resumed experiment may mix
-    versions). Each run's event log goes to a folder beside `results_path`."""
+    """Run every trial of `selected` not yet in `results_path` (a JSON list, rewritten
+    atomically after each run, so a killed experiment resumes where it stopped) on `workers`
+    processes; returns all run summaries, each new one stamped with the commit it ran on (a
+    resumed experiment may mix versions). Each run's event log goes to a folder beside
+    `results_path`."""
     done = json.loads(results_path.read_text()) if results_path.is_file() else []
     commit = git_commit()
     keys = {r["key"] for r in done}
     events_dir = results_path.with_suffix("")
     events_dir.mkdir(parents=True, exist_ok=True)
-    pending = [(base, t, events_dir) for t in trials(runs) if t.key not in keys]
+    pending = [(base, t, events_dir) for t in selected if t.key not in keys]
     for row in _finished(pending, workers):
         done.append({**row, "commit": commit})
         write_json_atomic(results_path, done)

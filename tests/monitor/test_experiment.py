@@ -56,10 +56,27 @@ def test_a_killed_experiment_resumes_where_it_stopped(tmp_path, monkeypatch):
     monkeypatch.setattr(experiment, "git_commit", lambda: "aaa1111")
     path = tmp_path / "runs.json"
     with contextlib.suppress(RuntimeError):
-        experiment.run_protocol(RunConfig(), 1, path)
+        experiment.run_protocol(RunConfig(), trials(1), path)
     assert len(json.loads(path.read_text())) == 2
     calls.clear()
     monkeypatch.setattr(experiment, "git_commit", lambda: "bbb2222+changes")  # resumed on other code
-    rows = experiment.run_protocol(RunConfig(), 1, path)
+    rows = experiment.run_protocol(RunConfig(), trials(1), path)
     assert len(rows) == 11 and len(calls) == 9 and len({r["key"] for r in rows}) == 11
     assert statistics(rows)["runs_by_commit"] == {"aaa1111": 2, "bbb2222+changes": 9}
+
+
+def test_a_rerun_takes_the_failed_trials_and_a_control_and_tells_what_changed():
+    runs = trials(1)
+    before = [{**_row(t.task, t.index != 0 and k % 3 != 0, []), "key": t.key, "fault": t.fault}
+              for k, t in enumerate(runs)]
+    failed = [t.key for t, row in zip(runs, before, strict=True) if not row["success"]]
+    selected = experiment.rerun_selection(before, 1, 4)
+    assert [t.key for t in selected[: len(failed)]] == failed
+    passed = [t.key for t, row in zip(runs, before, strict=True) if row["success"]]
+    assert [t.key for t in selected[len(failed):]] == passed[::4]
+    chosen = {t.key for t in selected}
+    after = [{**row, "success": not row["success"]} for row in before if row["key"] in chosen]
+    result = experiment.compare_rerun(before, after)
+    assert result["fixed"] == sorted(failed) and result["broken"] == sorted(passed[::4])
+    assert result["failed_before"] == len(failed) and result["control_runs"] == len(passed[::4])
+    assert result["before"]["task_success_rate"] == len(passed[::4]) / len(selected)

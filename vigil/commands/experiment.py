@@ -11,6 +11,11 @@ from pathlib import Path
 
 from .overrides import add_set_argument, parse_overrides
 
+RERUN_DOC = """`vigil experiment rerun`: after a change, the runs that failed in the last task
+experiment (tasks_runs_N.json) and a control sample of those that passed, on the current code;
+writes benchmarks/results/tasks_rerun.json with both versions' statistics on the same trials
+(per-run rows go to the resumable tasks_rerun_N.json)."""
+
 
 def register(subparsers) -> None:
     parser = subparsers.add_parser("experiment", help="whole-framework experiments", description=__doc__)
@@ -23,14 +28,37 @@ def register(subparsers) -> None:
     tasks.add_argument("--out", type=Path, default=None, help="results folder (default benchmarks/results)")
     add_set_argument(tasks)
     tasks.set_defaults(func=run)
+    rerun = kinds.add_parser("rerun", help="the protocol's failed runs again, with a control",
+                             description=RERUN_DOC)
+    rerun.add_argument("--runs", type=int, default=35, help="runs per task of the experiment rerun")
+    rerun.add_argument("--control-every", type=int, default=16,
+                       help="also rerun every Nth run that passed, as a control")
+    rerun.add_argument("--config", default="tasks/default", help="run config name or YAML path")
+    rerun.add_argument("--workers", type=int, default=1, help="runs in parallel, one process each")
+    rerun.add_argument("--out", type=Path, default=None, help="results folder (default benchmarks/results)")
+    add_set_argument(rerun)
+    rerun.set_defaults(func=run_rerun)
+
+
+
+def _progress_bar(total: int, done_file: Path, desc: str):
+    """A tqdm bar that starts at the runs already in `done_file`, and its update callback."""
+    from tqdm import tqdm
+
+    bar = tqdm(total=total, desc=desc, unit="run")
+    bar.update(len(json.loads(done_file.read_text())) if done_file.is_file() else 0)
+
+    def progress(row) -> None:
+        bar.update(1)
+        bar.set_postfix_str(f"{row['key'][:40]}: {'ok' if row['success'] else 'failed'}")
+
+    return bar, progress
 
 
 def run(args: argparse.Namespace) -> int:
-    from tqdm import tqdm
-
     from vigil.bench import RESULTS_DIR, write_result
     from vigil.config import ConfigError
-    from vigil.monitor.experiment import plot, protocol_tasks, run_protocol, statistics
+    from vigil.monitor.experiment import plot, protocol_tasks, run_protocol, statistics, trials
     from vigil.monitor.runner import load_run_config
 
     if args.runs < 1 or args.workers < 1:
@@ -38,15 +66,9 @@ def run(args: argparse.Namespace) -> int:
     out = args.out or RESULTS_DIR
     out.mkdir(parents=True, exist_ok=True)
     config = load_run_config(args.config, parse_overrides(args.overrides))
-    bar = tqdm(total=args.runs * len(protocol_tasks()), desc="task runs", unit="run")
-
-    def progress(row) -> None:
-        bar.update(1)
-        bar.set_postfix_str(f"{row['key'][:40]}: {'ok' if row['success'] else 'failed'}")
-
     done_file = out / f"tasks_runs_{args.runs}.json"
-    bar.update(len(json.loads(done_file.read_text())) if done_file.is_file() else 0)
-    rows = run_protocol(config, args.runs, done_file, args.workers, progress)
+    bar, progress = _progress_bar(args.runs * len(protocol_tasks()), done_file, "task runs")
+    rows = run_protocol(config, trials(args.runs), done_file, args.workers, progress)
     bar.close()
     stats = statistics(rows)
     write_result("tasks", {**stats, "runs_per_task": args.runs, "config": args.config}, out)
@@ -57,4 +79,41 @@ def run(args: argparse.Namespace) -> int:
         print(f"  {rate:6.1%}  {task}")
     for action, rate in stats["recovery_rate"].items():
         print(f"  recovery {rate:6.1%}  {action}")
+    return 0
+
+
+def run_rerun(args: argparse.Namespace) -> int:
+    from vigil.bench import RESULTS_DIR, write_result
+    from vigil.config import ConfigError
+    from vigil.monitor.experiment import compare_rerun, rerun_selection, run_protocol
+    from vigil.monitor.runner import load_run_config
+
+    if args.runs < 1 or args.workers < 1 or args.control_every < 1:
+        raise ConfigError(f"--runs ({args.runs}), --workers ({args.workers}) and --control-every "
+                          f"({args.control_every}) must be >= 1")
+    out = args.out or RESULTS_DIR
+    baseline_file = out / f"tasks_runs_{args.runs}.json"
+    if not baseline_file.is_file():
+        raise ConfigError(f"no experiment to rerun: {baseline_file} is missing; run "
+                          f"`vigil experiment tasks --runs {args.runs}` first")
+    baseline = json.loads(baseline_file.read_text())
+    config = load_run_config(args.config, parse_overrides(args.overrides))
+    selected = rerun_selection(baseline, args.runs, args.control_every)
+    done_file = out / f"tasks_rerun_{args.runs}.json"
+    bar, progress = _progress_bar(len(selected), done_file, "reruns")
+    rows = run_protocol(config, selected, done_file, args.workers, progress)
+    bar.close()
+    keys = {t.key for t in selected}
+    result = compare_rerun(baseline, [r for r in rows if r["key"] in keys])
+    write_result("tasks_rerun", {**result, "runs_per_task": args.runs, "control_every": args.control_every,
+                                 "config": args.config}, out)
+    before, after = result["before"], result["after"]
+    print(f"{after['runs']} reruns ({result['failed_before']} failed before, {result['control_runs']} "
+          f"controls): fixed {len(result['fixed'])}, broken {len(result['broken'])}")
+    print(f"  {'measure':24s} {'before':>8s} {'after':>8s}")
+    print(f"  {'task success':24s} {before['task_success_rate']:8.1%} {after['task_success_rate']:8.1%}")
+    for action in sorted(set(before["recovery_rate"]) | set(after["recovery_rate"])):
+        rates = [s["recovery_rate"].get(action) for s in (before, after)]
+        cells = " ".join(f"{r:8.1%}" if r is not None else f"{'-':>8s}" for r in rates)
+        print(f"  {'recovery ' + action:24s} {cells}")
     return 0
