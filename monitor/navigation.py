@@ -210,20 +210,18 @@ class Navigator:
         extents widened for the turning base, in the room (none when there is no such way).
         An extent the base stands in at either end is left out: it drives away from or up to it."""
         c = self.config
-        boxes = [(np.asarray(low[:2], dtype=np.float64), np.asarray(high[:2], dtype=np.float64))
-                 for low, high in extents]
-        bodies = [(low - c.base_half_length, high + c.base_half_length) for low, high in boxes]
-        kept = [not (_inside(start, *b) or _inside(end, *b)) for b in bodies]
-        bodies = [b for b, keep in zip(bodies, kept, strict=True) if keep]
+        h = c.base_half_length
+        bodies = [(np.asarray(low[:2], dtype=np.float64) - h, np.asarray(high[:2], dtype=np.float64) + h)
+                  for low, high in extents]
+        bodies = [b for b in bodies if not (_inside(start, *b) or _inside(end, *b))]
 
         def clear(a: np.ndarray, b: np.ndarray) -> bool:
             return not any(_crosses(a, b, *body) for body in bodies)
 
         if clear(start, end):
             return []
-        widen = c.base_radius + c.round_clearance
-        corners = [p for (low, high), keep in zip(boxes, kept, strict=True) if keep
-                   for p in _corners(low - widen, high + widen)]
+        margin = c.base_radius + c.round_clearance - h  # from a body out to its corners for the turning base
+        corners = [p for low, high in bodies for p in _corners(low - margin, high + margin)]
         corners = [p for p in corners
                    if np.allclose(self.in_room(p), p) and not any(_inside(p, *b) for b in bodies)]
         return _shortest_way(np.asarray(start, dtype=np.float64), np.asarray(end, dtype=np.float64),

@@ -685,11 +685,16 @@ class HalSkills:
                 with contextlib.suppress(SkillError):  # what was let go is in; a view of it is recovery's
                     self.look_from_another_side(support)
 
-    def _over_opening(self, container: str) -> bool:
-        """The grasp centre is over the container's bottom, `interior_inset` inside its extent."""
+    def _bottom(self, container: str) -> tuple[np.ndarray, np.ndarray]:
+        """The (x, y) bounds of the container's bottom: `interior_inset` inside its extent."""
         g, inset = self._geometry(container), self.config.interior_inset
+        return g.low[:2] + inset, g.high[:2] - inset
+
+    def _over_opening(self, container: str) -> bool:
+        """The grasp centre is over the container's bottom."""
+        low, high = self._bottom(container)
         point = self._current_grasp().position[:2]
-        return bool(np.all(point >= g.low[:2] + inset) and np.all(point <= g.high[:2] - inset))
+        return bool(np.all(point >= low) and np.all(point <= high))
 
     def _stand_back_to_look_inside(self, container: str) -> None:
         """Back off to `container_view_distance` and fold the empty arm out of the view, so that
@@ -708,7 +713,7 @@ class HalSkills:
     def _interior_hidden(self, container: str) -> bool:
         """From where the robot stands, too little of the container's bottom in view is seen."""
         g, c = self._geometry(container), self.config
-        low, high = g.low[:2] + c.interior_inset, g.high[:2] - c.interior_inset
+        low, high = self._bottom(container)
         xs, ys = (np.linspace(low[i], high[i], c.interior_grid) for i in (0, 1))
         points = np.array([(x, y, g.low[2]) for x in xs for y in ys])
         with contextlib.suppress(DeviceTimeoutError):

@@ -40,7 +40,6 @@ def register(subparsers) -> None:
     rerun.set_defaults(func=run_rerun)
 
 
-
 def _progress_bar(total: int, done_file: Path, desc: str):
     """A tqdm bar that starts at the runs already in `done_file`, and its update callback."""
     from tqdm import tqdm
