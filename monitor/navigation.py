@@ -15,6 +15,8 @@ from vigil.hal import Robot
 from vigil.hal.errors import DeviceTimeoutError, HardwareError
 from vigil.hal.geometry import wrap_angle
 
+Box = tuple[np.ndarray, np.ndarray]  # (low, high) corners in the floor plane
+
 
 @dataclass(frozen=True)
 class NavigationConfig:
@@ -134,7 +136,7 @@ class Navigator:
     def stand_off(self, low: np.ndarray, high: np.ndarray, focus: np.ndarray | None = None,
                   standoff: float | None = None, long_sides_only: bool = False,
                   avoid: frozenset[tuple[int, float]] = frozenset(),
-                  obstacles: Sequence[tuple[np.ndarray, np.ndarray]] = ()) -> None:
+                  obstacles: Sequence[Box] = ()) -> None:
         """Stop in front of a side of an object's extent (low, high), level with `focus` (a point
         on it to reach, e.g. an item on a table), facing the object: sides facing the room
         before those facing a wall, nearest `focus` first; only at a long side for furniture
@@ -152,26 +154,23 @@ class Navigator:
                 faces.append((away, abs(focus_xy[axis] - bound), axis, sign, bound))
         faces.sort(key=lambda f: ((f[2], f[3]) in avoid, *f))
         error = HardwareError("base", "no side of the object leaves room to stand")
-        for goal, axis, sign in self._standing_points(faces, focus_xy, low, high, standoff):
+        extents = [(low, high), *obstacles]
+        sides = self._standing_points(faces, focus_xy, low, high, standoff)
+        sides.sort(key=lambda side: self._way_in(*side, extents) is None)  # those with a way round first
+        for goal, axis, sign in sides:
             try:
-                self._stand_at(goal, axis, sign, [(low, high), *obstacles])
+                self._stand_at(goal, axis, sign, extents)
                 return
             except DeviceTimeoutError as blocked:  # someone or something stands there: try the next face
                 error = blocked
         raise error
 
-    def _stand_at(self, goal: np.ndarray, axis: int, sign: float,
-                  extents: Sequence[tuple[np.ndarray, np.ndarray]]) -> None:
-        """Drive to `goal`, coming in square to the face from the room's side of it, and face it;
-        the way there goes round the `extents` (low, high) between."""
-        o = self.robot.base.odometry()
-        here = np.array([o.x, o.y])
-        entry = goal.copy()
-        entry[axis] += sign * self.config.entry_distance
-        square = sign * (here[axis] - entry[axis]) < 0  # the robot is nearer the face than the entry point
+    def _stand_at(self, goal: np.ndarray, axis: int, sign: float, extents: Sequence[Box]) -> None:
+        """Drive to `goal` by the way in round the `extents` (low, high), straight when there is
+        none, and face the object."""
+        way = self._way_in(goal, axis, sign, extents)
         with contextlib.suppress(DeviceTimeoutError):  # something stands there: go straight for the goal
-            way = self.way_round(here, entry[:2] if square else goal[:2], extents)
-            for point in [*way, *([entry] if square else [])]:
+            for point in self._way_in(goal, axis, sign, []) if way is None else way:
                 self.drive_to(float(point[0]), float(point[1]))
         try:
             self.drive_to(float(goal[0]), float(goal[1]))
@@ -182,6 +181,18 @@ class Navigator:
         facing = np.zeros(2)
         facing[axis] = -sign
         self.turn_to(float(np.arctan2(facing[1], facing[0])))
+
+    def _way_in(self, goal: np.ndarray, axis: int, sign: float,
+                extents: Sequence[Box]) -> list[np.ndarray] | None:
+        """Waypoints from here towards `goal` round the `extents`, coming in square to the face
+        from the room's side of it (None: no way round them)."""
+        o = self.robot.base.odometry()
+        here = np.array([o.x, o.y])
+        entry = goal.copy()
+        entry[axis] += sign * self.config.entry_distance
+        square = sign * (here[axis] - entry[axis]) < 0  # the robot is nearer the face than the entry point
+        way = self.way_round(here, entry[:2] if square else goal[:2], extents)
+        return None if way is None else [*way, *([entry] if square else [])]
 
     def _standing_points(self, faces: list, focus_xy: np.ndarray, low: np.ndarray, high: np.ndarray,
                          standoff: float | None) -> list[tuple[np.ndarray, int, float]]:
@@ -204,28 +215,37 @@ class Navigator:
         return [(goal, axis, sign) for _, goal, axis, sign in sorted(points, key=lambda p: p[0])]
 
     def way_round(self, start: np.ndarray, end: np.ndarray,
-                  extents: Sequence[tuple[np.ndarray, np.ndarray]]) -> list[np.ndarray]:
+                  extents: Sequence[Box]) -> list[np.ndarray] | None:
         """Waypoints from `start` to `end` (x, y) that keep the base clear of the extents (low,
         high): none when the straight way is clear, else the shortest way by corners of the
-        extents widened for the turning base, in the room (none when there is no such way).
-        An extent the base stands in at either end is left out: it drives away from or up to it."""
+        extents widened for the turning base, in the room; None when there is no such way.
+        Next to an extent, at either end, the way keeps clear of the extent itself: the base
+        drives away from it or up to it, not through it."""
         c = self.config
         h = c.base_half_length
-        bodies = [(np.asarray(low[:2], dtype=np.float64) - h, np.asarray(high[:2], dtype=np.float64) + h)
-                  for low, high in extents]
-        bodies = [b for b in bodies if not (_inside(start, *b) or _inside(end, *b))]
-
-        def clear(a: np.ndarray, b: np.ndarray) -> bool:
-            return not any(_crosses(a, b, *body) for body in bodies)
-
-        if clear(start, end):
-            return []
+        raw = [(np.asarray(low[:2], dtype=np.float64), np.asarray(high[:2], dtype=np.float64))
+               for low, high in extents]
+        widened = [(low - h, high + h) for low, high in raw]
         margin = c.base_radius + c.round_clearance - h  # from a body out to its corners for the turning base
-        corners = [p for low, high in bodies for p in _corners(low - margin, high + margin)]
+        corners = [p for low, high in widened for p in _corners(low - margin, high + margin)]
         corners = [p for p in corners
-                   if np.allclose(self.in_room(p), p) and not any(_inside(p, *b) for b in bodies)]
-        return _shortest_way(np.asarray(start, dtype=np.float64), np.asarray(end, dtype=np.float64),
-                             corners, clear)
+                   if np.allclose(self.in_room(p), p) and not any(_inside(p, *b) for b in widened)]
+        points = [np.asarray(start[:2], dtype=np.float64), *corners, np.asarray(end[:2], dtype=np.float64)]
+        last = len(points) - 1
+        boxes = list(zip(widened, raw, strict=True))
+        at_start = [_nearness(points[0], *box) for box in boxes]
+        at_end = [_nearness(points[last], *box) for box in boxes]
+
+        def clear(i: int, j: int) -> bool:
+            for k, box in enumerate(boxes):
+                near = max(at_start[k] if i == 0 else 0, at_end[k] if j == last else 0)
+                if near < 2 and _crosses(points[i], points[j], *box[near]):
+                    return False
+            return True
+
+        if clear(0, last):
+            return []
+        return _shortest_way(points, clear)
 
     def side_of(self, low: np.ndarray, high: np.ndarray) -> tuple[int, float]:
         """The side (axis, sign) of the extent (low, high) the base stands at."""
@@ -266,15 +286,20 @@ def _inside(point: np.ndarray, low: np.ndarray, high: np.ndarray) -> bool:
     return bool(np.all(np.asarray(point[:2]) > low) and np.all(np.asarray(point[:2]) < high))
 
 
+def _nearness(point: np.ndarray, widened: Box, raw: Box) -> int:
+    """0: `point` is clear of the widened extent; 1: in it, but clear of the extent itself
+    (the base beside it); 2: in the extent itself (its perceived extent overlaps the base)."""
+    return 2 if _inside(point, *raw) else 1 if _inside(point, *widened) else 0
+
+
 def _corners(low: np.ndarray, high: np.ndarray) -> list[np.ndarray]:
     return [np.array(p) for p in ((low[0], low[1]), (high[0], low[1]), (high[0], high[1]), (low[0], high[1]))]
 
 
-def _shortest_way(start: np.ndarray, end: np.ndarray, corners: list[np.ndarray],
-                  clear: Callable[[np.ndarray, np.ndarray], bool]) -> list[np.ndarray]:
-    """The corners on the shortest way from `start` to `end` whose legs are all `clear`
-    (Dijkstra over the visibility graph); none when there is no such way."""
-    points = [start, *corners, end]
+def _shortest_way(points: list[np.ndarray], clear: Callable[[int, int], bool]) -> list[np.ndarray] | None:
+    """The points on the shortest way from the first of `points` to the last whose legs (i, j)
+    are all `clear`, without either end (Dijkstra over the visibility graph); None when there
+    is no such way."""
     goal = len(points) - 1
     distance, previous, done = {0: 0.0}, {}, set()
     frontier = [(0.0, 0)]
@@ -290,10 +315,10 @@ def _shortest_way(start: np.ndarray, end: np.ndarray, corners: list[np.ndarray],
             return way[::-1][1:]
         done.add(i)
         for j in range(1, len(points)):
-            if j in done or not clear(points[i], points[j]):
+            if j in done or not clear(i, j):
                 continue
             dj = d + float(np.linalg.norm(points[j] - points[i]))
             if dj < distance.get(j, np.inf):
                 distance[j], previous[j] = dj, i
                 heapq.heappush(frontier, (dj, j))
-    return []
+    return None

@@ -47,6 +47,7 @@ class RunConfig:
     search_steps: int = 50  # step budget of one visual search (per searcher)
     search_fallback: bool = True  # a pan-tilt sweep searches on when the policy has not found it
     sweep_tilts_deg: tuple[float, ...] = (-40.0, -20.0, 0.0)  # the sweep's passes, lowest first (drops)
+    search_retrace: bool = True  # a search that does not find its object drives the base back
     robot_overrides: dict[str, Any] = field(default_factory=dict)  # dotted keys for the robot config
 
 
@@ -65,19 +66,19 @@ class RunRecord:
     snapshots: list[dict] = field(default_factory=list)  # frames and mental maps for the report
 
 
-def search_service(robot: Robot, policy: str, max_steps: int, fallback: bool,
-                   sweep_tilts_deg: tuple[float, ...]) -> tuple[SearchService, VisualSearchEnv]:
-    """The visual search the policy was trained for, over this robot; with `fallback`, a
-    pan-tilt sweep takes over when the policy spends its budget."""
-    state = load_checkpoint(Path(policy) if policy else DEFAULT_POLICY)
-    config = from_dict(SearchConfig, state["config"])
-    env_config: SearchEnvConfig = replace(config.env, {"mode": "eval"})
+def search_service(robot: Robot, config: RunConfig) -> tuple[SearchService, VisualSearchEnv]:
+    """The visual search the policy was trained for, over this robot; with `search_fallback`,
+    a pan-tilt sweep takes over when the policy spends its budget."""
+    state = load_checkpoint(Path(config.policy) if config.policy else DEFAULT_POLICY)
+    trained = from_dict(SearchConfig, state["config"])
+    env_config: SearchEnvConfig = replace(trained.env, {"mode": "eval"})
     scene = StaticScene(env_config.targets)  # the monitor's searches leave the world as it is
     env = VisualSearchEnv(robot, SimDetector(env_config.detector), scene, env_config)
-    actor = build_actor(env, config.qnet)
+    actor = build_actor(env, trained.qnet)
     actor.load_state_dict(state["actor"])
-    searchers = [GreedyQSearcher(actor.eval()), *([SweepSearcher(sweep_tilts_deg)] if fallback else [])]
-    return SearchService(env, searchers, max_steps), env
+    sweep = [SweepSearcher(config.sweep_tilts_deg)] if config.search_fallback else []
+    return SearchService(env, [GreedyQSearcher(actor.eval()), *sweep], config.search_steps,
+                         retrace=config.search_retrace), env
 
 
 def run_task(text: str, config: RunConfig, events_path: Path | None = None) -> RunRecord:
@@ -96,8 +97,7 @@ def run_task(text: str, config: RunConfig, events_path: Path | None = None) -> R
         perception = Perception(SimDetector(replace(config.detector, {"seed": seed})),
                                 load_perception_config(config.perception))
         world = PerceivedWorld(robot, perception, config.world)
-        searcher, env = search_service(robot, config.policy, config.search_steps, config.search_fallback,
-                                        config.sweep_tilts_deg)
+        searcher, env = search_service(robot, config)
         skills = HalSkills(robot, world, config.skills)
         skills.focus = task.item
         log = EventLog(events_path)

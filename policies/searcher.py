@@ -4,34 +4,48 @@ object is seen or its step budget is spent."""
 
 from __future__ import annotations
 
+import numpy as np
 import torch
 
-from vigil.envs.visual_search import VisualSearchEnv, target_score
+from vigil.envs.visual_search import SearchAction, VisualSearchEnv, target_score
+from vigil.hal.geometry import wrap_angle
+from vigil.hal.types import Odometry
 
 from .baselines import Searcher
 
+BASE_MOVES = (SearchAction.MOVE_FORWARD, SearchAction.MOVE_BACKWARD)
+BASE_TURNS = (SearchAction.TURN_LEFT, SearchAction.TURN_RIGHT)
+
 
 class SearchService:
+    """With `retrace`, a search that does not find its object drives the base back the way it
+    came, to where the search began: its moves may have taken the base where the monitor's
+    navigation would not have gone (a corner between furniture it cannot plan out of)."""
+
     def __init__(self, env: VisualSearchEnv, searchers: list[Searcher], max_steps: int = 50,
-                 confirm_frames: int = 3) -> None:
+                 confirm_frames: int = 3, retrace: bool = False) -> None:
         if not searchers:
             raise ValueError("SearchService needs at least one searcher")
         self.env, self.searchers, self.max_steps = env, searchers, max_steps
-        self.confirm_frames = confirm_frames
+        self.confirm_frames, self.retrace = confirm_frames, retrace
         self.last_steps = 0
         self.last_searcher = ""
+        self._trail: list[tuple[SearchAction, Odometry, Odometry]] = []  # base moves: before, after
 
     def search(self, name: str) -> bool:
         """True when an object of `name`'s class ('cup_0' -> 'cup') is detected above the
         decision threshold within the budget of one of the searchers."""
         label = name.rsplit("_", 1)[0] if name.rsplit("_", 1)[-1].isdigit() else name
         self.last_steps = 0
+        self._trail = []
         for searcher in self.searchers:
             self.last_searcher = searcher.name
             found, steps = self._run(searcher, label)
             self.last_steps += steps
             if found:
                 return True
+        if self.retrace:
+            self._drive_back()
         return False
 
     def _run(self, searcher: Searcher, label: str) -> tuple[bool, int]:
@@ -46,8 +60,23 @@ class SearchService:
             observation["action"] = torch.nn.functional.one_hot(
                 torch.tensor(int(action)), self.env.action_spec.shape[-1]
             )
+            before = self.env.robot.base.odometry()
             observation = self.env.step(observation)["next"]
+            if action in BASE_MOVES or action in BASE_TURNS:
+                self._trail.append((SearchAction(int(action)), before, self.env.robot.base.odometry()))
         return False, self.max_steps
+
+    def _drive_back(self) -> None:
+        """Undo the search's base moves, last first, each by as much as odometry says it moved;
+        a move that only half happened (the base blocked) is undone by the half."""
+        steps, base = self.env.config.steps, self.env.robot.base
+        for action, before, after in reversed(self._trail):
+            if action in BASE_TURNS:
+                turn = wrap_angle(after.yaw - before.yaw)
+                base.drive(0.0, -np.sign(turn) * steps.turn_rate, abs(turn) / steps.turn_rate)
+            else:
+                moved = (after.x - before.x) * np.cos(before.yaw) + (after.y - before.y) * np.sin(before.yaw)
+                base.drive(-np.sign(moved) * steps.speed, 0.0, abs(moved) / steps.speed)
 
     def _confirmed(self, label: str) -> bool:
         """A detection that holds in most of a few more frames from the same view (a single

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from types import SimpleNamespace
+
 import numpy as np
 import pytest
 
@@ -70,7 +72,7 @@ def test_the_way_to_the_far_side_of_an_object_goes_round_it_the_shorter_way():
 def test_no_way_round_an_object_whose_both_sides_touch_the_walls():
     nav = navigator()
     low, high = np.array([-0.3, -3.0, 0.0]), np.array([0.3, 3.0, 0.5])  # a wall-to-wall barrier
-    assert nav.way_round(np.array([-1.0, 0.0]), np.array([1.0, 0.0]), [(low, high)]) == []
+    assert nav.way_round(np.array([-1.0, 0.0]), np.array([1.0, 0.0]), [(low, high)]) is None
 
 
 def test_the_way_goes_round_other_furniture_between_and_leaves_out_what_the_base_stands_in():
@@ -89,3 +91,33 @@ def test_the_way_goes_round_other_furniture_between_and_leaves_out_what_the_base
     way = nav.way_round(np.array([-0.5, 0.0]), np.array([2.3, 0.0]), [table, chair])
     widened = c.base_radius + c.round_clearance
     assert [p[0] for p in way] == pytest.approx([1.0 - widened, 1.8 + widened])
+
+
+TABLE = np.array([1.13, -2.93, 0.0]), np.array([2.38, -2.22, 0.75])
+CHAIR = np.array([2.40, -1.84, 0.0]), np.array([2.87, -1.38, 0.9])  # off the table's corner, by the wall
+
+
+def test_beside_an_extent_the_way_keeps_clear_of_it_and_of_every_other_widened_one():
+    nav, c = navigator(), NavigationConfig()
+    start = np.array([1.76, -2.05])  # close beside the table's long side, the chair on the right
+    end = np.array([2.55, -0.95])  # beyond the chair
+    way = nav.way_round(start, end, [TABLE, CHAIR])
+    assert way, "the chair is between"
+    legs = list(zip([start, *way], [*way, end], strict=True))
+    for low, high in (TABLE, CHAIR):
+        body = low[:2] - c.base_half_length, high[:2] + c.base_half_length
+        assert not any(_crosses(a, b, *body) for a, b in legs[1:])
+        assert not any(np.all(p > body[0]) and np.all(p < body[1]) for p in way)
+        assert not _crosses(*legs[0], low[:2], high[:2])  # the first leg drives away from the table
+
+
+def test_a_corner_the_turning_base_cannot_leave_has_no_way_out_and_is_tried_last(monkeypatch):
+    nav = navigator()
+    pocket = np.array([2.58, -2.37])  # between the table's end, the chair and the walls
+    assert nav.way_round(pocket, np.array([0.29, 2.27]), [TABLE, CHAIR]) is None
+    assert nav.way_round(np.array([1.76, -1.95]), pocket, [TABLE, CHAIR]) is None
+    tried = []
+    monkeypatch.setattr(nav, "_stand_at", lambda goal, axis, sign, extents: tried.append((axis, sign)))
+    monkeypatch.setattr(nav.robot.base, "odometry", lambda: SimpleNamespace(x=1.76, y=-1.95, yaw=0.0))
+    nav.stand_off(*TABLE, obstacles=[CHAIR])
+    assert tried == [(1, 1.0)]  # the side facing the room, not the end in the corner

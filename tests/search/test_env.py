@@ -115,3 +115,38 @@ def test_an_action_that_times_out_ends_the_episode_and_collection_goes_on(env, m
     assert env.blocked_actions == before + 1
     monkeypatch.undo()
     assert env.reset(env.reset_input(4242))["step_count"].item() == 0
+
+
+class ScriptedSearcher:
+    name = "scripted"
+
+    def __init__(self, actions: list[SearchAction]) -> None:
+        self.actions = actions
+
+    def reset(self, env, seed: int) -> None:
+        self._next = iter(self.actions)
+
+    def act(self, env, observation) -> SearchAction:
+        return next(self._next)
+
+
+@pytest.mark.parametrize("retrace", [True, False])
+def test_a_search_that_finds_nothing_drives_the_base_back_the_way_it_came(retrace):
+    from vigil.policies.searcher import SearchService
+
+    config = replace(from_dict(SearchEnvConfig, SMALL), {"mode": "eval"})
+    env = make_search_env(config, seed=0)
+    env.reset(env.reset_input(eval_seed(5)))
+    a = SearchAction
+    moves = [a.MOVE_FORWARD, a.TURN_LEFT, a.LOOK_UP, a.MOVE_BACKWARD, a.TURN_LEFT, a.MOVE_FORWARD]
+    service = SearchService(env, [ScriptedSearcher(moves)], max_steps=len(moves), retrace=retrace)
+    service._confirmed = lambda label: False  # nothing is ever seen
+    start = env.robot.base.odometry()
+    assert not service.search("cup_0")
+    end = env.robot.base.odometry()
+    moved = np.hypot(end.x - start.x, end.y - start.y)
+    if retrace:
+        assert moved < 0.03 and abs(np.rad2deg(end.yaw - start.yaw)) < 2.0
+    else:
+        assert moved > 0.1
+    env.robot.close()
