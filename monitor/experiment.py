@@ -56,10 +56,8 @@ def trials(runs: int) -> list[Trial]:
 
 
 def trial_config(base: RunConfig, trial: Trial) -> RunConfig:
-    overrides: dict[str, Any] = {"seed": trial.seed, "faults.inject": [trial.fault]}
-    if trial.task.startswith("put away"):  # the lid starts open: this version has no lid skill
-        overrides["robot_overrides"] = {**base.robot_overrides, "sim.layout.toolbox_lid_open": True}
-    return replace(base, overrides)
+    """The run of `trial`: its layout seed and its fault (a put-away's toolbox starts shut)."""
+    return replace(base, {"seed": trial.seed, "faults.inject": [trial.fault]})
 
 
 def run_trial(base: RunConfig, trial: Trial, events_dir: Path | None = None) -> dict[str, Any]:

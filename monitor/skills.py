@@ -19,6 +19,7 @@ from vigil.hal.motions import look_at, pitched_grasp_pose, side_grasp_pose, top_
 from vigil.perception.localisation import ObjectGeometry, in_sight
 
 from .library import kind_of, type_of
+from .lid import LidConfig, LidGeometry, shut_lid
 from .loop import SkillError
 from .navigation import NavigationConfig, Navigator
 from .planner import Atom, Step
@@ -107,6 +108,7 @@ class SkillConfig:
     open_fraction: float = 0.8  # of the gripper's opening above which the hand counts as open
     navigation: NavigationConfig = field(default_factory=NavigationConfig)
     search_steps: ActionSteps = field(default_factory=ActionSteps)
+    lid: LidConfig = field(default_factory=LidConfig)
 
     def __post_init__(self) -> None:
         check(len(self.carry_joints) == 6, "carry_joints: need 6 values")
@@ -123,6 +125,7 @@ class HalSkills:
         self._looked_from: dict[str, set[tuple[int, float]]] = {}  # sides looked from, per object
         self._offered_from: dict[str, set[tuple[int, float]]] = {}  # sides of a person held out to
         self._failed_grasps: dict[str, set[str]] = {}  # grasp kinds tried in vain, per item
+        self._lids: dict[str, LidGeometry] = {}  # each lid opened: where its handle and hinge are
         self.focus: str | None = None  # the task's item, set by whoever runs the task
         self._handlers: dict[str, Callable[..., None]] = {
             "approach": self._approach,
@@ -144,6 +147,10 @@ class HalSkills:
             "dispose_end": self._lower_and_release,
             "hand_over_start": self._offer,
             "hand_over_end": self._release_and_retract,
+            "open_start": self._open_lid,
+            "open_end": self._let_go_of_lid,
+            "close_start": self._close_lid,
+            "close_end": self._let_go_of_lid,
         }
 
     # -- the Skills protocol -------------------------------------------------------------
@@ -776,6 +783,87 @@ class HalSkills:
             self._slide_to(back)
         self._lower_arm()  # out of the camera's view (the carry pose holds the hand in front of it)
         self.navigator.back_off(self.config.handover_step_back)  # room to see the person whole
+
+    def _open_lid(self, container: str) -> None:
+        """Take the handle of the shut lid and swing the lid open round its hinge. The handle is
+        on one long side, the hinge along the other: the hand feels for it about where the
+        extent puts it, and from the side where it closes on nothing, the other is tried."""
+        c = self.config.lid
+        for side in self._long_sides(container):
+            self._stand_for_lid(container, side)
+            guess = shut_lid(self._geometry(container), self._base_pose().position[:2], c)
+            for lid in (guess.shifted(offset) for offset in c.feel_offsets):
+                if self._take_handle(lid, 0.0):
+                    self._lids[container] = lid
+                    self._swing(lid, 0.0, c.open_deg)
+                    return
+        raise SkillError(f"the hand found no lid handle on either long side of {container}")
+
+    def _close_lid(self, container: str) -> None:
+        """Take the handle of the lid this robot opened (feeling for it about where it was let
+        go) and swing the lid shut."""
+        lid = self._lids.get(container)
+        if lid is None:
+            raise SkillError(f"where the lid of {container} hinges is not known: it was not opened here")
+        c = self.config.lid
+        self._stand_for_lid(container, self._side_of_point(container, lid.handle))
+        for angle in (c.open_deg + feel for feel in c.feel_deg):
+            if self._take_handle(lid, angle):
+                self._swing(lid, angle, 0.0)
+                return
+        raise SkillError(f"the hand closed on nothing where the handle of {container}'s lid should be")
+
+    def _long_sides(self, container: str) -> list[tuple[int, float]]:
+        """The container's long sides (axis, sign), the one a lid was opened from before first."""
+        g = self._geometry(container)
+        axis = int(np.argmin(g.size[:2]))
+        sides = [(axis, -1.0), (axis, 1.0)]
+        if container in self._lids:
+            sides.sort(key=lambda side: side != self._side_of_point(container, self._lids[container].handle))
+        return sides
+
+    def _side_of_point(self, container: str, point: np.ndarray) -> tuple[int, float]:
+        g = self._geometry(container)
+        axis = int(np.argmin(g.size[:2]))
+        return axis, 1.0 if point[axis] >= g.middle[axis] else -1.0
+
+    def _stand_for_lid(self, container: str, side: tuple[int, float]) -> None:
+        """Stand off `side` of the container, level with its middle, with room to swing the lid."""
+        g = self._geometry(container)
+        other = frozenset({(side[0], -side[1])})
+        self.navigator.stand_off(g.low, g.high, None, self.config.lid.standoff, long_sides_only=True,
+                                 avoid=other, obstacles=self._obstacles(container))
+
+    def _take_handle(self, lid: LidGeometry, angle_deg: float) -> bool:
+        """Close the open hand on the handle, coming down onto it from above; True when it
+        holds. Closed on nothing, the hand opens and draws back up."""
+        grasp = self._lid_grasp(lid, lid.handle_at(np.radians(angle_deg)))
+        above = self._above(grasp, self.config.lid.approach_height)
+        self.robot.arm.open_gripper()
+        self._move_grasp_to(above)
+        self._slide_to(grasp)
+        if self.robot.arm.close_gripper().holding:
+            return True
+        self._retreat(above)
+        return False
+
+    def _swing(self, lid: LidGeometry, start_deg: float, end_deg: float) -> None:
+        """Carry the held handle round the hinge from `start_deg` open to `end_deg`."""
+        for point in lid.arc(start_deg, end_deg, self.config.lid.step_deg)[1:]:
+            self._move_grasp_to(self._lid_grasp(lid, point))
+
+    def _lid_grasp(self, lid: LidGeometry, point: np.ndarray) -> Pose:
+        """A vertical hand on the handle at `point`, closing across it."""
+        half = self.config.lid.handle_height / 2
+        return top_down_grasp_pose(point, float(point[2]) - half, float(point[2]) + half, lid.toward[:2])
+
+    def _let_go_of_lid(self, container: str) -> None:
+        """Let go of the handle, draw the hand up and stand back to see the container whole."""
+        self.robot.arm.open_gripper()
+        up = self._above(self._current_grasp(), self.config.lid.approach_height)
+        if self._reachable(up):
+            self._slide_to(up)
+        self._stand_back_to_look_inside(container)
 
 
 def _alignment(item: ObjectGeometry, container: ObjectGeometry) -> float:

@@ -1,4 +1,5 @@
-"""Simulated arm: position-driven joints, Pinocchio kinematics, grasp-constraint gripper."""
+"""Simulated arm: position-driven joints, Pinocchio kinematics, grasp-constraint gripper (which
+also holds the toolbox lid's handle)."""
 
 from __future__ import annotations
 
@@ -47,14 +48,18 @@ class SimArm(Arm):
             self.world.release_grasp()
             self.world.robot.set_targets(FINGER_JOINTS, (half_opening, half_opening))
             return
-        if self.world.grasp.held is not None:
+        if self.world.grasp.held is not None or self.world.lid.held:
             return
         frame = self.world.grasp_frame()
         found = self.world.grasp.candidate(frame, self.world.active_movables(), self._opening())
+        handle = self.world.lid.width_between(frame, self._opening()) if found is None else None
         width = 0.0
         if found is not None:
             obj, width = found
             self.world.grasp.attach(obj, frame)
+        elif handle is not None:
+            width = handle
+            self.world.lid.grip(frame)
         self.world.robot.set_targets(FINGER_JOINTS, (width / 2, width / 2))
 
     def _opening(self) -> float:
@@ -67,4 +72,5 @@ class SimArm(Arm):
         return bool(np.all(error < 0.002) and np.all(still))
 
     def _read_gripper(self) -> GripperState:
-        return GripperState(self._opening(), self._closed, self.world.grasp.held is not None)
+        holding = self.world.grasp.held is not None or self.world.lid.held
+        return GripperState(self._opening(), self._closed, holding)

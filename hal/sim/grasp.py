@@ -20,13 +20,25 @@ FINGER_PAD_HALF_WIDTH = 0.015  # m, pad extent across the closing axis (grasp fr
 FINGER_HALF_LENGTH = 0.05  # m, pad extent along the approach axis (grasp frame z)
 
 
-def _bounds_in(frame: Pose, obj: SimObject) -> tuple[np.ndarray, np.ndarray]:
-    low, high = obj.spec.bounds()
+def bounds_in(frame: Pose, pose: Pose, low: np.ndarray, high: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The box (low, high) at `pose`, bounded in `frame`."""
     corners = np.array(
         [[x, y, z] for x in (low[0], high[0]) for y in (low[1], high[1]) for z in (low[2], high[2])]
     )
-    local = frame.inverse().apply((obj.pose).apply(corners))
+    local = frame.inverse().apply(pose.apply(corners))
     return local.min(axis=0), local.max(axis=0)
+
+
+def width_between_pads(low: np.ndarray, high: np.ndarray, max_opening: float,
+                       tolerance: float) -> float | None:
+    """The width across the pads of a box bounded by (low, high) in the grasp frame when it lies
+    between the open pads, else None."""
+    width = float(high[1] - low[1])
+    between = low[1] < 0 < high[1] and width <= max_opening
+    pad = FINGER_PAD_HALF_WIDTH + tolerance
+    across = low[0] < pad and high[0] > -pad
+    along = low[2] < FINGER_HALF_LENGTH and high[2] > -FINGER_HALF_LENGTH - tolerance
+    return width if between and across and along else None
 
 
 def _ignore_robot(obj: SimObject, ignore: bool) -> None:
@@ -49,16 +61,12 @@ class GraspConstraint:
         """The object between the open pads nearest the grasp centre, and its width there."""
         best = None
         for obj in objects:
-            low, high = _bounds_in(grasp_frame, obj)
-            width = high[1] - low[1]
-            between = low[1] < 0 < high[1] and width <= max_opening
-            pad = FINGER_PAD_HALF_WIDTH + self.tolerance
-            across = low[0] < pad and high[0] > -pad
-            along = low[2] < FINGER_HALF_LENGTH and high[2] > -FINGER_HALF_LENGTH - self.tolerance
-            if between and across and along:
+            low, high = bounds_in(grasp_frame, obj.pose, *obj.spec.bounds())
+            width = width_between_pads(low, high, max_opening, self.tolerance)
+            if width is not None:
                 distance = float(np.linalg.norm((low + high) / 2))
                 if best is None or distance < best[0]:
-                    best = (distance, obj, float(width))
+                    best = (distance, obj, width)
         return None if best is None else (best[1], best[2])
 
     def attach(self, obj: SimObject, grasp_frame: Pose) -> None:

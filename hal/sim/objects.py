@@ -219,6 +219,8 @@ assert {s.label for s in SPECS.values() if s.kind == "movable"} == set(MOVABLE_C
 assert {s.label for s in SPECS.values() if s.kind == "furniture"} == set(FURNITURE_CLASSES)
 TOOLBOX_LID_HALF = (0.22, 0.13, 0.006)
 TOOLBOX_LID_OPEN = 1.9  # rad
+TOOLBOX_HINGE = (0.0, TOOLBOX_LID_HALF[1], 0.18 + TOOLBOX_LID_HALF[2])  # in the toolbox's frame; axis x
+TOOLBOX_HANDLE = Part("box", (0.05, 0.012, 0.012), (0, -TOOLBOX_LID_HALF[1] + 0.02, 0.018), DARK)  # lid frame
 
 
 @dataclass
@@ -297,18 +299,17 @@ def _build_toolbox(scene: sapien.Scene, spec: ObjectSpec, name: str) -> SimObjec
     lid = builder.create_link_builder(body)
     lid.set_name(f"{name}_lid")
     lid.set_joint_name(f"{name}_hinge")
-    half_x, half_y, half_z = TOOLBOX_LID_HALF
     # hinge along x at the back top edge; negative angles lift the lid
     lid.set_joint_properties(
         "revolute",
         [[-TOOLBOX_LID_OPEN, 0.0]],
-        sapien.Pose([0, half_y, 0.18 + half_z]),
-        sapien.Pose([0, half_y, 0]),
+        sapien.Pose(list(TOOLBOX_HINGE)),
+        sapien.Pose([0, TOOLBOX_LID_HALF[1], 0]),
         friction=0.0,
         damping=0.5,
     )
     _add_part(lid, Part("box", TOOLBOX_LID_HALF, (0, 0, 0), (0.80, 0.10, 0.08)), collision=True)
-    _add_part(lid, Part("box", (0.05, 0.012, 0.012), (0, -half_y + 0.02, 0.018), DARK), collision=True)
+    _add_part(lid, TOOLBOX_HANDLE, collision=True)
     articulation = builder.build(fix_root_link=True)
     articulation.set_name(name)
     hinge = articulation.get_active_joints()[0]

@@ -18,6 +18,7 @@ from ..geometry import Pose
 from ..kinematics import OPTICAL_FROM_CAMERA
 from .grasp import GraspConstraint
 from .layout import Layout, furniture_inventory, movable_inventory, sample_layout
+from .lid import LidHandle
 from .objects import PERSON_HAND, SPECS, TOOLBOX_LID_OPEN, SimObject, build_object
 from .robot_model import ARM_JOINTS, BASE_JOINTS, FINGER_JOINTS, HEAD_JOINTS, RobotModel, from_sapien
 
@@ -64,6 +65,7 @@ class SimWorld:
             for entity_id in obj.entity_ids:
                 self._register(entity_id, obj.label, name)
         self.grasp = GraspConstraint(config.sim.grasp_tolerance)
+        self.lid = LidHandle(self.objects["toolbox_0"], config.sim.grasp_tolerance)
         self.person_holds: SimObject | None = None
         self.layout: Layout | None = None
         self.reset(config.sim.seed)
@@ -109,6 +111,7 @@ class SimWorld:
     def reset(self, seed: int) -> Layout:
         """Lay the world out for `seed` and put the robot at its start, arm home, gripper open."""
         self.grasp.release()
+        self.lid.release()
         self.person_holds = None
         layout = sample_layout(seed, self.config.sim.layout)
         active = set(layout.active_names)
@@ -136,7 +139,9 @@ class SimWorld:
         return self.objects["person_0"].pose @ Pose(PERSON_HAND)
 
     def release_grasp(self) -> SimObject | None:
-        """Open the grasp: the object falls, unless the person's hand is near enough to take it."""
+        """Open the grasp: the object falls, unless the person's hand is near enough to take it;
+        a lid let go of stays where it is."""
+        self.lid.release()
         obj = self.grasp.release()
         if obj is not None and obj.pose.distance_to(self.person_hand())[0] < self.config.sim.person_reach:
             obj.body.kinematic = True
@@ -150,14 +155,10 @@ class SimWorld:
 
     def set_lid(self, angle: float) -> None:
         """Open the toolbox lid to `angle` rad (0 closed); the hinge holds it there."""
-        hinge = self.objects["toolbox_0"].lid
-        qpos = self.objects["toolbox_0"].body.get_qpos()
-        qpos[0] = -angle
-        self.objects["toolbox_0"].body.set_qpos(qpos)
-        hinge.set_drive_target(-angle)
+        self.lid.set_angle(angle)
 
     def lid_angle(self) -> float:
-        return float(-self.objects["toolbox_0"].body.get_qpos()[0])
+        return self.lid.angle()
 
     # -- time ---------------------------------------------------------------------------------
     def add_pre_step(self, hook: Callable[[], None]) -> None:
@@ -172,6 +173,8 @@ class SimWorld:
             self.time += self.dt
             if self.grasp.held is not None:
                 self.grasp.follow(self.grasp_frame())
+            if self.lid.held:
+                self.lid.follow(self.grasp_frame())
 
     # -- queries ------------------------------------------------------------------------------
     def grasp_frame(self) -> Pose:

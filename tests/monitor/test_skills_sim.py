@@ -12,7 +12,7 @@ from vigil.hal.errors import DeviceTimeoutError
 from vigil.hal.geometry import Pose, wrap_angle
 from vigil.hal.motions import look_at
 from vigil.hal.sim.ground_truth import ground_truth
-from vigil.hal.sim.objects import TOOLBOX_LID_HALF
+from vigil.hal.sim.objects import TOOLBOX_HANDLE, TOOLBOX_LID_HALF
 from vigil.hal.sim.staging import seed_with
 from vigil.monitor.loop import SkillError
 from vigil.monitor.planner import Step
@@ -42,8 +42,9 @@ class GroundTruthGeometry:
             [[x, y, z] for x in (low[0], high[0]) for y in (low[1], high[1]) for z in (low[2], high[2])]
         )
         points = obj.pose.apply(corners)
-        if obj.lid is not None:  # the lid turns up about its hinge on the top edge
-            lid_top = points[:, 2].max() + 2 * TOOLBOX_LID_HALF[1] * max(0.0, np.sin(self.world.lid_angle()))
+        if obj.lid is not None:  # the shut lid and its handle on top; open, it turns up about its hinge
+            shut = 2 * (TOOLBOX_LID_HALF[2] + TOOLBOX_HANDLE.size[2])
+            lid_top = points[:, 2].max() + max(shut, 2 * TOOLBOX_LID_HALF[1] * np.sin(self.world.lid_angle()))
             points = np.vstack([points, [*points[0, :2], lid_top]])
         long_side = obj.pose.rotation[:, int(np.argmax((high - low)[:2]))]
         axis = np.r_[long_side[:2], 0.0] / np.linalg.norm(long_side[:2])
@@ -91,8 +92,10 @@ def test_collect_actions_hand_the_cup_to_the_person(setup):
 
 def test_actions_without_a_skill_or_a_location_fail_clearly(setup, monkeypatch):
     robot, skills = setup
-    with pytest.raises(SkillError, match="no skill carries out 'open_start'"):
-        skills.execute(_step("open_start", "toolbox_0"))
+    with pytest.raises(SkillError, match="no skill carries out 'spin_start'"):
+        skills.execute(_step("spin_start", "cup_0"))
+    with pytest.raises(SkillError, match="where the lid of toolbox_0 hinges is not known"):
+        skills.execute(_step("close_start", "toolbox_0"))
     monkeypatch.setattr(skills, "world", type("Blind", (), {"geometry": staticmethod(lambda name: None)})())
     with pytest.raises(SkillError, match="brush_0 has not been located"):
         skills.execute(_step("approach", "brush_0"))
@@ -325,3 +328,20 @@ def test_fingers_stopped_short_of_open_still_release_unless_the_hand_holds_on(se
     else:
         with pytest.raises(DeviceTimeoutError, match="gripper target"):
             skills._release()
+
+
+def test_the_lid_is_swung_open_by_its_handle_and_shut_again():
+    robot = make_robot(load_robot_config("backend/sim", {"sim.seed": 11})).connect()
+    try:
+        skills = HalSkills(robot, GroundTruthGeometry(robot.world))
+        assert robot.world.lid_angle() == pytest.approx(0.0, abs=1e-3)
+        for name in ("approach", "open_start", "open_end"):
+            skills.execute(_step(name, "toolbox_0"))
+        assert np.degrees(robot.world.lid_angle()) > 95.0
+        assert ("hand_free", ROBOT) in skills.robot_state()
+        for name in ("close_start", "close_end"):
+            skills.execute(_step(name, "toolbox_0"))
+        assert np.degrees(robot.world.lid_angle()) < 3.0
+        assert ("hand_free", ROBOT) in skills.robot_state()
+    finally:
+        robot.close()

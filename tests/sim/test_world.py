@@ -150,3 +150,39 @@ def test_a_held_object_pressed_into_the_hand_does_not_push_the_robot(robot):
     cup.set_pose(pressed)
     world.step(1)
     assert _robot_contacts(world, "cup_0") != []  # solid to the robot again once let go
+
+
+def test_a_hand_closed_on_the_lid_handle_turns_the_lid_and_leaves_it_where_it_lets_go():
+    from vigil.hal.geometry import Pose
+    from vigil.hal.motions import top_down_grasp_pose
+    from vigil.hal.sim.objects import TOOLBOX_HINGE
+
+    robot = make_robot(load_robot_config("backend/sim", {"sim.seed": 6231})).connect()
+    try:
+        world = robot.world
+        toolbox = world.objects["toolbox_0"].pose
+        side = toolbox.rotation[:2, 1]  # the handle is on the lid's -y edge, the hinge along +y
+        world.set_base_pose(*(toolbox.position[:2] - 0.5 * side), float(np.arctan2(side[1], side[0])))
+        hinge = toolbox.apply(np.array(TOOLBOX_HINGE))
+
+        def hand_to(point: np.ndarray) -> None:
+            pose = top_down_grasp_pose(point, point[2] - 0.01, point[2] + 0.01, toolbox.rotation[:, 1])
+            robot.arm.move_joints(robot.arm.inverse_kinematics(world.base_pose().inverse() @ pose,
+                                                               robot.arm.joint_positions()))
+
+        handle = world.lid.handle_pose().position
+        hand_to(handle + [0.0, 0.0, 0.12])  # above it, the pads clear of it
+        assert not robot.arm.close_gripper().holding  # nothing between the pads
+        robot.arm.open_gripper()
+        hand_to(handle)
+        assert robot.arm.close_gripper().holding
+        for deg in (30, 60, 90):  # round the hinge's axis (x of the toolbox), the handle rising
+            turn = Pose.from_xyz_rpy((0, 0, 0), (-np.radians(deg), 0, 0)).rotation
+            hand_to(hinge + toolbox.rotation @ turn @ toolbox.rotation.T @ (handle - hinge))
+            assert np.degrees(world.lid_angle()) == pytest.approx(deg, abs=2.0)
+        robot.arm.open_gripper()
+        world.step(50)
+        assert not robot.arm.gripper_state().holding
+        assert np.degrees(world.lid_angle()) == pytest.approx(90.0, abs=2.0)
+    finally:
+        robot.close()
