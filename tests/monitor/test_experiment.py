@@ -5,6 +5,8 @@ from __future__ import annotations
 import contextlib
 import json
 
+import pytest
+
 from vigil.monitor import experiment
 from vigil.monitor.experiment import COLLECT_FAULTS, PUT_AWAY_FAULTS, protocol_tasks, statistics, trials
 from vigil.monitor.runner import RunConfig
@@ -80,3 +82,19 @@ def test_a_rerun_takes_the_failed_trials_and_a_control_and_tells_what_changed():
     assert result["fixed"] == sorted(failed) and result["broken"] == sorted(passed[::4])
     assert result["failed_before"] == len(failed) and result["control_runs"] == len(passed[::4])
     assert result["before"]["task_success_rate"] == len(passed[::4]) / len(selected)
+
+
+def test_part_of_the_protocol_runs_only_into_its_own_results_folder():
+    import argparse
+
+    from vigil.commands.experiment import _only, run
+    from vigil.config import ConfigError
+
+    kept = _only(trials(2), ["put away"])
+    assert len(kept) == 6 and all(t.task.startswith("put away") for t in kept)
+    with pytest.raises(ConfigError, match="matches no task of the protocol: collect the spray bottle"):
+        _only(trials(2), ["juggle"])
+    args = argparse.Namespace(runs=2, workers=1, only=["put away"], out=None, config="tasks/default",
+                              overrides=[])
+    with pytest.raises(ConfigError, match="give --out"):
+        run(args)

@@ -26,6 +26,8 @@ def register(subparsers) -> None:
     tasks.add_argument("--config", default="tasks/default", help="run config name or YAML path")
     tasks.add_argument("--workers", type=int, default=1, help="runs in parallel, one process each")
     tasks.add_argument("--out", type=Path, default=None, help="results folder (default benchmarks/results)")
+    tasks.add_argument("--only", action="append", default=[], metavar="WORDS",
+                       help="only the tasks whose text holds WORDS, e.g. 'put away' (repeatable, with --out)")
     add_set_argument(tasks)
     tasks.set_defaults(func=run)
     rerun = kinds.add_parser("rerun", help="the protocol's failed runs again, with a control",
@@ -57,17 +59,21 @@ def _progress_bar(total: int, done_file: Path, desc: str):
 def run(args: argparse.Namespace) -> int:
     from vigil.bench import RESULTS_DIR, write_result
     from vigil.config import ConfigError
-    from vigil.monitor.experiment import plot, protocol_tasks, run_protocol, statistics, trials
+    from vigil.monitor.experiment import plot, run_protocol, statistics, trials
     from vigil.monitor.runner import load_run_config
 
     if args.runs < 1 or args.workers < 1:
         raise ConfigError(f"--runs ({args.runs}) and --workers ({args.workers}) must be >= 1")
+    selected = _only(trials(args.runs), args.only)
+    if args.only and args.out is None:
+        raise ConfigError("--only runs part of the protocol: give --out for its results, so that "
+                          "the whole protocol's stay as they are")
     out = args.out or RESULTS_DIR
     out.mkdir(parents=True, exist_ok=True)
     config = load_run_config(args.config, parse_overrides(args.overrides))
     done_file = out / f"tasks_runs_{args.runs}.json"
-    bar, progress = _progress_bar(args.runs * len(protocol_tasks()), done_file, "task runs")
-    rows = run_protocol(config, trials(args.runs), done_file, args.workers, progress)
+    bar, progress = _progress_bar(len(selected), done_file, "task runs")
+    rows = run_protocol(config, selected, done_file, args.workers, progress)
     bar.close()
     stats = statistics(rows)
     write_result("tasks", {**stats, "runs_per_task": args.runs, "config": args.config}, out)
@@ -79,6 +85,18 @@ def run(args: argparse.Namespace) -> int:
     for action, rate in stats["recovery_rate"].items():
         print(f"  recovery {rate:6.1%}  {action}")
     return 0
+
+
+def _only(selected: list, words: list[str]) -> list:
+    """The trials whose task text holds one of `words` (all of them without words)."""
+    from vigil.config import ConfigError
+    from vigil.monitor.experiment import protocol_tasks
+
+    kept = [t for t in selected if not words or any(w in t.task for w in words)]
+    if not kept:
+        known = "; ".join(text for text, _ in protocol_tasks())
+        raise ConfigError(f"--only {words} matches no task of the protocol: {known}")
+    return kept
 
 
 def run_rerun(args: argparse.Namespace) -> int:
