@@ -39,6 +39,9 @@ class WorldModel(Protocol):
     def known(self) -> dict[str, ObjectGeometry]:
         """Everything perceived so far, by name (world frame)."""
 
+    def perceive(self, attend: tuple[str, ...] = ()) -> frozenset[Atom]:
+        """Look at `attend` and update what is perceived (a skill that needs a nearer view)."""
+
 
 @dataclass(frozen=True)
 class SkillConfig:
@@ -791,6 +794,7 @@ class HalSkills:
         c = self.config.lid
         for side in self._long_sides(container):
             self._stand_for_lid(container, side)
+            self.world.perceive((container,))  # from near, the whole lid in view
             guess = shut_lid(self._geometry(container), self._base_pose().position[:2], c)
             for lid in (guess.shifted(offset) for offset in c.feel_offsets):
                 if self._take_handle(lid, 0.0):

@@ -32,6 +32,9 @@ class GroundTruthGeometry:
     def forget(self, name: str) -> None:
         self.forgotten.append(name)
 
+    def perceive(self, attend: tuple[str, ...] = ()) -> frozenset:
+        return frozenset()  # the truth needs no second look
+
     def known(self) -> dict[str, ObjectGeometry]:
         return {name: self.geometry(name) for name in self.world.layout.active_names}
 
