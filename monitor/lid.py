@@ -18,6 +18,9 @@ class LidConfig:
     handle_height: float = 0.024  # m the handle stands on the shut lid (the extent's top)
     hinge_drop: float = 0.03  # m from the shut extent's top down to the hinge's axis
     open_deg: float = 105.0  # how far the lid is swung open: past upright, clear of the opening
+    # the least a lid swung open counts: reached over the lid, from the hinge's side, the arm can
+    # carry the handle only so far towards the base
+    min_open_deg: float = 80.0
     # let go past upright, a lid comes to rest at its stop: degrees beyond (or short of) open_deg
     # where the hand feels for the handle in turn, to shut it
     feel_deg: tuple[float, ...] = (0.0, 4.0, 8.0, -4.0)
@@ -29,7 +32,7 @@ class LidConfig:
     axis_trust_deg: float = 15.0  # a principal axis this near the extent's long side gives its turn
 
     def __post_init__(self) -> None:
-        check(0 < self.open_deg <= 180, "open_deg must be in (0, 180]")
+        check(0 < self.min_open_deg <= self.open_deg <= 180, "need 0 < min_open_deg <= open_deg <= 180")
         check(self.step_deg > 0, "step_deg must be > 0")
 
 
@@ -60,6 +63,16 @@ class LidGeometry:
         return [self.handle_at(np.radians(a)) for a in np.linspace(start_deg, end_deg, steps + 1)]
 
 
+@dataclass(frozen=True)
+class OpenedLid:
+    """A lid opened by the robot: its geometry when shut, how far it was swung open (degrees)
+    and the side (axis, sign) of the container's extent it was opened from."""
+
+    lid: LidGeometry
+    angle_deg: float
+    side: tuple[int, float]
+
+
 def footprint(g: ObjectGeometry, axis_trust_deg: float) -> tuple[np.ndarray, np.ndarray, float]:
     """The extent's oriented footprint: its middle, its long direction (unit, horizontal) and its
     width across it. The principal axis gives the turn when it lies within `axis_trust_deg` of
@@ -77,12 +90,12 @@ def footprint(g: ObjectGeometry, axis_trust_deg: float) -> tuple[np.ndarray, np.
     return g.middle[:2], along, float(np.clip(width, 0.0, min(size)))
 
 
-def shut_lid(g: ObjectGeometry, robot_xy: np.ndarray, config: LidConfig) -> LidGeometry:
+def shut_lid(g: ObjectGeometry, robot_xy: np.ndarray, config: LidConfig, far: bool = False) -> LidGeometry:
     """The lid of the container `g` (perceived shut) with its handle on the long side facing
-    the robot at `robot_xy`."""
+    the robot at `robot_xy` (`far`: on the long side away from it, the hinge near)."""
     middle, along, width = footprint(g, config.axis_trust_deg)
     toward = np.array([-along[1], along[0]])
-    if (np.asarray(robot_xy) - middle) @ toward < 0:
+    if ((np.asarray(robot_xy) - middle) @ toward < 0) != far:
         toward = -toward
     top = float(g.high[2])
     handle = np.r_[middle + (width / 2 - config.handle_inset) * toward, top - config.handle_height / 2]

@@ -156,7 +156,8 @@ class Navigator:
         error = HardwareError("base", "no side of the object leaves room to stand")
         extents = [(low, high), *obstacles]
         sides = self._standing_points(faces, focus_xy, low, high, standoff)
-        sides.sort(key=lambda side: self._way_in(*side, extents) is None)  # those with a way round first
+        # sides to avoid last; before them, those with a way in round what is perceived first
+        sides.sort(key=lambda side: ((side[1], side[2]) in avoid, self._way_in(*side, extents) is None))
         for goal, axis, sign in sides:
             try:
                 self._stand_at(goal, axis, sign, extents)

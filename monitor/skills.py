@@ -19,7 +19,7 @@ from vigil.hal.motions import look_at, pitched_grasp_pose, side_grasp_pose, top_
 from vigil.perception.localisation import ObjectGeometry, in_sight
 
 from .library import kind_of, type_of
-from .lid import LidConfig, LidGeometry, shut_lid
+from .lid import LidConfig, LidGeometry, OpenedLid, shut_lid
 from .loop import SkillError
 from .navigation import NavigationConfig, Navigator
 from .planner import Atom, Step
@@ -128,7 +128,7 @@ class HalSkills:
         self._looked_from: dict[str, set[tuple[int, float]]] = {}  # sides looked from, per object
         self._offered_from: dict[str, set[tuple[int, float]]] = {}  # sides of a person held out to
         self._failed_grasps: dict[str, set[str]] = {}  # grasp kinds tried in vain, per item
-        self._lids: dict[str, LidGeometry] = {}  # each lid opened: where its handle and hinge are
+        self._lids: dict[str, OpenedLid] = {}  # each lid opened here: how, how far, from where
         self.focus: str | None = None  # the task's item, set by whoever runs the task
         self._handlers: dict[str, Callable[..., None]] = {
             "approach": self._approach,
@@ -788,32 +788,49 @@ class HalSkills:
         self.navigator.back_off(self.config.handover_step_back)  # room to see the person whole
 
     def _open_lid(self, container: str) -> None:
-        """Take the handle of the shut lid and swing the lid open round its hinge. The handle is
-        on one long side, the hinge along the other: the hand feels for it about where the
-        extent puts it, and from the side where it closes on nothing, the other is tried."""
+        """Take the handle of the shut lid and swing the lid open round its hinge, as far as the
+        arm reaches up to `lid.open_deg` (at least `lid.min_open_deg`). The handle is on one long
+        side, the hinge along the other: standing at a long side, the hand feels for it about
+        where the extent puts it at the near edge, then at the far one; failing both, it tries
+        from the other long side."""
         c = self.config.lid
         for side in self._long_sides(container):
             self._stand_for_lid(container, side)
             self.world.perceive((container,))  # from near, the whole lid in view
-            guess = shut_lid(self._geometry(container), self._base_pose().position[:2], c)
-            for lid in (guess.shifted(offset) for offset in c.feel_offsets):
-                if self._take_handle(lid, 0.0):
-                    self._lids[container] = lid
-                    self._swing(lid, 0.0, c.open_deg)
-                    return
+            g, here = self._geometry(container), self._base_pose().position[:2]
+            for far in (False, True):
+                for lid in (shut_lid(g, here, c, far).shifted(offset) for offset in c.feel_offsets):
+                    if self._take_handle(lid, 0.0):
+                        self._swing_open(container, lid)
+                        return
         raise SkillError(f"the hand found no lid handle on either long side of {container}")
 
-    def _close_lid(self, container: str) -> None:
-        """Take the handle of the lid this robot opened (feeling for it about where it was let
-        go) and swing the lid shut."""
-        lid = self._lids.get(container)
-        if lid is None:
-            raise SkillError(f"where the lid of {container} hinges is not known: it was not opened here")
+    def _swing_open(self, container: str, lid: LidGeometry) -> None:
+        """Carry the held handle round the hinge as far as the arm reaches, up to `open_deg`."""
         c = self.config.lid
-        self._stand_for_lid(container, self._side_of_point(container, lid.handle))
-        for angle in (c.open_deg + feel for feel in c.feel_deg):
-            if self._take_handle(lid, angle):
-                self._swing(lid, angle, 0.0)
+        reached = 0.0
+        for angle in [*np.arange(c.step_deg, c.open_deg, c.step_deg), c.open_deg]:
+            try:
+                self._move_grasp_to(self._lid_grasp(lid, lid.handle_at(np.radians(angle))))
+            except HardwareError:
+                break
+            reached = float(angle)
+        self._lids[container] = OpenedLid(lid, reached, self._side_of(container))
+        if reached < c.min_open_deg:
+            raise SkillError(f"the lid of {container} opened only {reached:.0f} degrees: the arm reaches "
+                             f"no further from here")
+
+    def _close_lid(self, container: str) -> None:
+        """Take the handle of the lid this robot opened, from where it opened it (feeling for it
+        about where it was let go), and swing the lid shut."""
+        opened = self._lids.get(container)
+        if opened is None:
+            raise SkillError(f"where the lid of {container} hinges is not known: it was not opened here")
+        self._stand_for_lid(container, opened.side)
+        for angle in (opened.angle_deg + feel for feel in self.config.lid.feel_deg):
+            if self._take_handle(opened.lid, angle):
+                for point in opened.lid.arc(angle, 0.0, self.config.lid.step_deg)[1:]:
+                    self._move_grasp_to(self._lid_grasp(opened.lid, point))
                 return
         raise SkillError(f"the hand closed on nothing where the handle of {container}'s lid should be")
 
@@ -823,13 +840,8 @@ class HalSkills:
         axis = int(np.argmin(g.size[:2]))
         sides = [(axis, -1.0), (axis, 1.0)]
         if container in self._lids:
-            sides.sort(key=lambda side: side != self._side_of_point(container, self._lids[container].handle))
+            sides.sort(key=lambda side: side != self._lids[container].side)
         return sides
-
-    def _side_of_point(self, container: str, point: np.ndarray) -> tuple[int, float]:
-        g = self._geometry(container)
-        axis = int(np.argmin(g.size[:2]))
-        return axis, 1.0 if point[axis] >= g.middle[axis] else -1.0
 
     def _stand_for_lid(self, container: str, side: tuple[int, float]) -> None:
         """Stand off `side` of the container, level with its middle, with room to swing the lid."""
@@ -850,11 +862,6 @@ class HalSkills:
             return True
         self._retreat(above)
         return False
-
-    def _swing(self, lid: LidGeometry, start_deg: float, end_deg: float) -> None:
-        """Carry the held handle round the hinge from `start_deg` open to `end_deg`."""
-        for point in lid.arc(start_deg, end_deg, self.config.lid.step_deg)[1:]:
-            self._move_grasp_to(self._lid_grasp(lid, point))
 
     def _lid_grasp(self, lid: LidGeometry, point: np.ndarray) -> Pose:
         """A vertical hand on the handle at `point`, closing across it."""

@@ -51,3 +51,12 @@ def test_a_principal_axis_far_from_the_extent_s_long_side_is_not_trusted():
     skewed = ObjectGeometry(g.centre, g.low, g.high, np.array([0.64, 0.77, 0.0]))  # a partial view's spread
     _, along, width = footprint(skewed, axis_trust_deg=15.0)
     assert along == pytest.approx([1.0, 0.0]) and width == pytest.approx(0.26)
+
+
+def test_seen_from_the_hinge_side_the_handle_is_at_the_far_edge_and_rises_towards_the_robot():
+    c = LidConfig()
+    g = _box(0.44, 0.26, 0.216, 0.0)
+    robot = np.array([1.0, 1.0])  # on the -y side, by the hinge
+    lid = shut_lid(g, robot, c, far=True)
+    assert lid.hinge[1] < g.middle[1] < lid.handle[1]
+    assert lid.handle_at(np.radians(80))[1] < lid.handle[1]  # swung up and over, towards the robot

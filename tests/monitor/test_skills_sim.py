@@ -333,14 +333,21 @@ def test_fingers_stopped_short_of_open_still_release_unless_the_hand_holds_on(se
             skills._release()
 
 
-def test_the_lid_is_swung_open_by_its_handle_and_shut_again():
+@pytest.mark.parametrize("from_hinge_side", [False, True])
+def test_the_lid_is_swung_open_by_its_handle_and_shut_again(from_hinge_side):
     robot = make_robot(load_robot_config("backend/sim", {"sim.seed": 11})).connect()
     try:
         skills = HalSkills(robot, GroundTruthGeometry(robot.world))
         assert robot.world.lid_angle() == pytest.approx(0.0, abs=1e-3)
+        toolbox = robot.world.objects["toolbox_0"].pose
+        g = skills._geometry("toolbox_0")
+        axis = int(np.argmin(g.size[:2]))
+        hinge_side = 1.0 if toolbox.rotation[axis, 1] > 0 else -1.0  # the hinge is along the lid's +y edge
+        side = (axis, hinge_side if from_hinge_side else -hinge_side)
+        skills._long_sides = lambda container: [side]  # the only side it may stand at
         for name in ("approach", "open_start", "open_end"):
             skills.execute(_step(name, "toolbox_0"))
-        assert np.degrees(robot.world.lid_angle()) > 95.0
+        assert np.degrees(robot.world.lid_angle()) > (75.0 if from_hinge_side else 95.0)
         assert ("hand_free", ROBOT) in skills.robot_state()
         for name in ("close_start", "close_end"):
             skills.execute(_step(name, "toolbox_0"))
