@@ -797,16 +797,17 @@ class HalSkills:
         for side in self._long_sides(container):
             self._stand_for_lid(container, side)
             self.world.perceive((container,))  # from near, the whole lid in view
-            g, here = self._geometry(container), self._base_pose().position[:2]
+            g, here, at = self._geometry(container), self._base_pose().position[:2], self._side_of(container)
             for far in (False, True):
                 for lid in (shut_lid(g, here, c, far).shifted(offset) for offset in c.feel_offsets):
                     if self._take_handle(lid, 0.0):
-                        self._swing_open(container, lid)
+                        self._swing_open(container, lid, at)
                         return
         raise SkillError(f"the hand found no lid handle on either long side of {container}")
 
-    def _swing_open(self, container: str, lid: LidGeometry) -> None:
-        """Carry the held handle round the hinge as far as the arm reaches, up to `open_deg`."""
+    def _swing_open(self, container: str, lid: LidGeometry, side: tuple[int, float]) -> None:
+        """Carry the held handle round the hinge as far as the arm reaches, up to `open_deg`.
+        Short of `min_open_deg`, the hand lets go and the side is tried last next time."""
         c = self.config.lid
         reached = 0.0
         for angle in [*np.arange(c.step_deg, c.open_deg, c.step_deg), c.open_deg]:
@@ -815,10 +816,12 @@ class HalSkills:
             except HardwareError:
                 break
             reached = float(angle)
-        self._lids[container] = OpenedLid(lid, reached, self._side_of(container))
         if reached < c.min_open_deg:
+            self._let_go_of_lid(container)
+            self._blocked_sides.setdefault(container, set()).add(side)
             raise SkillError(f"the lid of {container} opened only {reached:.0f} degrees: the arm reaches "
                              f"no further from here")
+        self._lids[container] = OpenedLid(lid, reached, side)
 
     def _close_lid(self, container: str) -> None:
         """Take the handle of the lid this robot opened, from where it opened it (feeling for it
@@ -835,13 +838,13 @@ class HalSkills:
         raise SkillError(f"the hand closed on nothing where the handle of {container}'s lid should be")
 
     def _long_sides(self, container: str) -> list[tuple[int, float]]:
-        """The container's long sides (axis, sign), the one a lid was opened from before first."""
+        """The container's long sides (axis, sign): the one a lid was opened from before first,
+        those where the arm got stuck last."""
         g = self._geometry(container)
         axis = int(np.argmin(g.size[:2]))
-        sides = [(axis, -1.0), (axis, 1.0)]
-        if container in self._lids:
-            sides.sort(key=lambda side: side != self._lids[container].side)
-        return sides
+        opened = self._lids[container].side if container in self._lids else None
+        stuck = self._blocked_sides.get(container, set())
+        return sorted([(axis, -1.0), (axis, 1.0)], key=lambda side: (side in stuck, side != opened))
 
     def _stand_for_lid(self, container: str, side: tuple[int, float]) -> None:
         """Stand off `side` of the container, level with its middle, with room to swing the lid."""

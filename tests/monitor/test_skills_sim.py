@@ -355,3 +355,20 @@ def test_the_lid_is_swung_open_by_its_handle_and_shut_again(from_hinge_side):
         assert ("hand_free", ROBOT) in skills.robot_state()
     finally:
         robot.close()
+
+
+def test_a_lid_the_arm_swings_too_little_is_let_go_and_its_side_tried_last():
+    from vigil.monitor.lid import LidConfig
+    from vigil.monitor.skills import SkillConfig
+
+    robot = make_robot(load_robot_config("backend/sim", {"sim.seed": 11})).connect()
+    try:
+        config = SkillConfig(lid=LidConfig(open_deg=180.0, min_open_deg=175.0))  # beyond the arm's reach
+        skills = HalSkills(robot, GroundTruthGeometry(robot.world), config)
+        skills.execute(_step("approach", "toolbox_0"))
+        with pytest.raises(SkillError, match="opened only"):
+            skills.execute(_step("open_start", "toolbox_0"))
+        assert ("hand_free", ROBOT) in skills.robot_state()  # let go, free for what comes next
+        assert skills._long_sides("toolbox_0")[-1] == skills._side_of("toolbox_0")
+    finally:
+        robot.close()
