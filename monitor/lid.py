@@ -38,12 +38,11 @@ class LidConfig:
 
 @dataclass(frozen=True)
 class LidGeometry:
-    """A shut lid seen from one long side: the handle's middle, a point on the hinge's axis and
-    the axis's direction (world frame); `toward` points from the hinge to the handle's side."""
+    """A shut lid seen from one long side: the handle's middle and a point on the hinge's axis
+    (world frame); `toward` (horizontal) points across the axis, from the hinge to the handle's side."""
 
     handle: np.ndarray
     hinge: np.ndarray
-    axis: np.ndarray
     toward: np.ndarray
 
     def handle_at(self, angle: float) -> np.ndarray:
@@ -100,4 +99,4 @@ def shut_lid(g: ObjectGeometry, robot_xy: np.ndarray, config: LidConfig, far: bo
     top = float(g.high[2])
     handle = np.r_[middle + (width / 2 - config.handle_inset) * toward, top - config.handle_height / 2]
     hinge = np.r_[middle - width / 2 * toward, top - config.hinge_drop]
-    return LidGeometry(handle, hinge, np.r_[along, 0.0], np.r_[toward, 0.0])
+    return LidGeometry(handle, hinge, np.r_[toward, 0.0])

@@ -60,9 +60,10 @@ class SearchService:
             observation["action"] = torch.nn.functional.one_hot(
                 torch.tensor(int(action)), self.env.action_spec.shape[-1]
             )
-            before = self.env.robot.base.odometry()
+            moves_base = action in BASE_MOVES or action in BASE_TURNS
+            before = self.env.robot.base.odometry() if moves_base else None
             observation = self.env.step(observation)["next"]
-            if action in BASE_MOVES or action in BASE_TURNS:
+            if moves_base:
                 self._trail.append((SearchAction(int(action)), before, self.env.robot.base.odometry()))
         return False, self.max_steps
 

@@ -15,8 +15,11 @@ from .robot_model import from_sapien
 class LidHandle:
     def __init__(self, toolbox: SimObject, tolerance: float) -> None:
         self.toolbox, self.tolerance = toolbox, tolerance
-        self.held = False
         self._grip: tuple[float, float] | None = None  # (joint angle, hand angle about the hinge) at the grip
+
+    @property
+    def held(self) -> bool:
+        return self._grip is not None
 
     def angle(self) -> float:
         """How far the lid is open (rad, 0 shut)."""
@@ -43,7 +46,6 @@ class LidHandle:
         return width_between_pads(low, high, max_opening, self.tolerance)
 
     def grip(self, grasp_frame: Pose) -> None:
-        self.held = True
         self._grip = (-self.angle(), self._hand_angle(grasp_frame))
 
     def follow(self, grasp_frame: Pose) -> None:
@@ -53,7 +55,7 @@ class LidHandle:
             self.set_angle(-(joint + wrap_angle(self._hand_angle(grasp_frame) - hand)))
 
     def release(self) -> None:
-        self.held, self._grip = False, None
+        self._grip = None
 
     def _hand_angle(self, grasp_frame: Pose) -> float:
         """The grasp centre's angle about the hinge's axis (x of the hinge frame)."""
