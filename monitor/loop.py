@@ -111,6 +111,15 @@ def _objects_of(atoms: frozenset[Atom]) -> set[str]:
     return {a for atom in atoms for a in atom[1:]}
 
 
+def _place_of(name: str, state: frozenset[Atom]) -> str | None:
+    """The furniture `name` was seen on, in or under, else the furniture seen under it (a view
+    of its top only, its bottom hidden, leaves it above the surface it rests on)."""
+    atoms = sorted(state)
+    placed = [a[2] for a in atoms if a[0] in PLACING_RELATIONS and a[1] == name and a[2] != FLOOR]
+    beneath = [a[1] for a in atoms if a[0] == "under" and a[2] == name and kind_of(a[1]) != "item"]
+    return next(iter(placed + beneath), None)
+
+
 def _searchable(names) -> list[str]:
     """Objects a visual search can look for: not the robot, not the floor (always in view)."""
     return sorted(n for n in set(names) if kind_of(n) != "robot" and n != FLOOR)
@@ -220,11 +229,10 @@ class ExecutionMonitor:
 
     def _search_goal_objects(self, goal: frozenset[Atom], state: frozenset[Atom]) -> None:
         """No plan from what is perceived: look at each item of the sub-goal from another side
-        of the furniture it was seen by (the same view would show the same again), else
-        search for it; search for the goal's other objects."""
+        of the furniture it was seen by or above (the same view would show the same again),
+        else search for it; search for the goal's other objects."""
         for name in _searchable(_objects_of(goal)):
-            place = next((a[2] for a in sorted(state)
-                          if a[0] in PLACING_RELATIONS and a[1] == name and a[2] != FLOOR), None)
+            place = _place_of(name, state)
             if kind_of(name) == "item" and place and self._search_around(name, "no_plan", place):
                 continue
             self._search(name, "no_plan")

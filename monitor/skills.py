@@ -25,6 +25,11 @@ from .navigation import NavigationConfig, Navigator
 from .planner import Atom, Step
 from .tasks import ROBOT
 
+
+class OutOfReachError(SkillError):
+    """No pose a skill needs is within the arm's reach, from any stand it tried."""
+
+
 SEARCH_ACTIONS = {a.name.lower(): a for a in SearchAction}
 HALF_TURN = Pose.from_xyz_rpy((0.0, 0.0, 0.0), (0.0, 0.0, np.pi))  # about the hand's approach axis
 
@@ -407,13 +412,14 @@ class HalSkills:
             return ("pitched", "top_down")
         return ("top_down",)
 
-    def _grasp_kind(self, item: str, support: str) -> str:
-        """The best grasp of `item` not yet tried in vain, or the best again once all were."""
+    def _grasp_order(self, item: str, support: str) -> list[str]:
+        """The grasps of `item`, best first, those not yet tried in vain before the others
+        (all again, best first, once all were)."""
         kinds = self._grasp_kinds(self._geometry(item), support)
         failed = self._failed_grasps.setdefault(item, set())
         if failed >= set(kinds):
             failed.clear()
-        return next(k for k in kinds if k not in failed)
+        return sorted(kinds, key=lambda kind: kind in failed)
 
     def _grasp_and_approach(self, g: ObjectGeometry, kind: str) -> tuple[Pose, Pose]:
         """A grasp of `kind` of the extent `g` and a pose to come onto it from, both within reach."""
@@ -480,7 +486,7 @@ class HalSkills:
                 before = Pose(grasp.position - back * grasp.rotation[:, 2], grasp.quaternion)
                 if self._reachable(before):
                     return grasp, before
-        raise SkillError(f"no {kind} of the object at {np.round(g.middle, 2).tolist()} is within reach")
+        raise OutOfReachError(f"no {kind} of the object at {np.round(g.middle, 2).tolist()} is within reach")
 
     def _toward(self, g: ObjectGeometry) -> np.ndarray:
         """The horizontal unit direction from the base to the object."""
@@ -528,7 +534,7 @@ class HalSkills:
                 if self._reachable(above):
                     return grasp, above
         where = np.round(g.centre, 2).tolist()
-        raise SkillError(f"no top-down grasp of the object at {where} is within reach")
+        raise OutOfReachError(f"no top-down grasp of the object at {where} is within reach")
 
     def _within_reach(self, plan, support: str):
         """`plan()` (a grasp or release pose search), after standing off `support` again, each
@@ -546,13 +552,25 @@ class HalSkills:
         raise error
 
     def _reach_and_close(self, item: str, support: str) -> None:
-        """Reach the grasp and close the hand. A hand blocked on the way in draws back and
-        tries the same grasp once more after standing off the support again, level with the
-        object (which may have been pushed). A grasp blocked twice or closed on nothing is
-        not the first tried next time: the next best one is, from another side of the support
-        (of the item, on the floor) where there is one; closed on nothing, the item is forgotten
-        where it was believed to lie."""
-        kind = self._grasp_kind(item, support)
+        """Reach the first grasp of `item` in `_grasp_order` that has a pose within reach and
+        close the hand on it; a grasp with none counts as tried in vain."""
+        order = self._grasp_order(item, support)
+        for kind in order:
+            try:
+                self._grasp_with(item, support, kind)
+                return
+            except OutOfReachError as exc:
+                self._failed_grasps[item].add(kind)
+                unreachable = exc
+        raise unreachable
+
+    def _grasp_with(self, item: str, support: str, kind: str) -> None:
+        """Reach the grasp of `kind` and close the hand. A hand blocked on the way in draws
+        back and tries the same grasp once more after standing off the support again, level
+        with the object (which may have been pushed). A grasp blocked twice or closed on
+        nothing is not the first tried next time: the next best one is, from another side of
+        the support (of the item, on the floor) where there is one; closed on nothing, the
+        item is forgotten where it was believed to lie."""
         try:
             above = self._reach(item, support, kind)
         except HardwareError:

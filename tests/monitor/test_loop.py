@@ -3,6 +3,8 @@ for and re-planned around; an impossible task leaves the robot stopped."""
 
 from __future__ import annotations
 
+import pytest
+
 from vigil.monitor.belief import ROBOT_STATE, source_of
 from vigil.monitor.events import EventLog
 from vigil.monitor.library import kind_of
@@ -277,25 +279,27 @@ def test_a_tool_still_in_the_hand_is_not_looked_for_around_the_container(tmp_pat
 
 
 class MisplacedWorld(ScriptedWorld):
-    """From where the robot first stands, the cup on the table is perceived under it; another
-    side of the table shows it on it."""
+    """From where the robot first stands, the cup on the table is perceived as `misplaced`
+    (under the table, or above it, its bottom hidden); another side of the table shows it on it."""
 
-    def __init__(self, atoms):
+    def __init__(self, atoms, misplaced):
         super().__init__(atoms)
         self.looked_from: list[str] = []
+        self.misplaced = misplaced
 
     def perceive(self, attend=()):
         seen = super().perceive(attend)
         if self.looked_from:
             return seen
-        return seen - {("on", CUP, "table_0")} | {("under", CUP, "table_0")}
+        return seen - {("on", CUP, "table_0")} | {self.misplaced}
 
     def look_from_another_side(self, name):
         self.looked_from.append(name)
 
 
-def test_with_no_plan_from_what_is_seen_the_items_place_is_looked_at_from_another_side(tmp_path):
-    world = MisplacedWorld(START | {("found", ROBOT, "table_0")})
+@pytest.mark.parametrize("misplaced", [("under", CUP, "table_0"), ("under", "table_0", CUP)])
+def test_with_no_plan_from_what_is_seen_the_items_place_is_looked_at_from_another_side(tmp_path, misplaced):
+    world = MisplacedWorld(START | {("found", ROBOT, "table_0")}, misplaced)
     monitor, log = _monitor(world, tmp_path)
     result = monitor.run(parse_task("collect the cup from the table and hand it to the person"))
     assert result.success, result.reason

@@ -16,7 +16,7 @@ from vigil.hal.sim.objects import TOOLBOX_HANDLE, TOOLBOX_LID_HALF
 from vigil.hal.sim.staging import seed_with
 from vigil.monitor.loop import SkillError
 from vigil.monitor.planner import Step
-from vigil.monitor.skills import HalSkills
+from vigil.monitor.skills import HalSkills, OutOfReachError
 from vigil.monitor.tasks import ROBOT
 from vigil.perception.localisation import ObjectGeometry
 
@@ -122,7 +122,7 @@ def test_a_tool_lying_in_the_shelf_is_picked_with_a_pitched_hand(hammer_on_the_s
     g = skills.world.geometry("hammer_0")
     assert not skills._upright(g) and skills._covered(g, "shelf_0")
     skills.execute(_step("approach", "shelf_0"))
-    grasp, before = skills._grasp_and_approach(g, skills._grasp_kind("hammer_0", "shelf_0"))
+    grasp, before = skills._grasp_and_approach(g, skills._grasp_order("hammer_0", "shelf_0")[0])
     approach = grasp.rotation[:, 2]
     assert approach[2] == pytest.approx(-np.sin(np.deg2rad(skills.config.pitched_grasp_deg)), abs=1e-6)
     assert abs(float(grasp.rotation[:, 1] @ g.axis)) < 1e-6  # closing across the handle
@@ -256,13 +256,37 @@ def test_a_grasp_tried_in_vain_gives_way_to_the_next_kind_next_time(hammer_on_th
     skills.execute(_step("approach", "shelf_0"))
     kinds = []
     for _ in range(3):
-        kinds.append(skills._grasp_kind("hammer_0", "shelf_0"))
+        kinds.append(skills._grasp_order("hammer_0", "shelf_0")[0])
         with pytest.raises(SkillError, match="closed on nothing|blocked"):
             skills.execute(_step("grasp_start", "hammer_0", "shelf_0"))
     # under the board: pitched first, then from above; each tried in vain, the best again
     assert kinds == ["pitched", "top_down", "pitched"]
     assert world.forgotten[0] == "hammer_0"  # closed on nothing: to be searched for again
     assert ("holding", "robot", "hammer_0") not in ground_truth(robot.world).relations
+
+
+def test_a_grasp_with_no_pose_within_reach_gives_way_to_the_next_kind_at_once(
+        hammer_on_the_shelf, monkeypatch):
+    robot = hammer_on_the_shelf
+    skills = HalSkills(robot, GroundTruthGeometry(robot.world))
+    skills.focus = "hammer_0"
+    skills.execute(_step("approach", "shelf_0"))
+    skills._failed_grasps["hammer_0"] = {"pitched"}  # tried in vain before: from above comes first
+    tried = []
+    reachable = skills._grasp_and_approach
+
+    def grasp_and_approach(g, kind):
+        tried.append(kind)
+        if kind == "top_down":  # stands in for a hand that cannot come down under the board
+            raise OutOfReachError("no top-down grasp of the object is within reach")
+        return reachable(g, kind)
+
+    monkeypatch.setattr(skills, "_grasp_and_approach", grasp_and_approach)
+    for name in ("open_hand", "grasp_start"):
+        skills.execute(_step(name, *(("hammer_0", "shelf_0") if name != "open_hand" else ())))
+    assert tried[0] == "top_down" and tried[-1] == "pitched"
+    assert skills._failed_grasps["hammer_0"] == {"pitched", "top_down"}
+    assert robot.arm.gripper_state().holding
 
 
 def test_a_lid_pushed_back_over_the_toolbox_hides_its_bottom_from_the_hinge_side_not_the_front():
