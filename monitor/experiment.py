@@ -51,8 +51,10 @@ def protocol_tasks() -> list[tuple[str, tuple[str, ...]]]:
 
 
 def trials(runs: int) -> list[Trial]:
+    """`runs` seeded trials of each task, run number by run number across the tasks: an
+    experiment stopped part-way has run every task about as often."""
     return [Trial(text, k, 1000 * j + 7 * k, faults[k % len(faults)])
-            for j, (text, faults) in enumerate(protocol_tasks()) for k in range(runs)]
+            for k in range(runs) for j, (text, faults) in enumerate(protocol_tasks())]
 
 
 def trial_config(base: RunConfig, trial: Trial) -> RunConfig:

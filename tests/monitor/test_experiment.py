@@ -22,6 +22,7 @@ def test_protocol_covers_the_papers_tasks_and_cycles_faults():
     assert len(tasks) == 11 and sum(t.startswith("collect") for t in tasks) == 8
     runs = trials(35)
     assert len(runs) == 11 * 35 and len({(t.task, t.seed) for t in runs}) == len(runs)
+    assert [t.task for t in runs[:11]] == tasks  # every task before any twice
     collect = [t.fault for t in runs if t.task == tasks[0]]
     assert collect[: len(COLLECT_FAULTS)] == list(COLLECT_FAULTS)
     put_away = [t.fault for t in runs if t.task == tasks[-1]]
