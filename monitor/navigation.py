@@ -28,6 +28,7 @@ class NavigationConfig:
     control_period: float = 0.05  # s
     timeout: float = 30.0  # s per motion
     base_half_length: float = 0.225  # m, the base's front from its centre
+    base_half_width: float = 0.19  # m, the base's side from its centre
     standoff: float = 0.05  # m between the base's front and the object it approaches
     room_centre: tuple[float, float] = (0.0, 0.0)  # m; furniture is approached from the room's side
     room_half_size: float = 3.0  # m from the room's centre to its walls
@@ -256,6 +257,20 @@ class Navigator:
         axis = int(np.argmax(np.abs(out)))
         return axis, 1.0 if out[axis] >= 0 else -1.0
 
+    def step_is_clear(self, distance: float, turns: bool, extents: Sequence[Box], clearance: float) -> bool:
+        """A step from where the base stands keeps it `clearance` clear of the extents (low,
+        high): driving `distance` m straight on (negative: back), its footprint on the way; or,
+        `turns`, the circle its corners sweep turning on the spot."""
+        c, o = self.config, self.robot.base.odometry()
+        here, heading = np.array([o.x, o.y]), np.array([np.cos(o.yaw), np.sin(o.yaw)])
+        boxes = [(np.asarray(low[:2]) - clearance, np.asarray(high[:2]) + clearance) for low, high in extents]
+        if turns:
+            return all(np.linalg.norm(here - np.clip(here, *box)) >= c.base_radius for box in boxes)
+        half = (c.base_half_length, c.base_half_width)
+        steps = max(1, int(np.ceil(abs(distance) / c.base_half_width)))
+        return not any(_footprint_meets(here + t * distance * heading, o.yaw, half, *box)
+                       for t in np.linspace(0.0, 1.0, steps + 1)[1:] for box in boxes)
+
     def in_room(self, point: np.ndarray) -> np.ndarray:
         """`point` moved inside the room, far enough from the walls for the base to turn there."""
         c = self.config
@@ -280,6 +295,21 @@ def _crosses(start: np.ndarray, end: np.ndarray, low: np.ndarray, high: np.ndarr
         a, b = sorted(((low[axis] - start[axis]) / d[axis], (high[axis] - start[axis]) / d[axis]))
         t0, t1 = max(t0, a), min(t1, b)
     return t0 < t1
+
+
+def _footprint_meets(centre: np.ndarray, yaw: float, half: tuple[float, float],
+                     low: np.ndarray, high: np.ndarray) -> bool:
+    """A rectangle (half length, half width) at `centre`, turned by `yaw`, overlaps the box
+    (low, high): no separating axis among the box's and the rectangle's."""
+    along, across = np.array([np.cos(yaw), np.sin(yaw)]), np.array([-np.sin(yaw), np.cos(yaw)])
+    corners = np.array([centre + a * half[0] * along + b * half[1] * across
+                        for a in (-1, 1) for b in (-1, 1)])
+    box = np.array(_corners(low, high))
+    for axis in (np.array([1.0, 0.0]), np.array([0.0, 1.0]), along, across):
+        a, b = corners @ axis, box @ axis
+        if a.max() <= b.min() or b.max() <= a.min():
+            return False
+    return True
 
 
 def _inside(point: np.ndarray, low: np.ndarray, high: np.ndarray) -> bool:

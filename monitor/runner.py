@@ -27,6 +27,7 @@ from .faults import FaultConfig, FaultInjector
 from .library import type_of
 from .loop import ExecutionMonitor, MonitorConfig, MonitorResult
 from .planner import Planner
+from .search_guard import SearchGuard
 from .selection import trained_selector
 from .skills import HalSkills, SkillConfig
 from .tasks import Task, parse_task
@@ -48,6 +49,7 @@ class RunConfig:
     search_fallback: bool = True  # a pan-tilt sweep searches on when the policy has not found it
     sweep_tilts_deg: tuple[float, ...] = (-40.0, -20.0, 0.0)  # the sweep's passes, lowest first (drops)
     search_retrace: bool = True  # a search that does not find its object drives the base back
+    search_clearance: float = 0.05  # m a search's base moves keep from what is perceived
     robot_overrides: dict[str, Any] = field(default_factory=dict)  # dotted keys for the robot config
 
 
@@ -66,9 +68,11 @@ class RunRecord:
     snapshots: list[dict] = field(default_factory=list)  # frames and mental maps for the report
 
 
-def search_service(robot: Robot, config: RunConfig) -> tuple[SearchService, VisualSearchEnv]:
+def search_service(robot: Robot, config: RunConfig,
+                   skills: HalSkills | None = None) -> tuple[SearchService, VisualSearchEnv]:
     """The visual search the policy was trained for, over this robot; with `search_fallback`,
-    a pan-tilt sweep takes over when the policy spends its budget."""
+    a pan-tilt sweep takes over when the policy spends its budget; with `skills`, base moves
+    into what they perceive are refused."""
     state = load_checkpoint(Path(config.policy) if config.policy else DEFAULT_POLICY)
     trained = from_dict(SearchConfig, state["config"])
     env_config: SearchEnvConfig = replace(trained.env, {"mode": "eval"})
@@ -76,9 +80,11 @@ def search_service(robot: Robot, config: RunConfig) -> tuple[SearchService, Visu
     env = VisualSearchEnv(robot, SimDetector(env_config.detector), scene, env_config)
     actor = build_actor(env, trained.qnet)
     actor.load_state_dict(state["actor"])
+    guard = SearchGuard(skills.navigator, skills.obstacles, env_config.steps,
+                        config.search_clearance) if skills else None
     sweep = [SweepSearcher(config.sweep_tilts_deg)] if config.search_fallback else []
     return SearchService(env, [GreedyQSearcher(actor.eval()), *sweep], config.search_steps,
-                         retrace=config.search_retrace), env
+                         retrace=config.search_retrace, guard=guard), env
 
 
 def run_task(text: str, config: RunConfig, events_path: Path | None = None) -> RunRecord:
@@ -97,8 +103,8 @@ def run_task(text: str, config: RunConfig, events_path: Path | None = None) -> R
         perception = Perception(SimDetector(replace(config.detector, {"seed": seed})),
                                 load_perception_config(config.perception))
         world = PerceivedWorld(robot, perception, config.world)
-        searcher, env = search_service(robot, config)
         skills = HalSkills(robot, world, config.skills)
+        searcher, env = search_service(robot, config, skills)
         skills.focus = task.item
         log = EventLog(events_path)
         injector = FaultInjector(config.faults, robot, world, skills, [perception.detector, env.detector],

@@ -205,7 +205,7 @@ class HalSkills:
         looked.add(self._side_of(name))
         try:
             self.navigator.stand_off(g.low, g.high, None, avoid=frozenset(looked),
-                                     obstacles=self._obstacles(name))
+                                     obstacles=self.obstacles(name))
             side = self._side_of(name)
             if side in looked:
                 raise SkillError(f"no other side of {name} to look from: the others are blocked")
@@ -236,7 +236,7 @@ class HalSkills:
         g = self._geometry(name)
         return self.navigator.side_of(g.low, g.high)
 
-    def _obstacles(self, target: str) -> list[tuple[np.ndarray, np.ndarray]]:
+    def obstacles(self, target: str = "") -> list[tuple[np.ndarray, np.ndarray]]:
         """Extents (low, high) of what the base goes round on its way to `target`: the furniture,
         fixtures and people perceived so far (items are on them or small)."""
         return [(g.low, g.high) for name, g in self.world.known().items()
@@ -299,7 +299,7 @@ class HalSkills:
                 raise SkillError("approaching the floor needs the object of the task located on it")
             avoid = frozenset(self._blocked_sides.get(self.focus, set()))
             self.navigator.stand_off(g.low, g.high, None, self.config.floor_standoff + extra, avoid=avoid,
-                                     obstacles=self._obstacles(self.focus))
+                                     obstacles=self.obstacles(self.focus))
             return
         g = self._geometry(name)
         focus = self.world.geometry(self.focus) if self.focus else None
@@ -313,7 +313,7 @@ class HalSkills:
         avoid = self._blocked_sides.get(name, set()) | self._offered_from.get(name, set())
         self.navigator.stand_off(g.low, g.high, focus.centre if on_it else None, standoff + extra,
                                  long_sides_only=type_of(name) in self.config.open_at_front,
-                                 avoid=frozenset(avoid), obstacles=self._obstacles(name))
+                                 avoid=frozenset(avoid), obstacles=self.obstacles(name))
 
     def _leave(self, name: str) -> None:
         """Move out to `leave_clearance` from the nearest point of `name`'s extent, straight
@@ -869,7 +869,7 @@ class HalSkills:
         g = self._geometry(container)
         other = frozenset({(side[0], -side[1])})
         self.navigator.stand_off(g.low, g.high, None, self.config.lid.standoff, long_sides_only=True,
-                                 avoid=other, obstacles=self._obstacles(container))
+                                 avoid=other, obstacles=self.obstacles(container))
 
     def _take_handle(self, lid: LidGeometry, angle_deg: float) -> bool:
         """Close the open hand on the handle, coming down onto it from above; True when it

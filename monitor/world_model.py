@@ -57,6 +57,11 @@ class WorldModelConfig:
     # `part_margin`) keeps that extent; any other view replaces it (they move)
     partial_view_kinds: tuple[str, ...] = ("person",)
     part_margin: float = 0.05  # m
+    # kinds that stay where they are but change shape (a toolbox's lid): a view of them inside the
+    # known extent (within `part_margin`) whose footprint covers less than `part_cover` of the
+    # known one shows a part (the held object hides the rest) and keeps that extent
+    fixed_kinds: tuple[str, ...] = ("container",)
+    part_cover: float = 0.6
     person_holding_distance: float = 0.45  # m from the person's seen extent (their arm's reach) to
     # an object in mid-air, resting on nothing and not in the robot's hand, for Holding
     forget_unseen: bool = True
@@ -230,7 +235,8 @@ class PerceivedWorld:
     def _remembered(self, known: ObjectGeometry | None, seen: PerceivedObject) -> ObjectGeometry:
         """The extent kept after a view: still furniture adds each view near it to its extent;
         a large thing keeps its extent when the view is of a part of it, cut by the frame's
-        border; anything else is where it is seen now."""
+        border, and so does a fixed one when the view shows a small part of it; anything else
+        is where it is seen now."""
         if known is None:
             return seen.geometry
         kind, c = kind_of(seen.name), self.config
@@ -238,6 +244,9 @@ class PerceivedWorld:
             return known.merged(seen.geometry)
         if (kind in c.partial_view_kinds and known.contains(seen.geometry, c.part_margin)
                 and _cut_by_border(seen.mask, c.visible_margin)):
+            return known
+        if (kind in c.fixed_kinds and known.contains(seen.geometry, c.part_margin)
+                and _footprint_area(seen.geometry) < c.part_cover * _footprint_area(known)):
             return known
         return seen.geometry
 
@@ -286,6 +295,10 @@ class PerceivedWorld:
         if any(("close_to", ROBOT, n) in close for n in on_floor):
             close.add(("close_to", ROBOT, FLOOR))
         return close
+
+
+def _footprint_area(g: ObjectGeometry) -> float:
+    return float(np.prod(g.size[:2]))
 
 
 def _cut_by_border(mask: np.ndarray, margin: int) -> bool:

@@ -20,6 +20,10 @@ class Searcher:
     def act(self, env: VisualSearchEnv, observation: TensorDict) -> SearchAction:
         raise NotImplementedError
 
+    def ranked(self, env: VisualSearchEnv, observation: TensorDict) -> list[SearchAction]:
+        """The actions this searcher would take here, best first (by default its one choice)."""
+        return [self.act(env, observation)]
+
 
 class RandomSearcher(Searcher):
     name = "random"
@@ -106,7 +110,11 @@ class GreedyQSearcher(Searcher):
     def __init__(self, actor) -> None:
         self.actor = actor
 
-    @torch.no_grad()
     def act(self, env, observation) -> SearchAction:
+        return self.ranked(env, observation)[0]
+
+    @torch.no_grad()
+    def ranked(self, env, observation) -> list[SearchAction]:
+        """Every action, by Q-value, highest first."""
         out = self.actor(observation.select(*self.actor.in_keys).unsqueeze(0))
-        return SearchAction(int(out["action_value"].argmax()))
+        return [SearchAction(int(a)) for a in out["action_value"].reshape(-1).argsort(descending=True)]

@@ -4,6 +4,8 @@ object is seen or its step budget is spent."""
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 import torch
 
@@ -20,14 +22,17 @@ BASE_TURNS = (SearchAction.TURN_LEFT, SearchAction.TURN_RIGHT)
 class SearchService:
     """With `retrace`, a search that does not find its object drives the base back the way it
     came, to where the search began: its moves may have taken the base where the monitor's
-    navigation would not have gone (a corner between furniture it cannot plan out of)."""
+    navigation would not have gone (a corner between furniture it cannot plan out of). A
+    `guard` refuses actions (False: not from here); each step takes the searcher's best choice
+    the guard allows, and a step with none allowed is spent standing still."""
 
     def __init__(self, env: VisualSearchEnv, searchers: list[Searcher], max_steps: int = 50,
-                 confirm_frames: int = 3, retrace: bool = False) -> None:
+                 confirm_frames: int = 3, retrace: bool = False,
+                 guard: Callable[[SearchAction], bool] | None = None) -> None:
         if not searchers:
             raise ValueError("SearchService needs at least one searcher")
         self.env, self.searchers, self.max_steps = env, searchers, max_steps
-        self.confirm_frames, self.retrace = confirm_frames, retrace
+        self.confirm_frames, self.retrace, self.guard = confirm_frames, retrace, guard
         self.last_steps = 0
         self.last_searcher = ""
         self._trail: list[tuple[SearchAction, Odometry, Odometry]] = []  # base moves: before, after
@@ -56,7 +61,9 @@ class SearchService:
                 return True, step
             if step == self.max_steps:
                 break
-            action = searcher.act(self.env, observation)
+            action = self._choice(searcher, observation)
+            if action is None:
+                continue
             observation["action"] = torch.nn.functional.one_hot(
                 torch.tensor(int(action)), self.env.action_spec.shape[-1]
             )
@@ -66,6 +73,11 @@ class SearchService:
             if moves_base:
                 self._trail.append((SearchAction(int(action)), before, self.env.robot.base.odometry()))
         return False, self.max_steps
+
+    def _choice(self, searcher: Searcher, observation) -> SearchAction | None:
+        """The searcher's best action the guard allows here (None: it allows none)."""
+        choices = searcher.ranked(self.env, observation)
+        return next((a for a in choices if self.guard is None or self.guard(a)), None)
 
     def _drive_back(self) -> None:
         """Undo the search's base moves, last first, each by as much as odometry says it moved;

@@ -121,3 +121,15 @@ def test_a_corner_the_turning_base_cannot_leave_has_no_way_out_and_is_tried_last
     monkeypatch.setattr(nav.robot.base, "odometry", lambda: SimpleNamespace(x=1.76, y=-1.95, yaw=0.0))
     nav.stand_off(*TABLE, obstacles=[CHAIR])
     assert tried == [(1, 1.0)]  # the side facing the room, not the end in the corner
+
+
+def test_a_step_into_an_extent_is_not_clear_one_away_from_it_is():
+    nav = navigator()  # at the origin, facing +x; the front 0.225 m ahead
+    ahead = (np.array([0.5, -0.3, 0.0]), np.array([0.8, 0.3, 0.45]))  # 0.275 m in front of the base
+    assert not nav.step_is_clear(0.25, False, [ahead], 0.05)
+    assert nav.step_is_clear(-0.25, False, [ahead], 0.05)
+    assert nav.step_is_clear(0.25, False, [(ahead[0] + [0.0, 0.8, 0.0], ahead[1] + [0.0, 0.8, 0.0])], 0.05)
+    assert nav.step_is_clear(0.0, True, [ahead], 0.05)  # the turning corners sweep 0.29 m out
+    beside = (np.array([-0.3, 0.25, 0.0]), np.array([0.3, 0.6, 0.45]))  # 0.06 m off the base's side
+    assert not nav.step_is_clear(0.0, True, [beside], 0.05)
+    assert nav.step_is_clear(0.25, False, [beside], 0.05)  # driving along it, not into it

@@ -211,6 +211,30 @@ def test_a_near_view_of_part_of_a_person_keeps_their_extent_a_whole_or_other_one
     assert np.allclose(see(stepped, cut).high, stepped.high)  # a part beyond the extent: they stepped
 
 
+def test_a_view_of_a_small_part_of_the_toolbox_keeps_its_extent_and_its_lid_open(fresh_scene):
+    from types import SimpleNamespace
+
+    robot, world = fresh_scene
+    frame, grip = robot.camera.read(), world._gripper_point()
+    opened = ObjectGeometry(np.array([2.0, 0.0, 0.22]), np.array([1.78, -0.18, 0.0]),
+                            np.array([2.22, 0.18, 0.44]))
+    strip = ObjectGeometry(np.array([2.0, -0.12, 0.09]), np.array([1.78, -0.18, 0.0]),
+                           np.array([2.22, -0.06, 0.18]))  # the near edge only, the rest behind the hand
+    shut = ObjectGeometry(np.array([2.0, 0.0, 0.09]), np.array([1.78, -0.13, 0.0]),
+                          np.array([2.22, 0.13, 0.18]))
+
+    def see(geometry: ObjectGeometry) -> ObjectGeometry:
+        world.memory = {"toolbox_0": opened}
+        seen = SimpleNamespace(name="toolbox_0", geometry=geometry, mask=np.zeros(frame.depth.shape, bool))
+        world._update(SimpleNamespace(objects=[seen]), frame, grip)
+        return world.memory["toolbox_0"]
+
+    assert np.allclose(see(strip).high, opened.high)
+    assert np.allclose(see(shut).high, shut.high)  # the whole box in view, short: that is what it is
+    moved = strip.shifted(np.array([1.0, 0.0, 0.0]))
+    assert np.allclose(see(moved).low, moved.low)  # a part seen elsewhere is no part of this extent
+
+
 def test_a_forgotten_item_is_no_longer_found_until_seen_again(fresh_scene):
     robot, world = fresh_scene
     grip = world._gripper_point()

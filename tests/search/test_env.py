@@ -11,7 +11,7 @@ from vigil.config import from_dict, replace
 from vigil.envs.config import RewardConfig, SearchEnvConfig
 from vigil.envs.factory import make_search_env
 from vigil.envs.visual_search import SearchAction, search_reward
-from vigil.policies.baselines import OracleSearcher
+from vigil.policies.baselines import OracleSearcher, Searcher
 from vigil.policies.evaluate import eval_seed, run_episode
 
 SMALL = {"mental_map": {"history": 4, "size": 32}}
@@ -117,7 +117,7 @@ def test_an_action_that_times_out_ends_the_episode_and_collection_goes_on(env, m
     assert env.reset(env.reset_input(4242))["step_count"].item() == 0
 
 
-class ScriptedSearcher:
+class ScriptedSearcher(Searcher):
     name = "scripted"
 
     def __init__(self, actions: list[SearchAction]) -> None:
@@ -149,4 +149,38 @@ def test_a_search_that_finds_nothing_drives_the_base_back_the_way_it_came(retrac
         assert moved < 0.03 and abs(np.rad2deg(end.yaw - start.yaw)) < 2.0
     else:
         assert moved > 0.1
+    env.robot.close()
+
+
+class RankingSearcher(ScriptedSearcher):
+    """Prefers driving forward every step, looking left second."""
+
+    def ranked(self, env, observation) -> list[SearchAction]:
+        return [SearchAction.MOVE_FORWARD, SearchAction.LOOK_LEFT]
+
+
+def test_a_guard_that_refuses_a_move_gets_the_searchers_next_choice_or_a_step_standing_still():
+    from vigil.policies.searcher import SearchService
+
+    config = replace(from_dict(SearchEnvConfig, SMALL), {"mode": "eval"})
+    env = make_search_env(config, seed=0)
+    env.reset(env.reset_input(eval_seed(5)))
+    asked = []
+
+    def no_base_moves(action: SearchAction) -> bool:
+        asked.append(action)
+        return action is not SearchAction.MOVE_FORWARD
+
+    service = SearchService(env, [RankingSearcher([])], max_steps=3, retrace=False, guard=no_base_moves)
+    service._confirmed = lambda label: False
+    start, pan = env.robot.base.odometry(), env.robot.pan_tilt.angles()[0]
+    assert not service.search("cup_0")
+    end = env.robot.base.odometry()
+    assert np.hypot(end.x - start.x, end.y - start.y) < 0.01  # it never drove
+    assert env.robot.pan_tilt.angles()[0] > pan  # it looked left instead
+    assert asked[:2] == [SearchAction.MOVE_FORWARD, SearchAction.LOOK_LEFT]
+    service.guard = lambda action: False
+    head = env.robot.pan_tilt.angles()
+    assert not service.search("cup_0") and service.last_steps == 3
+    assert env.robot.pan_tilt.angles() == pytest.approx(head)  # nothing allowed: it stood still
     env.robot.close()
