@@ -64,6 +64,12 @@ class SkillConfig:
     reach_tolerance: float = 0.01  # m between the grasp centre and its world target
     reach_corrections: int = 4  # re-commands when the base moved under the arm
     slide_step: float = 0.03  # m between the waypoints of a straight-line hand motion
+    # rad; a shoulder or elbow joint turning further than this between two waypoints of a
+    # straight-line motion means the arm would swing round into another posture (sweeping
+    # whatever is near, a toolbox's open lid): lowering into a container stops there, planning
+    # counts the line out of reach (the wrist's joints may turn far near its singularity,
+    # moving the hand little)
+    slide_joint_jump: float = 1.0
     side_entry_back: float = 0.15  # m behind the side grasp's start, passed through on the way
     side_grasp_height: float = 0.08  # m; objects at least this tall are grasped from the side
     side_grasp_min_bottom: float = 0.3  # m; lower objects (on the floor) are grasped from above,
@@ -245,11 +251,16 @@ class HalSkills:
     def _base_pose(self) -> Pose:
         return self.robot.base.odometry().pose()
 
-    def _move_grasp_to(self, world_pose: Pose) -> None:
+    def _move_grasp_to(self, world_pose: Pose, max_jump: float | None = None) -> None:
         """Move the grasp centre to `world_pose`, correcting for the base turning under the
-        arm's motion (closed on odometry)."""
+        arm's motion (closed on odometry); refused when the shoulder or elbow would turn more
+        than `max_jump`."""
         for _ in range(self.config.reach_corrections + 1):
-            self.robot.arm.move_joints(self._nearest_solution(self._base_pose().inverse() @ world_pose))
+            q = self._nearest_solution(self._base_pose().inverse() @ world_pose)
+            jump = _posture_change(q, self.robot.arm.joint_positions())
+            if max_jump is not None and jump > max_jump:
+                raise UnreachablePoseError("arm", f"following the line would swing the arm by {jump:.1f} rad")
+            self.robot.arm.move_joints(q)
             error = np.linalg.norm(self._current_grasp().position - world_pose.position)
             if error < self.config.reach_tolerance:
                 return
@@ -271,11 +282,12 @@ class HalSkills:
             raise error
         return min(solutions, key=lambda q: float(np.max(np.abs(q - now))))
 
-    def _slide_to(self, world_pose: Pose) -> None:
+    def _slide_to(self, world_pose: Pose, max_jump: float | None = None) -> None:
         """Move the grasp centre to `world_pose` along a straight line (short joint moves), so
-        the hand does not swing through what it is about to grasp or release."""
+        the hand does not swing through what it is about to grasp or release; with `max_jump`,
+        refused where the shoulder or elbow would turn further than that for one waypoint."""
         for point in self._line(self._current_grasp().position, world_pose.position):
-            self._move_grasp_to(Pose(point, world_pose.quaternion))
+            self._move_grasp_to(Pose(point, world_pose.quaternion), max_jump)
 
     @staticmethod
     def _above(world_pose: Pose, height: float) -> Pose:
@@ -385,14 +397,18 @@ class HalSkills:
 
     def _reachable_line(self, start: Pose, end: Pose) -> bool:
         """The arm can slide the grasp centre from `start` to `end` (world poses, `end`'s
-        orientation), each waypoint solved from the last, the first from the raised pose."""
+        orientation), each waypoint solved from the last, the first from the raised pose,
+        without swinging round into another posture on the way."""
         base = self._base_pose().inverse()
-        seed = np.asarray(self.config.carry_joints)
+        seed, first = np.asarray(self.config.carry_joints), True
         for point in self._line(start.position, end.position):
             try:
-                seed = self.robot.arm.inverse_kinematics(base @ Pose(point, end.quaternion), seed)
+                q = self.robot.arm.inverse_kinematics(base @ Pose(point, end.quaternion), seed)
             except UnreachablePoseError:
                 return False
+            if not first and _posture_change(q, seed) > self.config.slide_joint_jump:
+                return False
+            seed, first = q, False
         return True
 
     def _line(self, start: np.ndarray, end: np.ndarray) -> list[np.ndarray]:
@@ -695,11 +711,11 @@ class HalSkills:
 
     def _lower_and_release(self, item: str, support: str) -> None:
         """Lower the object straight down onto or into `support` (not swinging into it) and let
-        go; blocked on the way down with the hand over a container's opening, it lets go there:
-        the object drops in."""
+        go; blocked on the way down with the hand over a container's opening, or where the arm
+        would swing round (through a toolbox's open lid), it lets go there: the object drops in."""
         try:
             with self._noting_blocked_side(support):
-                self._slide_to(self._release_pose(item, support))
+                self._slide_to(self._release_pose(item, support), self.config.slide_joint_jump)
         except HardwareError:
             if kind_of(support) != "container" or not self._over_opening(support):
                 raise
@@ -896,6 +912,11 @@ class HalSkills:
         if self._reachable(up):
             self._slide_to(up)
         self._stand_back_to_look_inside(container)
+
+
+def _posture_change(q: np.ndarray, now: np.ndarray) -> float:
+    """How far (rad) the shoulder's and elbow's joints, which place the wrist, turn from `now` to `q`."""
+    return float(np.max(np.abs(np.asarray(q)[:3] - np.asarray(now)[:3])))
 
 
 def _alignment(item: ObjectGeometry, container: ObjectGeometry) -> float:

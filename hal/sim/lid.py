@@ -1,6 +1,7 @@
 """The toolbox lid's handle in the gripper. A hand closed on the handle turns the lid about
 its hinge as the hand moves round the hinge's axis (the arm is far stronger than the lid);
-the hinge's drive holds the lid at the angle where the hand lets go, like a stiff hinge."""
+the hinge's drive holds a lid let go near or past upright where it is, like a stiff hinge,
+while one let go lower (below about 70 degrees) falls shut under its weight."""
 
 from __future__ import annotations
 
@@ -26,7 +27,8 @@ class LidHandle:
         return float(-self.toolbox.body.get_qpos()[0])
 
     def set_angle(self, angle: float) -> None:
-        """Turn the lid to `angle` (rad, 0 shut, clipped to the hinge's range); the hinge holds it."""
+        """Turn the lid to `angle` (rad, 0 shut, clipped to the hinge's range); the hinge's drive
+        holds it there, if it stands high enough (see the module's note)."""
         q = -float(np.clip(angle, 0.0, TOOLBOX_LID_OPEN))
         qpos = self.toolbox.body.get_qpos()
         qpos[0] = q

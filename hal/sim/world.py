@@ -140,7 +140,7 @@ class SimWorld:
 
     def release_grasp(self) -> SimObject | None:
         """Open the grasp: the object falls, unless the person's hand is near enough to take it;
-        a lid let go of stays where it is."""
+        a lid let go of stays where it is when near or past upright, and falls shut when lower."""
         self.lid.release()
         obj = self.grasp.release()
         if obj is not None and obj.pose.distance_to(self.person_hand())[0] < self.config.sim.person_reach:
@@ -154,7 +154,8 @@ class SimWorld:
         self.robot.teleport(BASE_JOINTS, (x, y, yaw))
 
     def set_lid(self, angle: float) -> None:
-        """Open the toolbox lid to `angle` rad (0 closed); the hinge holds it there."""
+        """Open the toolbox lid to `angle` rad (0 closed); the hinge holds it there when near or
+        past upright (lower, it falls shut)."""
         self.lid.set_angle(angle)
 
     def lid_angle(self) -> float:

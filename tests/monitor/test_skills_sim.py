@@ -137,12 +137,12 @@ def _blocked_half_way_down(skills, monkeypatch) -> None:
     """Moves of the hand straight down stop half-way, as when what it holds meets something."""
     slide = skills._slide_to
 
-    def half_way(pose):
+    def half_way(pose, max_jump=None):
         start = skills._current_grasp().position
         if pose.position[2] < start[2] - 0.05:
-            slide(Pose((start + pose.position) / 2, pose.quaternion))
+            slide(Pose((start + pose.position) / 2, pose.quaternion), max_jump)
             raise DeviceTimeoutError("arm", "joint target not reached within 10.00 s")
-        slide(pose)
+        slide(pose, max_jump)
 
     monkeypatch.setattr(skills, "_slide_to", half_way)
 
@@ -396,3 +396,25 @@ def test_a_lid_the_arm_swings_too_little_is_let_go_and_its_side_tried_last():
         assert skills._long_sides("toolbox_0")[-1] == skills._side_of("toolbox_0")
     finally:
         robot.close()
+
+
+def test_a_straight_line_that_would_swing_the_arm_round_is_refused_before_it_moves(setup, monkeypatch):
+    from vigil.hal.errors import UnreachablePoseError
+
+    robot, skills = setup
+    robot.arm.move_joints(skills.config.carry_joints)
+    start = robot.arm.joint_positions()
+    solve, height = robot.arm.inverse_kinematics, robot.arm.end_effector_pose().position[2]
+
+    def other_branch(pose, seed):  # half-way down, the solver lands on the shoulder's other side
+        q = solve(pose, seed)
+        q[0] -= 2.0 if pose.position[2] < height - 0.04 else 0.0
+        return q
+
+    monkeypatch.setattr(robot.arm, "inverse_kinematics", other_branch)
+    goal = Pose(skills._current_grasp().position + [0.0, 0.0, -0.06], skills._current_grasp().quaternion)
+    assert not skills._reachable_line(skills._current_grasp(), goal)
+    with pytest.raises(UnreachablePoseError, match="swing the arm by 2.0 rad"):
+        skills._slide_to(goal, skills.config.slide_joint_jump)
+    assert robot.arm.end_effector_pose().position[2] > height - 0.045  # it stopped before the swing
+    assert abs(robot.arm.joint_positions()[0] - start[0]) < 0.3
