@@ -41,6 +41,9 @@ class NavigationConfig:
     stall_progress: float = 0.02  # m or rad that count as progress
     blocked_arrival: float = 0.1  # m; a base blocked this near its stand-off point counts as there
     round_clearance: float = 0.1  # m kept between the turning base and the extent it goes round
+    # m from the base's centre to the farthest point the arm reaches: a side that leaves the
+    # focus further than this is tried after every side within reach, avoided ones included
+    focus_reach: float = 0.95
 
     def __post_init__(self) -> None:
         check(self.speed > 0 and self.turn_rate > 0, "speed and turn_rate must be > 0")
@@ -142,8 +145,9 @@ class Navigator:
         on it to reach, e.g. an item on a table), facing the object: sides facing the room
         before those facing a wall, nearest `focus` first; only at a long side for furniture
         open at its front only. When the way to one side is blocked, the next side is tried;
-        sides in `avoid` (axis, sign), where work was blocked before, come last. The way there
-        goes round the object and the `obstacles` (extents low, high) between."""
+        sides in `avoid` (axis, sign), where work was blocked before, come last but for those
+        that leave `focus` out of the arm's reach. The way there goes round the object and the
+        `obstacles` (extents low, high) between."""
         centre = (low[:2] + high[:2]) / 2
         focus_xy = centre if focus is None else np.asarray(focus[:2], dtype=np.float64)
         room = np.asarray(self.config.room_centre, dtype=np.float64)
@@ -157,8 +161,13 @@ class Navigator:
         error = HardwareError("base", "no side of the object leaves room to stand")
         extents = [(low, high), *obstacles]
         sides = self._standing_points(faces, focus_xy, low, high, standoff)
-        # sides to avoid last; before them, those with a way in round what is perceived first
-        sides.sort(key=lambda side: ((side[1], side[2]) in avoid, self._way_in(*side, extents) is None))
+        # sides that leave the focus out of the arm's reach last, then those to avoid; before them,
+        # those with a way in round what is perceived first
+        def too_far(goal: np.ndarray) -> bool:
+            return focus is not None and float(np.linalg.norm(goal - focus_xy)) > self.config.focus_reach
+
+        sides.sort(key=lambda side: (too_far(side[0]), (side[1], side[2]) in avoid,
+                                     self._way_in(*side, extents) is None))
         for goal, axis, sign in sides:
             try:
                 self._stand_at(goal, axis, sign, extents)

@@ -133,3 +133,16 @@ def test_a_step_into_an_extent_is_not_clear_one_away_from_it_is():
     beside = (np.array([-0.3, 0.25, 0.0]), np.array([0.3, 0.6, 0.45]))  # 0.06 m off the base's side
     assert not nav.step_is_clear(0.0, True, [beside], 0.05)
     assert nav.step_is_clear(0.25, False, [beside], 0.05)  # driving along it, not into it
+
+
+def test_a_side_where_work_was_blocked_comes_before_one_that_leaves_the_focus_out_of_reach(monkeypatch):
+    nav = navigator()
+    tried = []
+    monkeypatch.setattr(nav, "_stand_at", lambda goal, axis, sign, extent: tried.append((axis, sign)))
+    low, high = np.array([-1.0, 0.5, 0.0]), np.array([1.0, 1.5, 0.75])  # a table, 1 m deep
+    near_far_edge = np.array([0.0, 1.45, 0.8])  # a bottle at the edge away from the room's middle
+    nav.stand_off(low, high, near_far_edge, avoid=frozenset({(1, 1.0)}))
+    assert tried == [(1, 1.0)]  # from the room's side the arm would not reach it
+    tried.clear()
+    nav.stand_off(low, high, np.array([0.0, 1.0, 0.8]), avoid=frozenset({(1, 1.0)}))
+    assert tried == [(1, -1.0)]  # in the middle: the avoided side comes last
