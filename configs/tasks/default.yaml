@@ -13,3 +13,4 @@ monitor:
 faults:
   inject: []
 search_steps: 50
+search_clearance: 0.05   # m the search policy's base moves keep from what is perceived
