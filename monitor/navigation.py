@@ -29,6 +29,7 @@ class NavigationConfig:
     timeout: float = 30.0  # s per motion
     base_half_length: float = 0.225  # m, the base's front from its centre
     base_half_width: float = 0.19  # m, the base's side from its centre
+    sweep_step_deg: float = 5.0  # between the headings at which a turn's swept footprint is checked
     standoff: float = 0.05  # m between the base's front and the object it approaches
     room_centre: tuple[float, float] = (0.0, 0.0)  # m; furniture is approached from the room's side
     room_half_size: float = 3.0  # m from the room's centre to its walls
@@ -266,19 +267,19 @@ class Navigator:
         axis = int(np.argmax(np.abs(out)))
         return axis, 1.0 if out[axis] >= 0 else -1.0
 
-    def step_is_clear(self, distance: float, turns: bool, extents: Sequence[Box], clearance: float) -> bool:
-        """A step from where the base stands keeps it `clearance` clear of the extents (low,
-        high): driving `distance` m straight on (negative: back), its footprint on the way; or,
-        `turns`, the circle its corners sweep turning on the spot."""
+    def step_is_clear(self, distance: float, turn: float, extents: Sequence[Box], clearance: float) -> bool:
+        """A step from where the base stands keeps its footprint `clearance` clear of the
+        extents (low, high) all the way: driving `distance` m straight on (negative: back),
+        then turning `turn` rad on the spot (positive: left)."""
         c, o = self.config, self.robot.base.odometry()
         here, heading = np.array([o.x, o.y]), np.array([np.cos(o.yaw), np.sin(o.yaw)])
         boxes = [(np.asarray(low[:2]) - clearance, np.asarray(high[:2]) + clearance) for low, high in extents]
-        if turns:
-            return all(np.linalg.norm(here - np.clip(here, *box)) >= c.base_radius for box in boxes)
         half = (c.base_half_length, c.base_half_width)
-        steps = max(1, int(np.ceil(abs(distance) / c.base_half_width)))
-        return not any(_footprint_meets(here + t * distance * heading, o.yaw, half, *box)
-                       for t in np.linspace(0.0, 1.0, steps + 1)[1:] for box in boxes)
+        moves = max(1, int(np.ceil(abs(distance) / c.base_half_width)))
+        turns = max(1, int(np.ceil(abs(turn) / np.radians(c.sweep_step_deg))))
+        poses = [(here + t * distance * heading, o.yaw) for t in np.linspace(0.0, 1.0, moves + 1)[1:]]
+        poses += [(here + distance * heading, o.yaw + t * turn) for t in np.linspace(0.0, 1.0, turns + 1)[1:]]
+        return not any(_footprint_meets(centre, yaw, half, *box) for centre, yaw in poses for box in boxes)
 
     def in_room(self, point: np.ndarray) -> np.ndarray:
         """`point` moved inside the room, far enough from the walls for the base to turn there."""

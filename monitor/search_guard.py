@@ -6,13 +6,15 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 
+import numpy as np
+
 from vigil.envs.config import ActionSteps
 from vigil.envs.visual_search import SearchAction
 
 from .navigation import Box, Navigator
 
 MOVES = {SearchAction.MOVE_FORWARD: 1.0, SearchAction.MOVE_BACKWARD: -1.0}
-TURNS = (SearchAction.TURN_LEFT, SearchAction.TURN_RIGHT)
+TURNS = {SearchAction.TURN_LEFT: 1.0, SearchAction.TURN_RIGHT: -1.0}
 
 
 class SearchGuard:
@@ -24,8 +26,9 @@ class SearchGuard:
         """True when the step keeps the base `clearance` clear of every perceived extent (head
         moves always do)."""
         if action in MOVES:
-            return self.navigator.step_is_clear(MOVES[action] * self.steps.move, False, self.extents(),
+            return self.navigator.step_is_clear(MOVES[action] * self.steps.move, 0.0, self.extents(),
                                                 self.clearance)
         if action in TURNS:
-            return self.navigator.step_is_clear(0.0, True, self.extents(), self.clearance)
+            return self.navigator.step_is_clear(0.0, TURNS[action] * np.radians(self.steps.turn_deg),
+                                                self.extents(), self.clearance)
         return True

@@ -126,13 +126,18 @@ def test_a_corner_the_turning_base_cannot_leave_has_no_way_out_and_is_tried_last
 def test_a_step_into_an_extent_is_not_clear_one_away_from_it_is():
     nav = navigator()  # at the origin, facing +x; the front 0.225 m ahead
     ahead = (np.array([0.5, -0.3, 0.0]), np.array([0.8, 0.3, 0.45]))  # 0.275 m in front of the base
-    assert not nav.step_is_clear(0.25, False, [ahead], 0.05)
-    assert nav.step_is_clear(-0.25, False, [ahead], 0.05)
-    assert nav.step_is_clear(0.25, False, [(ahead[0] + [0.0, 0.8, 0.0], ahead[1] + [0.0, 0.8, 0.0])], 0.05)
-    assert nav.step_is_clear(0.0, True, [ahead], 0.05)  # the turning corners sweep 0.29 m out
-    beside = (np.array([-0.3, 0.25, 0.0]), np.array([0.3, 0.6, 0.45]))  # 0.06 m off the base's side
-    assert not nav.step_is_clear(0.0, True, [beside], 0.05)
-    assert nav.step_is_clear(0.25, False, [beside], 0.05)  # driving along it, not into it
+    assert not nav.step_is_clear(0.25, 0.0, [ahead], 0.05)
+    assert nav.step_is_clear(-0.25, 0.0, [ahead], 0.05)
+    assert nav.step_is_clear(0.25, 0.0, [(ahead[0] + [0.0, 0.8, 0.0], ahead[1] + [0.0, 0.8, 0.0])], 0.05)
+    assert nav.step_is_clear(0.0, np.radians(30), [ahead], 0.05)  # the corners sweep 0.29 m out at most
+    close = (np.array([0.28, -0.6, 0.0]), np.array([0.6, 0.6, 0.75]))  # a table 5.5 cm off the front
+    assert not nav.step_is_clear(0.0, np.radians(30), [close], 0.0)  # a front corner swings into it
+    beside = (np.array([-0.3, 0.25, 0.0]), np.array([0.3, 0.6, 0.45]))  # 0.06 m off the base's left side
+    assert not nav.step_is_clear(0.0, np.radians(30), [beside], 0.05)
+    assert nav.step_is_clear(0.25, 0.0, [beside], 0.05)  # driving along it, not into it
+    post = (np.array([0.24, -0.2, 0.0]), np.array([0.34, -0.1, 1.0]))  # just ahead of the front right corner
+    assert not nav.step_is_clear(0.0, np.radians(30), [post], 0.0)  # turning left swings the corner into it
+    assert nav.step_is_clear(0.0, np.radians(-30), [post], 0.0)  # turning right draws it back
 
 
 def test_a_side_where_work_was_blocked_comes_before_one_that_leaves_the_focus_out_of_reach(monkeypatch):
