@@ -22,17 +22,27 @@ class SearchAction(IntEnum):
     TURN_RIGHT = 7
 
 
+def base_motion(action: SearchAction, steps: ActionSteps) -> tuple[float, float]:
+    """How far the action drives the base (m, negative: back) and turns it (rad, positive:
+    left); (0, 0) for head moves."""
+    turn = np.deg2rad(steps.turn_deg)
+    return {
+        SearchAction.MOVE_FORWARD: (steps.move, 0.0),
+        SearchAction.MOVE_BACKWARD: (-steps.move, 0.0),
+        SearchAction.TURN_LEFT: (0.0, turn),
+        SearchAction.TURN_RIGHT: (0.0, -turn),
+    }.get(action, (0.0, 0.0))
+
 
 def apply_search_action(robot: Robot, action: SearchAction, steps: ActionSteps) -> None:
     """Execute one action. Head moves that would pass a limit stop at the limit (the HAL
     itself never clamps: this is the searcher's choice)."""
-    if action in (SearchAction.MOVE_FORWARD, SearchAction.MOVE_BACKWARD):
-        sign = 1.0 if action is SearchAction.MOVE_FORWARD else -1.0
-        robot.base.drive(sign * steps.speed, 0.0, steps.move / steps.speed)
+    distance, turn = base_motion(action, steps)
+    if distance:
+        robot.base.drive(float(np.sign(distance)) * steps.speed, 0.0, abs(distance) / steps.speed)
         return
-    if action in (SearchAction.TURN_LEFT, SearchAction.TURN_RIGHT):
-        sign = 1.0 if action is SearchAction.TURN_LEFT else -1.0
-        robot.base.drive(0.0, sign * steps.turn_rate, np.deg2rad(steps.turn_deg) / steps.turn_rate)
+    if turn:
+        robot.base.drive(0.0, float(np.sign(turn)) * steps.turn_rate, abs(turn) / steps.turn_rate)
         return
     pan, tilt = robot.pan_tilt.angles()
     d_pan = {SearchAction.LOOK_LEFT: 1.0, SearchAction.LOOK_RIGHT: -1.0}.get(action, 0.0)

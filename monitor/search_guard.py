@@ -6,15 +6,10 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 
-import numpy as np
-
+from vigil.envs.actions import SearchAction, base_motion
 from vigil.envs.config import ActionSteps
-from vigil.envs.visual_search import SearchAction
 
 from .navigation import Box, Navigator
-
-MOVES = {SearchAction.MOVE_FORWARD: 1.0, SearchAction.MOVE_BACKWARD: -1.0}
-TURNS = {SearchAction.TURN_LEFT: 1.0, SearchAction.TURN_RIGHT: -1.0}
 
 
 class SearchGuard:
@@ -25,10 +20,7 @@ class SearchGuard:
     def __call__(self, action: SearchAction) -> bool:
         """True when the step keeps the base `clearance` clear of every perceived extent (head
         moves always do)."""
-        if action in MOVES:
-            return self.navigator.step_is_clear(MOVES[action] * self.steps.move, 0.0, self.extents(),
-                                                self.clearance)
-        if action in TURNS:
-            return self.navigator.step_is_clear(0.0, TURNS[action] * np.radians(self.steps.turn_deg),
-                                                self.extents(), self.clearance)
-        return True
+        distance, turn = base_motion(action, self.steps)
+        if distance == 0.0 and turn == 0.0:
+            return True
+        return self.navigator.step_is_clear(distance, turn, self.extents(), self.clearance)

@@ -257,9 +257,11 @@ class HalSkills:
         than `max_jump`."""
         for _ in range(self.config.reach_corrections + 1):
             q = self._nearest_solution(self._base_pose().inverse() @ world_pose)
-            jump = _posture_change(q, self.robot.arm.joint_positions())
-            if max_jump is not None and jump > max_jump:
-                raise UnreachablePoseError("arm", f"following the line would swing the arm by {jump:.1f} rad")
+            if max_jump is not None:
+                jump = _posture_change(q, self.robot.arm.joint_positions())
+                if jump > max_jump:
+                    raise UnreachablePoseError("arm", f"following the line would swing the arm by "
+                                                      f"{jump:.1f} rad")
             self.robot.arm.move_joints(q)
             error = np.linalg.norm(self._current_grasp().position - world_pose.position)
             if error < self.config.reach_tolerance:
