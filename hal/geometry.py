@@ -56,6 +56,19 @@ def rpy_to_quat(roll: float, pitch: float, yaw: float) -> np.ndarray:
     ])
 
 
+def slerp(q0: np.ndarray, q1: np.ndarray, t: float) -> np.ndarray:
+    """The (w, x, y, z) quaternion a fraction `t` of the shortest turn from `q0` to `q1`."""
+    q0, q1 = q0 / np.linalg.norm(q0), q1 / np.linalg.norm(q1)
+    dot = float(q0 @ q1)
+    if dot < 0.0:
+        q1, dot = -q1, -dot
+    if dot > 0.9995:  # nearly equal: a straight blend is exact enough and stable
+        q = q0 + t * (q1 - q0)
+        return q / np.linalg.norm(q)
+    angle = np.arccos(dot)
+    return (np.sin((1 - t) * angle) * q0 + np.sin(t * angle) * q1) / np.sin(angle)
+
+
 def yaw_of(q: np.ndarray) -> float:
     """Heading (rotation about z) of a (w, x, y, z) quaternion."""
     w, x, y, z = q

@@ -15,6 +15,7 @@ from vigil.envs.actions import SearchAction, apply_search_action
 from vigil.envs.config import ActionSteps
 from vigil.hal import HardwareError, Pose, Robot
 from vigil.hal.errors import DeviceTimeoutError, UnreachablePoseError
+from vigil.hal.geometry import slerp
 from vigil.hal.motions import look_at, pitched_grasp_pose, side_grasp_pose, top_down_grasp_pose
 from vigil.perception.localisation import ObjectGeometry, in_sight
 
@@ -291,6 +292,15 @@ class HalSkills:
         for point in self._line(self._current_grasp().position, world_pose.position):
             self._move_grasp_to(Pose(point, world_pose.quaternion), max_jump)
 
+    def _turn_and_slide_to(self, world_pose: Pose) -> None:
+        """Move the grasp centre to `world_pose` along a straight line, turning the hand on the
+        way from how it is held now: a hand far from `world_pose` need not take its final
+        orientation where that is out of reach, nor swing there in joint space."""
+        start = self._current_grasp()
+        points = self._line(start.position, world_pose.position)
+        for k, point in enumerate(points, 1):
+            self._move_grasp_to(Pose(point, slerp(start.quaternion, world_pose.quaternion, k / len(points))))
+
     @staticmethod
     def _above(world_pose: Pose, height: float) -> Pose:
         return Pose(world_pose.position + [0.0, 0.0, height], world_pose.quaternion)
@@ -317,9 +327,7 @@ class HalSkills:
             return
         g = self._geometry(name)
         focus = self.world.geometry(self.focus) if self.focus else None
-        on_it = focus is not None and bool(
-            np.all(focus.centre[:2] >= g.low[:2]) and np.all(focus.centre[:2] <= g.high[:2])
-        )
+        on_it = focus is not None and _within_footprint(focus.centre, g)
         person = kind_of(name) == "person"
         standoff = self.config.person_standoff if person else self.navigator.config.standoff
         if on_it and self._covered(focus, name):
@@ -421,8 +429,9 @@ class HalSkills:
     def _grasp_kinds(self, g: ObjectGeometry, support: str) -> tuple[str, ...]:
         """The grasps that suit the extent `g`, best first: from the side, half-way up, for
         raised objects taller than `side_grasp_height`; pitched from the front for flat ones
-        lying along the view on furniture and any under a shelf's board (a straight arm over a
-        table, or a vertical hand under a board, would hit it), then from above, under the
+        lying along the view on furniture and any under a board (a shelf's above, or
+        furniture's over the floor: a straight arm over a table, or a vertical hand under a board,
+        would hit it), then from above, under the
         board as far as its room allows; else from above."""
         if self._upright(g):
             return ("side",)
@@ -450,16 +459,26 @@ class HalSkills:
         cannot close across an object lying across it: that one is taken from above)."""
         flat = bool(g.size[2] < self.config.side_grasp_height)
         covered = self._covered(g, support)
-        if self._upright(g) or not self._raised(g) or not (flat or covered):
+        if self._upright(g) or not (self._raised(g) or covered) or not (flat or covered):
             return False
         along = np.cos(np.deg2rad(self.config.along_view_deg))
         return covered or g.axis is None or abs(float(g.axis[:2] @ self._toward(g))) >= along
 
     def _covered(self, g: ObjectGeometry, support: str) -> bool:
-        """Something of `support` rises well above the object: there is no room over it for a
-        vertical hand."""
-        under = self.world.geometry(support) if type_of(support) != "floor" else None
-        return under is not None and bool(under.high[2] > g.high[2] + self.config.overhang_clearance)
+        """Something rises well above the object: there is no room over it for a vertical hand."""
+        return self._cover(g, support) is not None
+
+    def _cover(self, g: ObjectGeometry, support: str) -> ObjectGeometry | None:
+        """The extent rising well above the object over it: its support's (a shelf with a
+        board above) or, on the floor, that of the furniture it lies under; None in the open."""
+        if type_of(support) != "floor":
+            over = [self.world.geometry(support)]
+        else:
+            over = [f for name, f in self.world.known().items()
+                    if kind_of(name) == "surface" and type_of(name) != "floor"
+                    and _within_footprint(g.middle, f)]
+        return next((f for f in over if f is not None
+                     and f.high[2] > g.high[2] + self.config.overhang_clearance), None)
 
     def _entry(self, g: ObjectGeometry, support: str, above: Pose, kind: str) -> Pose | None:
         """Where the hand lines up before coming in along its approach axis: behind the side
@@ -471,7 +490,8 @@ class HalSkills:
         if kind == "top_down" and not covered:
             return None
         back = -self._toward(g)
-        distance = _way_out(self._geometry(support), above.position[:2], back, self.config.entry_margin)
+        cover = self._cover(g, support) or self._geometry(support)
+        distance = _way_out(cover, above.position[:2], back, self.config.entry_margin)
         ahead = float((self._base_pose().position[:2] - above.position[:2]) @ back)  # from the base
         distance = min(distance, max(0.0, ahead - self.config.entry_min_reach))  # not over the base
         return Pose(above.position + distance * np.r_[back, 0.0], above.quaternion)
@@ -614,7 +634,11 @@ class HalSkills:
         self.robot.arm.open_gripper()
         try:
             entry = self._entry(g, support, above, kind)
-            if entry is not None and self._reachable(entry):  # line up further out, then come in
+            if entry is not None and self._covered(g, support):  # from the raised arm, in front of the cover
+                self._rise_arm()
+                self._turn_and_slide_to(entry)
+                self._slide_to(above)
+            elif entry is not None and self._reachable(entry):  # line up further out, then come in
                 self._move_grasp_to(entry)
                 self._slide_to(above)
             else:
@@ -645,12 +669,12 @@ class HalSkills:
         self._backing_off_if_blocked(
             lambda: self._slide_to(self._above(self._current_grasp(), self.config.lift_clearance)))
         g = self._geometry(item)
-        if support is not None and self._covered(g, support):
+        cover = self._cover(g, support) if support is not None else None
+        if cover is not None:
             heading = self.robot.base.odometry().yaw
             back = -np.array([np.cos(heading), np.sin(heading)])
             reach = float(np.max(np.abs(g.size[:2] / 2 * back)) * 2)  # the object's depth: far side clears
-            self.navigator.back_off(_way_out(self._geometry(support), g.middle[:2], back,
-                                             self.config.entry_margin + reach))
+            self.navigator.back_off(_way_out(cover, g.middle[:2], back, self.config.entry_margin + reach))
             self._rise_arm()
             return
         self._backing_off_if_blocked(self._withdraw)
@@ -929,6 +953,11 @@ def _alignment(item: ObjectGeometry, container: ObjectGeometry) -> float:
     along_x = container.size[0] >= container.size[1]
     turn = (0.0 if along_x else np.pi / 2) - float(np.arctan2(item.axis[1], item.axis[0]))
     return float((turn + np.pi / 2) % np.pi - np.pi / 2)
+
+
+def _within_footprint(point: np.ndarray, extent: ObjectGeometry) -> bool:
+    """`point` lies over the extent's footprint (its x, y within the extent's)."""
+    return bool(np.all(point[:2] >= extent.low[:2]) and np.all(point[:2] <= extent.high[:2]))
 
 
 def _way_out(extent: ObjectGeometry, point: np.ndarray, direction: np.ndarray, margin: float) -> float:

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from vigil.hal import Intrinsics, Pose
+from vigil.hal.geometry import rpy_to_quat, slerp, yaw_of
 
 
 def test_pose_composition_and_inverse_round_trip():
@@ -32,3 +33,12 @@ def test_projection_and_unprojection_are_inverse():
     uv = k.project(k.unproject(u, v, depth))
     assert np.allclose(uv, np.stack([u, v], axis=-1))
     assert k.project(np.array([0.0, 0.0, 1.0])) == pytest.approx([160.0, 120.0])
+
+
+def test_slerp_turns_at_an_even_rate_along_the_shortest_way():
+    start = rpy_to_quat(0.0, 0.0, 0.0)
+    end = -rpy_to_quat(0.0, 0.0, 1.2)  # the same turn, written with the other sign
+    for t in (0.0, 0.25, 0.5, 1.0):
+        q = slerp(start, end, t)
+        assert np.linalg.norm(q) == pytest.approx(1.0)
+        assert yaw_of(q) == pytest.approx(1.2 * t)

@@ -19,6 +19,7 @@ from vigil.monitor.planner import Step
 from vigil.monitor.skills import HalSkills, OutOfReachError
 from vigil.monitor.tasks import ROBOT
 from vigil.perception.localisation import ObjectGeometry
+from vigil.perception.relations import FLOOR
 
 
 class GroundTruthGeometry:
@@ -39,6 +40,8 @@ class GroundTruthGeometry:
         return {name: self.geometry(name) for name in self.world.layout.active_names}
 
     def geometry(self, name: str) -> ObjectGeometry | None:
+        if name == FLOOR:
+            return None  # the floor has no extent, as in the monitor's world model
         obj = self.world.get(name)
         low, high = obj.spec.bounds()
         corners = np.array(
@@ -131,6 +134,31 @@ def test_a_tool_lying_in_the_shelf_is_picked_with_a_pitched_hand(hammer_on_the_s
     for name in ("open_hand", "grasp_start", "grasp_end"):
         skills.execute(_step(name, *(("hammer_0", "shelf_0") if name != "open_hand" else ())))
     assert ("holding", "robot", "hammer_0") in ground_truth(robot.world).relations
+
+
+@pytest.mark.parametrize("item", ["cup", "spanner"])
+def test_an_object_on_the_floor_under_a_shelf_board_is_picked_from_the_open_side(item):
+    config = load_robot_config("backend/sim", {"sim.layout.distractors_max": 0})
+    seed = seed_with(config.sim.layout, item, ("shelf_0",), 0)
+    robot = make_robot(load_robot_config("backend/sim", {"sim.seed": seed, "sim.layout.distractors_max": 0}))
+    name = f"{item}_0"
+    try:
+        robot.connect()
+        shelf, obj = robot.world.get("shelf_0"), robot.world.get(name)
+        under = shelf.pose.apply(np.array([[shelf.spec.bounds()[1][0] - 0.05, 0.0, 0.0]]))[0]  # 5 cm in
+        obj.set_pose(Pose(np.r_[under[:2], 0.005 - obj.spec.bounds()[0][2]], obj.pose.quaternion))
+        robot.world.step(60)
+        skills = HalSkills(robot, GroundTruthGeometry(robot.world))
+        skills.focus = name
+        g = skills.world.geometry(name)
+        assert ground_truth(robot.world).support_of(name) == FLOOR and skills._covered(g, FLOOR)
+        assert skills._grasp_order(name, FLOOR)[0] == "pitched"
+        for action, *args in [("approach", FLOOR), ("open_hand",), ("grasp_start", name, FLOOR),
+                              ("grasp_end", name, FLOOR)]:
+            skills.execute(_step(action, *args))
+        assert ("holding", "robot", name) in ground_truth(robot.world).relations
+    finally:
+        robot.close()
 
 
 def _blocked_half_way_down(skills, monkeypatch) -> None:
