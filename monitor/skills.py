@@ -285,21 +285,13 @@ class HalSkills:
             raise error
         return min(solutions, key=lambda q: float(np.max(np.abs(q - now))))
 
-    def _slide_to(self, world_pose: Pose, max_jump: float | None = None) -> None:
+    def _slide_to(self, world_pose: Pose, max_jump: float | None = None, turn: bool = False) -> None:
         """Move the grasp centre to `world_pose` along a straight line (short joint moves), so
         the hand does not swing through what it is about to grasp or release; with `max_jump`,
-        refused where the shoulder or elbow would turn further than that for one waypoint."""
-        for point in self._line(self._current_grasp().position, world_pose.position):
-            self._move_grasp_to(Pose(point, world_pose.quaternion), max_jump)
-
-    def _turn_and_slide_to(self, world_pose: Pose) -> None:
-        """Move the grasp centre to `world_pose` along a straight line, turning the hand on the
-        way from how it is held now: a hand far from `world_pose` need not take its final
-        orientation where that is out of reach, nor swing there in joint space."""
-        start = self._current_grasp()
-        points = self._line(start.position, world_pose.position)
-        for k, point in enumerate(points, 1):
-            self._move_grasp_to(Pose(point, slerp(start.quaternion, world_pose.quaternion, k / len(points))))
+        refused where the shoulder or elbow would turn further than that for one waypoint; with
+        `turn`, the hand turns on the way from how it is held now."""
+        for pose in self._waypoints(self._current_grasp(), world_pose, turn):
+            self._move_grasp_to(pose, max_jump)
 
     @staticmethod
     def _above(world_pose: Pose, height: float) -> Pose:
@@ -309,6 +301,10 @@ class HalSkills:
         """Turn the base on the spot towards a point of the floor plane (world frame)."""
         away = np.asarray(point[:2]) - self._base_pose().position[:2]
         self.navigator.turn_to(float(np.arctan2(away[1], away[0])))
+
+    def _raised_grasp(self) -> Pose:
+        """The grasp centre's world pose with the arm raised (`carry_joints`)."""
+        return self._base_pose() @ self.robot.arm.forward_kinematics(np.asarray(self.config.carry_joints))
 
     def _current_grasp(self) -> Pose:
         return self._base_pose() @ self.robot.arm.end_effector_pose()
@@ -405,15 +401,15 @@ class HalSkills:
     def _reachable(self, world_pose: Pose) -> bool:
         return self._reachable_line(world_pose, world_pose)
 
-    def _reachable_line(self, start: Pose, end: Pose) -> bool:
+    def _reachable_line(self, start: Pose, end: Pose, turn: bool = False) -> bool:
         """The arm can slide the grasp centre from `start` to `end` (world poses, `end`'s
-        orientation), each waypoint solved from the last, the first from the raised pose,
-        without swinging round into another posture on the way."""
+        orientation or, with `turn`, turning from `start`'s), each waypoint solved from the
+        last, the first from the raised pose, without swinging round into another posture."""
         base = self._base_pose().inverse()
         seed, first = np.asarray(self.config.carry_joints), True
-        for point in self._line(start.position, end.position):
+        for pose in self._waypoints(start, end, turn):
             try:
-                q = self.robot.arm.inverse_kinematics(base @ Pose(point, end.quaternion), seed)
+                q = self.robot.arm.inverse_kinematics(base @ pose, seed)
             except UnreachablePoseError:
                 return False
             if not first and _posture_change(q, seed) > self.config.slide_joint_jump:
@@ -421,10 +417,14 @@ class HalSkills:
             seed, first = q, False
         return True
 
-    def _line(self, start: np.ndarray, end: np.ndarray) -> list[np.ndarray]:
-        """Waypoints `slide_step` apart from `start` (excluded unless it is `end`) to `end`."""
-        steps = max(1, int(np.ceil(np.linalg.norm(end - start) / self.config.slide_step)))
-        return [start + f * (end - start) for f in np.linspace(0.0, 1.0, steps + 1)[1:]]
+    def _waypoints(self, start: Pose, end: Pose, turn: bool = False) -> list[Pose]:
+        """Poses `slide_step` apart on the straight line from `start` (excluded unless it is
+        `end`) to `end`, in `end`'s orientation or, with `turn`, turning from `start`'s to it."""
+        steps = max(1, int(np.ceil(np.linalg.norm(end.position - start.position) / self.config.slide_step)))
+        fractions = np.linspace(0.0, 1.0, steps + 1)[1:]
+        return [Pose(start.position + f * (end.position - start.position),
+                     slerp(start.quaternion, end.quaternion, f) if turn else end.quaternion)
+                for f in fractions]
 
     def _grasp_kinds(self, g: ObjectGeometry, support: str) -> tuple[str, ...]:
         """The grasps that suit the extent `g`, best first: from the side, half-way up, for
@@ -634,9 +634,10 @@ class HalSkills:
         self.robot.arm.open_gripper()
         try:
             entry = self._entry(g, support, above, kind)
-            if entry is not None and self._covered(g, support):  # from the raised arm, in front of the cover
-                self._rise_arm()
-                self._turn_and_slide_to(entry)
+            covered = entry is not None and self._covered(g, support)
+            if covered and self._reachable_line(self._raised_grasp(), entry, turn=True):
+                self._rise_arm()  # then down in front of the cover, turning the hand on the way
+                self._slide_to(entry, turn=True)
                 self._slide_to(above)
             elif entry is not None and self._reachable(entry):  # line up further out, then come in
                 self._move_grasp_to(entry)

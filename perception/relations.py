@@ -31,6 +31,9 @@ FLOOR = "floor_0"  # the floor instance, named like every other object (table_0,
 class RelationConfig:
     close_distance: float = 0.25  # m between extents for CloseTo
     free_clearance: float = 0.05  # m around a movable object's grasp region that no other movable may enter
+    # of an object's height above its bottom: a neighbour no taller stays below where the hand closes
+    # (a tool lying by a standing bottle); a flat object's band is thin, so any neighbour counts
+    free_band: float = 0.3
     grasp_radius: float = 0.04  # m from the centre, in the floor plane, where the fingers close on an object
     support_margin: float = 0.03  # m by which a centre may lie outside a support's footprint
     on_tolerance: float = 0.05  # m by which a bottom may lie above a support's top
@@ -52,6 +55,7 @@ class RelationConfig:
                      "holding_distance"):
             value = getattr(self, name)
             check(0.0 <= value <= 5.0, f"{name}: {value} m is outside [0, 5]")
+        check(0.0 <= self.free_band <= 1.0, f"free_band: {self.free_band} not in [0, 1]")
         check(0.0 < self.overlap_fraction <= 1.0, f"overlap_fraction: {self.overlap_fraction} not in (0, 1]")
         check(0.0 <= self.found_confidence <= 1.0, f"found_confidence: {self.found_confidence} not in [0, 1]")
 
@@ -230,12 +234,13 @@ class Relations:
 
     def _free(self, x: SceneObject, scene: RelationScene) -> bool:
         """Nothing else movable near the middle of x, where the hand closes on it (a long tool
-        whose end lies by a cup can still be grasped)."""
+        whose end lies by a cup can still be grasped), that rises above x's `free_band`."""
         c = self.config
         grasped = _grasp_region(x.geometry, c.grasp_radius)
+        band = x.geometry.low[2] + c.free_band * x.geometry.size[2]
         return (x.label in c.movables and not self._holding(x, scene)
                 and all(gap(grasped, o.geometry) >= c.free_clearance for o in scene.objects.values()
-                        if o.name != x.name and o.label in c.movables))
+                        if o.name != x.name and o.label in c.movables and o.geometry.high[2] > band))
 
     def _clear(self, y: SceneObject, scene: RelationScene) -> bool:
         movables = [x for x in scene.objects.values() if x.name != y.name and x.label in self.config.movables]

@@ -14,6 +14,7 @@ localisation:
 relations:
   close_distance: 0.25
   free_clearance: 0.05
+  free_band: 0.3          # of the height: neighbours no taller stay below where the hand closes
   grasp_radius: 0.04
   on_tolerance: 0.05
   inside_height: 0.15

@@ -36,6 +36,7 @@ HELD = box("brush_0", "brush", (0.5, -0.05, 0.9), (0.6, 0.05, 0.95))
 SHELF = box("shelf_0", "shelf", (1.7, -2.5, 0.0), (2.1, -1.6, 1.2))
 BOTTLE_BY_CUP = box("spray_bottle_0", "spray_bottle", (1.8, -0.2, 0.75), (1.86, -0.12, 0.95))
 BOTTLE_BY_HAMMER_END = box("spray_bottle_0", "spray_bottle", (2.1, 0.27, 0.75), (2.16, 0.33, 0.95))
+BOTTLE_BY_HAMMER_MIDDLE = box("spray_bottle_0", "spray_bottle", (2.22, 0.05, 0.75), (2.28, 0.11, 0.95))
 
 
 def scene(*objects: SceneObject, gripper=(0.55, 0.0, 0.92)) -> RelationScene:
@@ -53,6 +54,9 @@ CASES = [  # predicate, args, scene, expected
     ("Free", ("brush_0",), ALL, False),
     ("Free", ("cup_0",), scene(TABLE, CUP, BOTTLE_BY_CUP), False),  # 2 cm from its side
     ("Free", ("hammer_0",), scene(TABLE, HAMMER, BOTTLE_BY_HAMMER_END), True),  # by its end, 2 cm off
+    # 2 cm apart: the lying hammer stays below where the hand closes on the bottle, not the other way
+    ("Free", ("spray_bottle_0",), scene(TABLE, HAMMER, BOTTLE_BY_HAMMER_MIDDLE), True),
+    ("Free", ("hammer_0",), scene(TABLE, HAMMER, BOTTLE_BY_HAMMER_MIDDLE), False),
     ("Holding", ("brush_0",), ALL, True),
     ("Holding", ("cup_0",), ALL, False),
     ("Inside", ("spanner_0", "toolbox_0"), ALL, True),
