@@ -19,14 +19,22 @@ def _check_range(name: str, pair: tuple[float, float]) -> None:
 
 @dataclass(frozen=True)
 class BaseConfig:
-    """Differential base (Pioneer 3-DX class): speed limits."""
+    """Differential base (Pioneer 3-DX class): speed limits and footprint."""
 
     max_linear_speed: float = 0.7  # m/s
     max_angular_speed: float = 1.75  # rad/s
+    length: float = 0.45  # m, the footprint from back to front
+    width: float = 0.38  # m, the footprint from side to side
 
     def __post_init__(self) -> None:
         check(self.max_linear_speed > 0, "max_linear_speed must be > 0")
         check(self.max_angular_speed > 0, "max_angular_speed must be > 0")
+        check(self.length > 0 and self.width > 0, "length and width (the base's footprint) must be > 0")
+
+    @property
+    def half_size(self) -> tuple[float, float]:
+        """Half the footprint's length and width: from the base's centre to its front and side."""
+        return self.length / 2, self.width / 2
 
 
 @dataclass(frozen=True)

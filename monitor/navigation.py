@@ -27,8 +27,6 @@ class NavigationConfig:
     heading_tolerance: float = 0.02  # rad
     control_period: float = 0.05  # s
     timeout: float = 30.0  # s per motion
-    base_half_length: float = 0.225  # m, the base's front from its centre
-    base_half_width: float = 0.19  # m, the base's side from its centre
     sweep_step_deg: float = 5.0  # between the headings at which a turn's swept footprint is checked
     standoff: float = 0.05  # m between the base's front and the object it approaches
     room_centre: tuple[float, float] = (0.0, 0.0)  # m; furniture is approached from the room's side
@@ -55,6 +53,7 @@ class Navigator:
     def __init__(self, robot: Robot, config: NavigationConfig | None = None) -> None:
         self.robot = robot
         self.config = config or NavigationConfig()
+        self.half_size = robot.base.config.half_size  # m from the base's centre to its front and side
 
     def _loop(self, step, what: str) -> None:
         """Call `step()` every control period until it returns True; stop the base after. A
@@ -216,7 +215,7 @@ class Navigator:
         points = []
         for *_, axis, sign, bound in faces:
             goal = np.array(focus_xy, dtype=np.float64)
-            goal[axis] = bound + sign * (gap + c.base_half_length)
+            goal[axis] = bound + sign * (gap + self.half_size[0])
             other = 1 - axis
             goal[other] = np.clip(goal[other], low[other], high[other])
             inside = self.in_room(goal)
@@ -234,7 +233,7 @@ class Navigator:
         Next to an extent, at either end, the way keeps clear of the extent itself: the base
         drives away from it or up to it, not through it."""
         c = self.config
-        h = c.base_half_length
+        h = self.half_size[0]
         raw = [(np.asarray(low[:2], dtype=np.float64), np.asarray(high[:2], dtype=np.float64))
                for low, high in extents]
         widened = [(low - h, high + h) for low, high in raw]
@@ -274,8 +273,8 @@ class Navigator:
         c, o = self.config, self.robot.base.odometry()
         here, heading = np.array([o.x, o.y]), np.array([np.cos(o.yaw), np.sin(o.yaw)])
         boxes = [(np.asarray(low[:2]) - clearance, np.asarray(high[:2]) + clearance) for low, high in extents]
-        half = (c.base_half_length, c.base_half_width)
-        moves = max(1, int(np.ceil(abs(distance) / c.base_half_width)))
+        half = self.half_size
+        moves = max(1, int(np.ceil(abs(distance) / half[1])))
         turns = max(1, int(np.ceil(abs(turn) / np.radians(c.sweep_step_deg))))
         poses = [(here + t * distance * heading, o.yaw) for t in np.linspace(0.0, 1.0, moves + 1)[1:]]
         poses += [(here + distance * heading, o.yaw + t * turn) for t in np.linspace(0.0, 1.0, turns + 1)[1:]]

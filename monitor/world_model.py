@@ -42,7 +42,6 @@ STILL_KINDS = ("surface", "fixture")
 class WorldModelConfig:
     batch_frames: int = 10  # frames per perception decision (the paper's batch)
     close_distance: float = 0.35  # m between the base's footprint and an extent for CloseTo
-    base_half_size: tuple[float, float] = (0.225, 0.19)  # m, the base's footprint (half length, width)
     lid_open_height: float = 0.22  # m; a toolbox extent taller than this has its lid up
     lid_view_height: float = 0.35  # m above the toolbox's bottom that must be in view to see its lid shut
     lid_view_bottom: float = 0.1  # m; a toolbox extent starting higher is a view of its top part only
@@ -281,7 +280,7 @@ class PerceivedWorld:
     def _robot_close_to(self, atoms: set[Atom]) -> set[Atom]:
         o = self.robot.base.odometry()
         c, s = np.cos(o.yaw), np.sin(o.yaw)
-        hx, hy = self.config.base_half_size
+        hx, hy = self.robot.base.config.half_size
         corners = np.array([[o.x + c * dx - s * dy, o.y + s * dx + c * dy]
                             for dx in (-hx, hx) for dy in (-hy, hy)])
         footprint = ObjectGeometry(np.array([o.x, o.y, 0.2]), np.r_[corners.min(axis=0), 0.0],

@@ -11,7 +11,6 @@ from .config import LayoutConfig
 from .layout import sample_layout
 from .world import SimWorld
 
-BASE_HALF_LENGTH = 0.225  # m, Pioneer 3-DX footprint
 STANDOFF = 0.05  # m between the base front and the furniture
 
 
@@ -21,7 +20,7 @@ def approach_pose(world: SimWorld, name: str) -> tuple[float, float, float]:
     placement = next(p for p in world.layout.movables if p.name == name)
     furniture = world.objects[placement.support]
     low, high = furniture.spec.bounds()
-    front = high[0] + STANDOFF + BASE_HALF_LENGTH
+    front = high[0] + STANDOFF + world.config.base.half_size[0]
     local = furniture.pose.inverse().apply(world.objects[name].pose.position)
     x, y, _ = furniture.pose.apply(np.array([front, local[1], 0.0]))
     facing = -furniture.pose.rotation[:2, 0]  # furniture faces its +x; the robot faces back

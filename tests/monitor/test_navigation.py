@@ -7,11 +7,14 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
+from vigil.hal.config import BaseConfig
 from vigil.hal.errors import DeviceTimeoutError
 from vigil.monitor.navigation import NavigationConfig, Navigator, _crosses
 
 
 class StillBase:
+    config = BaseConfig()
+
     def odometry(self):
         from types import SimpleNamespace
 
@@ -80,12 +83,12 @@ def test_the_way_goes_round_other_furniture_between_and_leaves_out_what_the_base
     table = np.array([1.0, -0.5, 0.0]), np.array([1.8, 0.5, 0.75])
     chair = np.array([-0.8, -0.35, 0.0]), np.array([-0.4, 0.25, 0.9])  # between the robot and the table
     start = np.array([-2.0, 0.0])
-    end = np.array([1.0 - c.standoff - c.base_half_length - c.entry_distance, 0.1])  # the table's entry
+    end = np.array([1.0 - c.standoff - nav.half_size[0] - c.entry_distance, 0.1])  # the table's entry
     way = nav.way_round(start, end, [table, chair])
     assert len(way) == 2
     legs = list(zip([start, *way], [*way, end], strict=True))
     for low, high in (table, chair):
-        body = low[:2] - c.base_half_length, high[:2] + c.base_half_length
+        body = low[:2] - nav.half_size[0], high[:2] + nav.half_size[0]
         assert not any(_crosses(a, b, *body) for a, b in legs)
     # standing by the chair, the way to the table's far side goes round the table, not the chair
     way = nav.way_round(np.array([-0.5, 0.0]), np.array([2.3, 0.0]), [table, chair])
@@ -98,14 +101,14 @@ CHAIR = np.array([2.40, -1.84, 0.0]), np.array([2.87, -1.38, 0.9])  # off the ta
 
 
 def test_beside_an_extent_the_way_keeps_clear_of_it_and_of_every_other_widened_one():
-    nav, c = navigator(), NavigationConfig()
+    nav = navigator()
     start = np.array([1.76, -2.05])  # close beside the table's long side, the chair on the right
     end = np.array([2.55, -0.95])  # beyond the chair
     way = nav.way_round(start, end, [TABLE, CHAIR])
     assert way, "the chair is between"
     legs = list(zip([start, *way], [*way, end], strict=True))
     for low, high in (TABLE, CHAIR):
-        body = low[:2] - c.base_half_length, high[:2] + c.base_half_length
+        body = low[:2] - nav.half_size[0], high[:2] + nav.half_size[0]
         assert not any(_crosses(a, b, *body) for a, b in legs[1:])
         assert not any(np.all(p > body[0]) and np.all(p < body[1]) for p in way)
         assert not _crosses(*legs[0], low[:2], high[:2])  # the first leg drives away from the table
