@@ -634,8 +634,9 @@ class HalSkills:
         self.robot.arm.open_gripper()
         try:
             entry = self._entry(g, support, above, kind)
-            covered = entry is not None and self._covered(g, support)
-            if covered and self._reachable_line(self._raised_grasp(), entry, turn=True):
+            # on the floor under furniture, a joint move to the entry swings the arm into the cover
+            under = entry is not None and type_of(support) == "floor" and self._covered(g, support)
+            if under and self._reachable_line(self._raised_grasp(), entry, turn=True):
                 self._rise_arm()  # then down in front of the cover, turning the hand on the way
                 self._slide_to(entry, turn=True)
                 self._slide_to(above)

@@ -136,6 +136,32 @@ def test_a_tool_lying_in_the_shelf_is_picked_with_a_pitched_hand(hammer_on_the_s
     assert ("holding", "robot", "hammer_0") in ground_truth(robot.world).relations
 
 
+@pytest.mark.parametrize("yaw", [0.0, np.pi])
+def test_a_tool_lying_deep_on_the_lower_board_along_the_view_is_picked_pitched_under_the_board_above(yaw):
+    config = load_robot_config("backend/sim", {"sim.layout.distractors_max": 0})
+    seed = seed_with(config.sim.layout, "screwdriver", ("shelf_0",), 0)
+    robot = make_robot(load_robot_config("backend/sim", {"sim.seed": seed, "sim.layout.distractors_max": 0}))
+    try:
+        robot.connect()
+        shelf, tool = robot.world.get("shelf_0"), robot.world.get("screwdriver_0")
+        lower_board = shelf.spec.surfaces[0].bottom
+        # 20 cm in from the front, off the middle, lying along the view (either way round); the
+        # arm swung down from the raised pose had the hand's top meet the board above
+        local = Pose.from_xyz_rpy((-0.025, 0.18, lower_board + 0.001 - tool.spec.bounds()[0][2]), (0, 0, yaw))
+        tool.set_pose(shelf.pose @ local)
+        robot.world.step(60)
+        skills = HalSkills(robot, GroundTruthGeometry(robot.world))
+        skills.focus = "screwdriver_0"
+        assert skills._covered(skills.world.geometry("screwdriver_0"), "shelf_0")
+        skills.execute(_step("approach", "shelf_0"))
+        skills.execute(_step("open_hand"))
+        for action in ("grasp_start", "grasp_end"):
+            skills.execute(_step(action, "screwdriver_0", "shelf_0"))
+        assert ("holding", "robot", "screwdriver_0") in ground_truth(robot.world).relations
+    finally:
+        robot.close()
+
+
 @pytest.mark.parametrize("item", ["cup", "spanner"])
 def test_an_object_on_the_floor_under_a_shelf_board_is_picked_from_the_open_side(item):
     config = load_robot_config("backend/sim", {"sim.layout.distractors_max": 0})
