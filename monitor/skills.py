@@ -430,9 +430,9 @@ class HalSkills:
         """The grasps that suit the extent `g`, best first: from the side, half-way up, for
         raised objects taller than `side_grasp_height`; pitched from the front for flat ones
         lying along the view on furniture and any under a board (a shelf's above, or
-        furniture's over the floor: a straight arm over a table, or a vertical hand under a board,
-        would hit it), then from above, under the
-        board as far as its room allows; else from above."""
+        furniture's over the floor: a straight arm over a table, or a vertical hand under a
+        board, would hit it), then from above, under the board as far as its room allows; else
+        from above."""
         if self._upright(g):
             return ("side",)
         if self._pitched(g, support):
@@ -484,14 +484,14 @@ class HalSkills:
         """Where the hand lines up before coming in along its approach axis: behind the side
         grasp's start on an open support; outside the support, level with the grasp's start,
         for a pitched grasp or under a covering support; None for a grasp from above in the open."""
-        covered = self._covered(g, support)
-        if kind == "side" and not covered:
+        cover = self._cover(g, support)
+        if kind == "side" and cover is None:
             return Pose(above.position - self.config.side_entry_back * above.rotation[:, 2], above.quaternion)
-        if kind == "top_down" and not covered:
+        if kind == "top_down" and cover is None:
             return None
         back = -self._toward(g)
-        cover = self._cover(g, support) or self._geometry(support)
-        distance = _way_out(cover, above.position[:2], back, self.config.entry_margin)
+        out_of = cover or self._geometry(support)
+        distance = _way_out(out_of, above.position[:2], back, self.config.entry_margin)
         ahead = float((self._base_pose().position[:2] - above.position[:2]) @ back)  # from the base
         distance = min(distance, max(0.0, ahead - self.config.entry_min_reach))  # not over the base
         return Pose(above.position + distance * np.r_[back, 0.0], above.quaternion)
