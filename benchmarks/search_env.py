@@ -1,8 +1,9 @@
 """Visual-search environment throughput with SimDetector at 84x84.
 
-Measured side by side in one run: the bare HAL loop (the same actions and camera reads,
-no detector, mental map or TorchRL), one environment, and a MultiSyncCollector over two
-worker processes. Run alone on the machine: `vigil bench search-env`.
+Measured side by side in one run: the environment on SAPIEN's default shader (the baseline),
+the bare HAL loop (the same actions and camera reads, no detector, mental map or TorchRL),
+one environment and a MultiSyncCollector over two worker processes, on the search robot's
+config. Run alone on the machine: `vigil bench search-env`.
 """
 
 from __future__ import annotations
@@ -71,8 +72,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     from vigil.envs.config import SearchEnvConfig
     from vigil.envs.factory import make_search_env
+    from vigil.hal import load_robot_config
 
     config = SearchEnvConfig()
+    baseline = make_search_env(config, seed=0, robot_overrides={"sim.shader": "default"})
+    default_shader = env_rate(baseline, args.steps)
+    baseline.robot.close()
     env = make_search_env(config, seed=0)
     hal = hal_loop_rate(env, args.steps)
     single = env_rate(env, args.steps)
@@ -81,6 +86,8 @@ def run(args: argparse.Namespace) -> int:
     result = {
         "hal_loop_steps_per_s": round(hal, 1),
         "env_steps_per_s": round(single, 1),
+        "env_default_shader_steps_per_s": round(default_shader, 1),
+        "shader": load_robot_config(config.robot_config).sim.shader,
         f"collector_{args.workers}_workers_steps_per_s": round(multi, 1),
         "env_over_hal": round(single / hal, 3),
         "config": config.robot_config,
@@ -90,6 +97,7 @@ def run(args: argparse.Namespace) -> int:
     path = write_result("search_env", result, args.out)
     print(f"{'loop':>28} {'steps/s':>9}")
     print(f"{'bare HAL (baseline)':>28} {hal:>9.1f}")
+    print(f"{'VisualSearchEnv, default shader':>28} {default_shader:>9.1f}")
     print(f"{'VisualSearchEnv':>28} {single:>9.1f}")
     print(f"{f'MultiSyncCollector x{args.workers}':>28} {multi:>9.1f}")
     print(f"wrote {path}")

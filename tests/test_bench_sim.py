@@ -20,4 +20,5 @@ def test_search_env_benchmark_compares_loops(tmp_path):
     assert main(["bench", "search-env", "--steps", "60", "--workers", "2", "--out", str(tmp_path)]) == 0
     result = json.loads((tmp_path / "search_env.json").read_text())
     assert result["env_steps_per_s"] > 0 and result["collector_2_workers_steps_per_s"] > 0
+    assert result["env_default_shader_steps_per_s"] > 0 and result["shader"] == "minimal"
     assert 0 < result["env_over_hal"] <= 1.5

@@ -1,8 +1,10 @@
-# Simulated robot for visual-search training: an 84x84 camera (the mental maps' size) and
-# physics at 60 Hz, enough for base and head moves; measured at about 210 env steps/s.
+# Simulated robot for visual-search training: an 84x84 camera (the mental maps' size), physics
+# at 60 Hz (enough for base and head moves) and the minimal shader (the SimDetector reads
+# ground-truth segmentation and depth, which it renders as the default shader does, 40% cheaper).
 backend: sim
 camera:
   width: 84
   height: 84
 sim:
   physics_hz: 60.0
+  shader: minimal

@@ -8,6 +8,8 @@ from vigil.config import check
 
 from .language import MOVABLE_CLASSES
 
+SHADERS = ("default", "minimal")  # SAPIEN's camera shaders the world can render with
+
 
 @dataclass(frozen=True)
 class LayoutConfig:
@@ -46,7 +48,12 @@ class SimConfig:
     ambient_light: float = 0.35
     grasp_tolerance: float = 0.02  # m of slack around an object between the finger pads
     person_reach: float = 0.5  # m; the person reaches for an object released this close to the hand
+    # SAPIEN's camera shader: "default" (deferred lighting, shadows) or "minimal" (one forward
+    # pass, plainer light, about 40% cheaper a frame on a CPU Vulkan driver: for training on
+    # ground-truth segmentation, where the colours do not matter)
+    shader: str = "default"
 
     def __post_init__(self) -> None:
+        check(self.shader in SHADERS, f"shader: {self.shader!r} is not one of {', '.join(SHADERS)}")
         check(30.0 <= self.physics_hz <= 2000.0, f"physics_hz: {self.physics_hz} is outside [30, 2000]")
         check(self.seed >= 0, f"seed: {self.seed} must be >= 0")

@@ -5,6 +5,7 @@ from __future__ import annotations
 import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
@@ -102,10 +103,12 @@ class SimWorld:
 
     def _mount_camera(self):
         cam = self.config.camera
-        mount = self.robot.links["camera_link"].entity
-        return self.scene.add_mounted_camera(
-            "rgbd", mount, sapien.Pose(), cam.width, cam.height, np.deg2rad(cam.fovy_deg), cam.near, cam.far
-        )
+        shader_dir = str(Path(sapien.__file__).parent / "vulkan_shader" / self.config.sim.shader)
+        camera = sapien.render.RenderCameraComponent(cam.width, cam.height, shader_dir)
+        camera.set_fovy(np.deg2rad(cam.fovy_deg), compute_x=True)
+        camera.near, camera.far, camera.name = cam.near, cam.far, "rgbd"
+        self.robot.links["camera_link"].entity.add_component(camera)
+        return camera
 
     # -- layout -----------------------------------------------------------------------------
     def reset(self, seed: int) -> Layout:
@@ -211,11 +214,14 @@ class SimWorld:
         """Render the camera; reading the pictures back also waits for the GPU work to finish."""
         self.scene.update_render()
         self.camera.take_picture()
-        color = self.camera.get_picture("Color")
-        position = self.camera.get_picture("Position")
-        segmentation = self.camera.get_picture("Segmentation")
-        rgb = (np.clip(color[..., :3], 0.0, 1.0) * 255).astype(np.uint8)
-        depth = (-position[..., 2]).astype(np.float32)
+        rgb = (np.clip(self.camera.get_picture("Color")[..., :3], 0.0, 1.0) * 255).astype(np.uint8)
+        if self.config.sim.shader == "minimal":  # camera-frame position in mm, entity id
+            packed = self.camera.get_picture("PositionSegmentation")
+            depth, segmentation = -packed[..., 2] / 1000.0, packed[..., 3]
+        else:
+            depth = -self.camera.get_picture("Position")[..., 2]
+            segmentation = self.camera.get_picture("Segmentation")[..., 1]
+        depth = depth.astype(np.float32)
         cam = self.config.camera
         depth[(depth < cam.min_depth) | (depth > cam.max_depth)] = 0.0
-        return RenderedImages(rgb, depth, segmentation[..., 1].astype(np.int32))
+        return RenderedImages(rgb, depth, segmentation.astype(np.int32))

@@ -186,3 +186,25 @@ def test_a_hand_closed_on_the_lid_handle_turns_the_lid_and_leaves_it_where_it_le
         assert np.degrees(world.lid_angle()) == pytest.approx(90.0, abs=2.0)
     finally:
         robot.close()
+
+
+def test_the_minimal_shader_renders_the_same_depth_and_segmentation_as_the_default():
+    frames = {}
+    for shader in ("default", "minimal"):
+        overrides = {"sim.seed": 3, "sim.shader": shader, "camera.width": 84, "camera.height": 84}
+        with make_robot(load_robot_config("backend/sim", overrides)) as made:
+            made.world.reset(2)
+            made.pan_tilt.set_angles(0.4, -0.3)
+            frames[shader] = made.camera.read()
+    default, minimal = frames["default"], frames["minimal"]
+    same = default.segmentation == minimal.segmentation
+    assert same.mean() > 0.99
+    assert set(minimal.labels.values()) == set(default.labels.values())
+    both = same & (default.depth > 0) & (minimal.depth > 0)
+    assert np.abs(default.depth[both] - minimal.depth[both]).max() < 0.002  # mm steps
+    assert minimal.rgb.std() > 10  # lit, not blank
+
+
+def test_an_unknown_shader_names_the_valid_ones():
+    with pytest.raises(ValueError, match="default, minimal"):
+        load_robot_config("backend/sim", {"sim.shader": "fancy"})
