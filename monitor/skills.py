@@ -263,10 +263,18 @@ class HalSkills:
                 if jump > max_jump:
                     raise UnreachablePoseError("arm", f"following the line would swing the arm by "
                                                       f"{jump:.1f} rad")
-            self.robot.arm.move_joints(q)
-            error = np.linalg.norm(self._current_grasp().position - world_pose.position)
-            if error < self.config.reach_tolerance:
+            try:
+                self.robot.arm.move_joints(q)
+            except DeviceTimeoutError:  # there all the same, held back by what it touches (a palm
+                if self._grasp_error(world_pose) >= self.config.reach_tolerance:  # on what it grasps)
+                    raise
                 return
+            if self._grasp_error(world_pose) < self.config.reach_tolerance:
+                return
+
+    def _grasp_error(self, world_pose: Pose) -> float:
+        """How far (m) the grasp centre is from `world_pose`'s position."""
+        return float(np.linalg.norm(self._current_grasp().position - world_pose.position))
 
     def _nearest_solution(self, pose: Pose) -> np.ndarray:
         """Joints for `pose` (base frame) or, for an empty hand, for its twin turned half a turn

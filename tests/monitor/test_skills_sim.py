@@ -52,7 +52,8 @@ class GroundTruthGeometry:
             shut = 2 * (TOOLBOX_LID_HALF[2] + TOOLBOX_HANDLE.size[2])
             lid_top = points[:, 2].max() + max(shut, 2 * TOOLBOX_LID_HALF[1] * np.sin(self.world.lid_angle()))
             points = np.vstack([points, [*points[0, :2], lid_top]])
-        long_side = obj.pose.rotation[:, int(np.argmax((high - low)[:2]))]
+        level = [i for i in range(3) if abs(obj.pose.rotation[2, i]) < 0.7]  # axes lying level
+        long_side = obj.pose.rotation[:, max(level, key=lambda i: (high - low)[i])]
         axis = np.r_[long_side[:2], 0.0] / np.linalg.norm(long_side[:2])
         return ObjectGeometry(points.mean(axis=0), points.min(axis=0), points.max(axis=0), axis)
 
@@ -162,8 +163,9 @@ def test_a_tool_lying_deep_on_the_lower_board_along_the_view_is_picked_pitched_u
         robot.close()
 
 
-@pytest.mark.parametrize("item", ["cup", "spanner"])
-def test_an_object_on_the_floor_under_a_shelf_board_is_picked_from_the_open_side(item):
+@pytest.mark.parametrize("item, inset, lying_aslant", [("cup", 0.05, False), ("spanner", 0.05, False),
+                                                        ("spray_bottle", 0.03, True)])
+def test_an_object_on_the_floor_under_a_shelf_board_is_picked_from_the_open_side(item, inset, lying_aslant):
     config = load_robot_config("backend/sim", {"sim.layout.distractors_max": 0})
     seed = seed_with(config.sim.layout, item, ("shelf_0",), 0)
     robot = make_robot(load_robot_config("backend/sim", {"sim.seed": seed, "sim.layout.distractors_max": 0}))
@@ -171,9 +173,14 @@ def test_an_object_on_the_floor_under_a_shelf_board_is_picked_from_the_open_side
     try:
         robot.connect()
         shelf, obj = robot.world.get("shelf_0"), robot.world.get(name)
-        under = shelf.pose.apply(np.array([[shelf.spec.bounds()[1][0] - 0.05, 0.0, 0.0]]))[0]  # 5 cm in
-        obj.set_pose(Pose(np.r_[under[:2], 0.005 - obj.spec.bounds()[0][2]], obj.pose.quaternion))
-        robot.world.step(60)
+        under = shelf.pose.apply(np.array([[shelf.spec.bounds()[1][0] - inset, 0.0, 0.0]]))[0]  # cm in
+        if lying_aslant:  # on its side, 37 degrees off the shelf's front: the palm meets its side
+            yaw = np.arctan2(shelf.pose.rotation[1, 0], shelf.pose.rotation[0, 0]) + np.deg2rad(37.0)
+            turn = Pose.from_xyz_rpy((*under[:2], 0.05), (0.0, 0.0, float(yaw)))
+            obj.set_pose(turn @ Pose.from_xyz_rpy((0.0, 0.0, 0.0), (np.pi / 2, 0.0, 0.0)))
+        else:
+            obj.set_pose(Pose(np.r_[under[:2], 0.005 - obj.spec.bounds()[0][2]], obj.pose.quaternion))
+        robot.world.step(120)
         skills = HalSkills(robot, GroundTruthGeometry(robot.world))
         skills.focus = name
         g = skills.world.geometry(name)
