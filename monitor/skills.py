@@ -265,8 +265,10 @@ class HalSkills:
                                                       f"{jump:.1f} rad")
             try:
                 self.robot.arm.move_joints(q)
-            except DeviceTimeoutError:  # there all the same, held back by what it touches (a palm
-                if self._grasp_error(world_pose) >= self.config.reach_tolerance:  # on what it grasps)
+            except DeviceTimeoutError:
+                # within reach_tolerance it has arrived, held back only by what it touches (the
+                # palm pressing on what it comes to grasp); further off it is blocked
+                if self._grasp_error(world_pose) >= self.config.reach_tolerance:
                     raise
                 return
             if self._grasp_error(world_pose) < self.config.reach_tolerance:
