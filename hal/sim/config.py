@@ -49,8 +49,8 @@ class SimConfig:
     grasp_tolerance: float = 0.02  # m of slack around an object between the finger pads
     person_reach: float = 0.5  # m; the person reaches for an object released this close to the hand
     # SAPIEN's camera shader: "default" (deferred lighting, shadows) or "minimal" (one forward
-    # pass, plainer light, about 40% cheaper a frame on a CPU Vulkan driver: for training on
-    # ground-truth segmentation, where the colours do not matter)
+    # pass, plainer light; on a CPU Vulkan driver cheaper only while other processes render too:
+    # for training on ground-truth segmentation, where the colours do not matter)
     shader: str = "default"
 
     def __post_init__(self) -> None:
