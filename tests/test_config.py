@@ -15,6 +15,7 @@ from vigil.hal import load_robot_config
     ({"camera.widht": 84}, "camera: unknown key\\(s\\) 'widht'; valid keys: width"),
     ({"pan_tilt.tilt_limits_deg": [31, -47]}, "tilt_limits_deg: low 31.0 must be below high -47.0"),
     ({"sim.physics_hz": 5}, r"physics_hz: 5.0 is outside \[30, 2000\]"),
+    ({"sim.shader": "fancy"}, "shader: 'fancy' is not one of default, minimal"),
     ({"arm.home": [0, 0, 0]}, "home: need 6 values, got 3"),
     ({"base.width": 0}, r"base: length and width \(the base's footprint\) must be > 0"),
 ])

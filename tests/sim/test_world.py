@@ -203,8 +203,3 @@ def test_the_minimal_shader_renders_the_same_depth_and_segmentation_as_the_defau
     both = same & (default.depth > 0) & (minimal.depth > 0)
     assert np.abs(default.depth[both] - minimal.depth[both]).max() < 0.002  # mm steps
     assert minimal.rgb.std() > 10  # lit, not blank
-
-
-def test_an_unknown_shader_names_the_valid_ones():
-    with pytest.raises(ValueError, match="default, minimal"):
-        load_robot_config("backend/sim", {"sim.shader": "fancy"})
