@@ -24,6 +24,9 @@ class NavigationConfig:
     turn_rate: float = 1.0  # rad/s
     gain: float = 2.0  # 1/s, proportional gain on the remaining error
     position_tolerance: float = 0.02  # m
+    # m short of the goal from which the base holds its heading: steering on the bearing there
+    # spins it on the spot (a centimetre aside is a large bearing) and sweeps its corners about
+    steer_until: float = 0.1
     heading_tolerance: float = 0.02  # rad
     control_period: float = 0.05  # s
     timeout: float = 30.0  # s per motion
@@ -47,6 +50,7 @@ class NavigationConfig:
     def __post_init__(self) -> None:
         check(self.speed > 0 and self.turn_rate > 0, "speed and turn_rate must be > 0")
         check(self.control_period > 0 and self.timeout > 0, "control_period and timeout must be > 0")
+        check(self.steer_until >= 0, "steer_until must be >= 0")
 
 
 class Navigator:
@@ -115,7 +119,7 @@ class Navigator:
         raise error
 
     def _drive_straight(self, x: float, y: float) -> None:
-        """Face the point, then drive to it, steering on the way."""
+        """Face the point, then drive to it, steering on the way but for the last `steer_until`."""
         c = self.config
         odometry = self.robot.base.odometry()
         if np.hypot(x - odometry.x, y - odometry.y) < c.position_tolerance:
@@ -128,7 +132,7 @@ class Navigator:
             ahead = dx * np.cos(o.yaw) + dy * np.sin(o.yaw)
             if ahead < c.position_tolerance:
                 return True
-            bearing = wrap_angle(float(np.arctan2(dy, dx)) - o.yaw)
+            bearing = wrap_angle(float(np.arctan2(dy, dx)) - o.yaw) if ahead > c.steer_until else 0.0
             self.robot.base.set_velocity(
                 float(min(c.speed, c.gain * ahead)),
                 float(np.clip(c.gain * bearing, -c.turn_rate, c.turn_rate)),

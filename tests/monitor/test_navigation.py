@@ -154,3 +154,39 @@ def test_a_side_where_work_was_blocked_comes_before_one_that_leaves_the_focus_ou
     tried.clear()
     nav.stand_off(low, high, np.array([0.0, 1.0, 0.8]), avoid=frozenset({(1, 1.0)}))
     assert tried == [(1, -1.0)]  # in the middle: the avoided side comes last
+
+
+class DriftingBase:
+    """A unicycle base whose turn rate is off by `drift` rad/s, as worn wheels are."""
+
+    config = BaseConfig()
+
+    def __init__(self, drift: float) -> None:
+        self.pose, self.command, self.drift = np.zeros(3), (0.0, 0.0), drift
+
+    def set_velocity(self, v: float, omega: float) -> None:
+        self.command = (v, omega)
+
+    def stop(self) -> None:
+        self.command = (0.0, 0.0)
+
+    def odometry(self):
+        return SimpleNamespace(x=self.pose[0], y=self.pose[1], yaw=self.pose[2])
+
+    def advance(self, dt: float) -> None:
+        v, omega = self.command
+        self.pose += dt * np.array([v * np.cos(self.pose[2]), v * np.sin(self.pose[2]), omega + self.drift])
+
+
+def test_a_drive_ends_on_its_heading_not_spun_towards_a_goal_a_little_aside():
+    base, clock = DriftingBase(drift=0.2), SimpleNamespace(t=0.0)
+
+    def sleep(dt: float) -> None:
+        clock.t += dt
+        base.advance(dt)
+
+    nav = Navigator(SimpleNamespace(base=base, clock=SimpleNamespace(now=lambda: clock.t), sleep=sleep),
+                    NavigationConfig())
+    nav.drive_to(1.0, 0.0)
+    assert np.hypot(base.pose[0] - 1.0, base.pose[1]) < 0.05
+    assert abs(base.pose[2]) < np.radians(10)  # steering to the end spun it by 30 degrees
