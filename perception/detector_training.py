@@ -81,6 +81,7 @@ class DetectorTrainer:
                                            weight_decay=config.train.weight_decay)
         self.iteration = 0
         self.elapsed = 0.0  # s of training so far, across resumes
+        self.started_from: dict = {}  # the exported weights this run began from, with their metrics
         self._rng = np.random.default_rng(config.train.seed)
         torch.manual_seed(config.train.seed)
         torch.set_flush_denormal(True)  # denormal values slow CPU training by an order of magnitude
@@ -147,7 +148,7 @@ class DetectorTrainer:
         save_checkpoint(self.checkpoint_path, {
             "model": self.model.state_dict(), "optimiser": self.optimiser.state_dict(),
             "iteration": self.iteration, "elapsed": self.elapsed, "rng": self._rng.bit_generator.state,
-            "torch_rng": torch.get_rng_state(), "config": self.config})
+            "torch_rng": torch.get_rng_state(), "config": self.config, "started_from": self.started_from})
 
     def resume(self) -> None:
         state = load_checkpoint(self.checkpoint_path)
@@ -155,8 +156,21 @@ class DetectorTrainer:
         self.optimiser.load_state_dict(state["optimiser"])
         self.iteration = state["iteration"]
         self.elapsed = state["elapsed"]
+        self.started_from = state.get("started_from", {})
         self._rng.bit_generator.state = state["rng"]
         torch.set_rng_state(state["torch_rng"])
+
+    def start_from(self, weights: str | Path) -> None:
+        """Begin from exported weights (a fresh optimiser and schedule): training on from a
+        shipped detector after its run folder is gone."""
+        saved = load_checkpoint(weights)
+        check(saved["model_config"] == self.config.model,
+              f"{weights} holds a detector built with another model config; start it from scratch "
+              "or use the config it was trained with")
+        self.model.load_state_dict({k: v.float() for k, v in saved["model"].items()})
+        metrics = saved.get("metrics", {})
+        self.started_from = {"weights": str(weights), "iterations": metrics.get("iterations"),
+                             "holdout_map50": metrics.get("holdout", {}).get("map50")}
 
     def train(self, weights: str | Path = DEFAULT_WEIGHTS, progress: bool = True) -> Path:
         """Train to the iteration limit (or the time budget), evaluate, export to `weights`."""
@@ -185,7 +199,8 @@ class DetectorTrainer:
         metrics = {"iterations": self.iteration, "train_seconds": round(self.elapsed),
                    "validation": self.evaluate(validation), "holdout": self.evaluate(holdout),
                    "train_images": len(train_part),
-                   "validation_images": len(validation), "holdout_images": len(holdout)}
+                   "validation_images": len(validation), "holdout_images": len(holdout),
+                   **({"started_from": self.started_from} if self.started_from else {})}
         return self.export(weights, metrics)
 
     @torch.no_grad()

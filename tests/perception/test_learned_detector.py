@@ -73,6 +73,23 @@ def test_checkpoint_resumes_and_export_loads_as_a_detector(trained, tmp_path):
     assert stacked.shape == (1, 3 + features.shape[1])  # colour beside the backbone
 
 
+def test_a_new_run_starts_from_exported_weights_of_the_same_model_only(trained, tmp_path):
+    import torch
+
+    trainer = trained[0]
+    path = trainer.export(tmp_path / "detector.pt", {"iterations": trainer.iteration})
+    fresh = DetectorTrainer(trainer.config, tmp_path / "run")
+    fresh.start_from(path)
+    for name, value in trainer.model.state_dict().items():
+        if value.is_floating_point():
+            assert torch.allclose(fresh.model.state_dict()[name], value.half().float()), name
+    assert fresh.iteration == 0 and fresh.started_from["iterations"] == trainer.iteration
+    other = DetectorTrainer(load_detector_config("perception/detector", {**TINY, "model.fpn_channels": 64}),
+                            tmp_path / "other")
+    with pytest.raises(ConfigError, match="another model config"):
+        other.start_from(path)
+
+
 def test_missing_weights_and_unknown_classes_are_clear_errors(tmp_path):
     with pytest.raises(FileNotFoundError, match="run `vigil train-detector` first"):
         LearnedDetector(tmp_path / "none.pt")
@@ -122,3 +139,13 @@ def test_every_frame_of_a_batch_keeps_its_features_for_segmentation(trained, tmp
     assert not runs
     detector.sample(frames[0], rows, cols)  # dropped: detected again
     assert len(runs) == 1
+
+
+def test_train_detector_refuses_both_init_and_resume_and_missing_init_weights(tmp_path, capsys):
+    from vigil.cli import main
+
+    run_dir = str(tmp_path / "run")
+    assert main(["train-detector", "--run-dir", run_dir, "--resume", "--init", "x.pt"]) == 2
+    assert "pass one of them" in capsys.readouterr().out
+    assert main(["train-detector", "--run-dir", run_dir, "--init", str(tmp_path / "none.pt")]) == 2
+    assert "--init: no weights at" in capsys.readouterr().out

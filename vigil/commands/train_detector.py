@@ -1,5 +1,6 @@
 """`vigil train-detector`: render the lab with domain randomisation, train the Faster R-CNN
-detector, report mAP@0.5 per class, export the weights; `--resume` continues a killed run."""
+detector, report mAP@0.5 per class, export the weights; `--resume` continues a killed run,
+`--init` trains on from exported weights (the shipped detector) in a new run."""
 
 from __future__ import annotations
 
@@ -18,6 +19,8 @@ def register(subparsers) -> None:
     parser.add_argument("--weights", type=Path, default=None,
                         help="where to export the trained weights (default perception/weights/detector.pt)")
     parser.add_argument("--resume", action="store_true", help="continue from RUN_DIR/checkpoint.pt")
+    parser.add_argument("--init", type=Path, default=None, metavar="WEIGHTS",
+                        help="start a new run from exported weights, e.g. perception/weights/detector.pt")
     add_set_argument(parser)
     parser.set_defaults(func=run)
 
@@ -28,12 +31,22 @@ def run(args: argparse.Namespace) -> int:
 
     config = load_detector_config(args.config, parse_overrides(args.overrides))
     trainer = DetectorTrainer(config, args.run_dir)
+    if args.resume and args.init:
+        print("--resume continues RUN_DIR's own checkpoint; --init starts a new run: pass one of them")
+        return 2
     if args.resume:
         trainer.resume()
         print(f"resumed at iteration {trainer.iteration} of {config.train.iterations}")
     elif trainer.checkpoint_path.exists():
         print(f"{trainer.checkpoint_path} exists: pass --resume to continue it, or use another --run-dir")
         return 2
+    if args.init:
+        if not args.init.is_file():
+            print(f"--init: no weights at {args.init}")
+            return 2
+        trainer.start_from(args.init)
+        print(f"starting from {args.init} ({trainer.started_from['iterations']} iterations, held-out mAP@0.5 "
+              f"{trainer.started_from['holdout_map50']})")
     weights = trainer.train(args.weights or DEFAULT_WEIGHTS)
     metrics = LearnedDetector(weights).metrics
     print(f"trained {metrics['iterations']} iterations; weights in {weights}")
