@@ -141,11 +141,16 @@ def test_every_frame_of_a_batch_keeps_its_features_for_segmentation(trained, tmp
     assert len(runs) == 1
 
 
-def test_train_detector_refuses_both_init_and_resume_and_missing_init_weights(tmp_path, capsys):
+def test_train_detector_refuses_init_with_resume_missing_weights_and_overwriting_a_run(tmp_path, capsys):
     from vigil.cli import main
 
-    run_dir = str(tmp_path / "run")
-    assert main(["train-detector", "--run-dir", run_dir, "--resume", "--init", "x.pt"]) == 2
+    run_dir = tmp_path / "run"
+    assert main(["train-detector", "--run-dir", str(run_dir), "--resume", "--init", "x.pt"]) == 2
     assert "pass one of them" in capsys.readouterr().out
-    assert main(["train-detector", "--run-dir", run_dir, "--init", str(tmp_path / "none.pt")]) == 2
+    assert main(["train-detector", "--run-dir", str(run_dir), "--init", str(tmp_path / "none.pt")]) == 2
     assert "--init: no weights at" in capsys.readouterr().out
+    run_dir.mkdir()
+    (run_dir / "checkpoint.pt").write_bytes(b"an earlier run")
+    assert main(["train-detector", "--run-dir", str(run_dir)]) == 2
+    assert "exists: pass --resume to continue it" in capsys.readouterr().out
+    assert (run_dir / "checkpoint.pt").read_bytes() == b"an earlier run"

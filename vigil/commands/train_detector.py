@@ -8,6 +8,7 @@ import argparse
 from pathlib import Path
 
 from .overrides import add_set_argument, parse_overrides
+from .runs import open_run
 
 
 def register(subparsers) -> None:
@@ -34,12 +35,10 @@ def run(args: argparse.Namespace) -> int:
     if args.resume and args.init:
         print("--resume continues RUN_DIR's own checkpoint; --init starts a new run: pass one of them")
         return 2
-    if args.resume:
-        trainer.resume()
-        print(f"resumed at iteration {trainer.iteration} of {config.train.iterations}")
-    elif trainer.checkpoint_path.exists():
-        print(f"{trainer.checkpoint_path} exists: pass --resume to continue it, or use another --run-dir")
+    if not open_run(trainer, args.resume):
         return 2
+    if args.resume:
+        print(f"resumed at iteration {trainer.iteration} of {config.train.iterations}")
     if args.init:
         if not args.init.is_file():
             print(f"--init: no weights at {args.init}")

@@ -6,6 +6,7 @@ import argparse
 from pathlib import Path
 
 from .overrides import add_set_argument, parse_overrides
+from .runs import open_run
 
 
 def register(subparsers) -> None:
@@ -25,12 +26,10 @@ def run(args: argparse.Namespace) -> int:
 
     config = load_search_config(args.config, parse_overrides(args.overrides))
     trainer = SearchTrainer(config, args.run_dir)
-    if args.resume:
-        trainer.resume()
-        print(f"resumed at step {trainer.steps} of {config.train.total_steps}")
-    elif trainer.checkpoint_path.exists():
-        print(f"{trainer.checkpoint_path} exists: pass --resume to continue it, or use another --run-dir")
+    if not open_run(trainer, args.resume):
         return 2
+    if args.resume:
+        print(f"resumed at step {trainer.steps} of {config.train.total_steps}")
     policy = trainer.train()
     print(f"trained {trainer.steps} steps ({trainer.updates} updates); policy in {policy}")
     return 0
