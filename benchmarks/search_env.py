@@ -1,9 +1,10 @@
 """Visual-search environment throughput with SimDetector at 84x84.
 
-Measured side by side in one run: the environment on SAPIEN's default shader (the baseline),
-the bare HAL loop (the same actions and camera reads, no detector, mental map or TorchRL),
-one environment and a MultiSyncCollector over two worker processes, on the search robot's
-config. Run alone on the machine: `vigil bench search-env`.
+Measured side by side in one run: the environment on the search robot as it was (physics at
+60 Hz, SAPIEN's default shader: the baseline) and with one of the two changed, the bare HAL
+loop (the same actions and camera reads, no detector, mental map or TorchRL) at 60 Hz and at
+the search robot's rate, one environment and a MultiSyncCollector over two worker processes on
+the search robot's config. Run alone on the machine: `vigil bench search-env`.
 """
 
 from __future__ import annotations
@@ -17,6 +18,8 @@ import numpy as np
 
 from vigil.bench import RESULTS_DIR, write_result
 from vigil.config import to_dict
+
+BASELINE_HZ = 60.0  # the search robot's physics rate before it ran at 30 Hz
 
 
 def hal_loop_rate(env, steps: int) -> float:
@@ -75,9 +78,16 @@ def run(args: argparse.Namespace) -> int:
     from vigil.hal import load_robot_config
 
     config = SearchEnvConfig()
-    baseline = make_search_env(config, seed=0, robot_overrides={"sim.shader": "default"})
-    default_shader = env_rate(baseline, args.steps)
-    baseline.robot.close()
+    robot = load_robot_config(config.robot_config).sim
+    variants = {"baseline": {"sim.physics_hz": BASELINE_HZ, "sim.shader": "default"},
+                "60hz": {"sim.physics_hz": BASELINE_HZ}, "default_shader": {"sim.shader": "default"}}
+    rates = {}
+    for name, overrides in variants.items():
+        env = make_search_env(config, seed=0, robot_overrides=overrides)
+        rates[name] = env_rate(env, args.steps)
+        if name == "60hz":
+            rates["hal_60hz"] = hal_loop_rate(env, args.steps)
+        env.robot.close()
     env = make_search_env(config, seed=0)
     hal = hal_loop_rate(env, args.steps)
     single = env_rate(env, args.steps)
@@ -85,20 +95,30 @@ def run(args: argparse.Namespace) -> int:
     multi = collector_rate(config, args.workers, args.steps)
     result = {
         "hal_loop_steps_per_s": round(hal, 1),
+        "hal_loop_60hz_steps_per_s": round(rates["hal_60hz"], 1),
         "env_steps_per_s": round(single, 1),
-        "env_default_shader_steps_per_s": round(default_shader, 1),
-        "shader": load_robot_config(config.robot_config).sim.shader,
+        "env_baseline_steps_per_s": round(rates["baseline"], 1),
+        "env_60hz_steps_per_s": round(rates["60hz"], 1),
+        "env_default_shader_steps_per_s": round(rates["default_shader"], 1),
+        "physics_hz": robot.physics_hz,
+        "shader": robot.shader,
         f"collector_{args.workers}_workers_steps_per_s": round(multi, 1),
+        "env_over_baseline": round(single / rates["baseline"], 3),
         "env_over_hal": round(single / hal, 3),
         "config": config.robot_config,
         "mental_map": to_dict(config.mental_map),
         "steps": args.steps,
     }
     path = write_result("search_env", result, args.out)
-    print(f"{'loop':>28} {'steps/s':>9}")
-    print(f"{'bare HAL (baseline)':>28} {hal:>9.1f}")
-    print(f"{'VisualSearchEnv, default shader':>28} {default_shader:>9.1f}")
-    print(f"{'VisualSearchEnv':>28} {single:>9.1f}")
-    print(f"{f'MultiSyncCollector x{args.workers}':>28} {multi:>9.1f}")
+    rows = [("VisualSearchEnv, 60 Hz, default shader (baseline)", rates["baseline"]),
+            (f"VisualSearchEnv, 60 Hz, {robot.shader} shader", rates["60hz"]),
+            (f"VisualSearchEnv, {robot.physics_hz:g} Hz, default shader", rates["default_shader"]),
+            (f"VisualSearchEnv, {robot.physics_hz:g} Hz, {robot.shader} shader", single),
+            ("bare HAL, 60 Hz", rates["hal_60hz"]), (f"bare HAL, {robot.physics_hz:g} Hz", hal),
+            (f"MultiSyncCollector x{args.workers}", multi)]
+    width = max(len(name) for name, _ in rows)
+    print(f"{'loop':>{width}} {'steps/s':>9}")
+    for name, rate in rows:
+        print(f"{name:>{width}} {rate:>9.1f}")
     print(f"wrote {path}")
     return 0

@@ -17,7 +17,7 @@ from vigil.envs.visual_search import VisualSearchEnv
 from vigil.hal import Robot, load_robot_config, make_robot
 from vigil.perception.pipeline import Perception, load_perception_config
 from vigil.perception.sim_detector import SimDetector, SimDetectorConfig
-from vigil.policies.actor import build_actor
+from vigil.policies.actor import trained_actor
 from vigil.policies.baselines import GreedyQSearcher, SweepSearcher
 from vigil.policies.config import DEFAULT_POLICY, SearchConfig
 from vigil.policies.searcher import SearchService
@@ -78,12 +78,10 @@ def search_service(robot: Robot, config: RunConfig,
     env_config: SearchEnvConfig = replace(trained.env, {"mode": "eval"})
     scene = StaticScene(env_config.targets)  # the monitor's searches leave the world as it is
     env = VisualSearchEnv(robot, SimDetector(env_config.detector), scene, env_config)
-    actor = build_actor(env, trained.qnet)
-    actor.load_state_dict(state["actor"])
     guard = SearchGuard(skills.navigator, skills.obstacles, env_config.steps,
                         config.search_clearance) if skills else None
     sweep = [SweepSearcher(config.sweep_tilts_deg)] if config.search_fallback else []
-    return SearchService(env, [GreedyQSearcher(actor.eval()), *sweep], config.search_steps,
+    return SearchService(env, [GreedyQSearcher(trained_actor(env, state)), *sweep], config.search_steps,
                          retrace=config.search_retrace, guard=guard), env
 
 

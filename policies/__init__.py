@@ -1,6 +1,6 @@
 """Q-networks, DQN training and evaluation of the visual-search policy."""
 
-from .actor import build_actor
+from .actor import build_actor, trained_actor
 from .config import SearchConfig, TrainConfig, load_search_config
 from .qnet import MentalMapQNet, QNetConfig
 from .replay import FrameStackReplay
@@ -15,4 +15,5 @@ __all__ = [
     "TrainConfig",
     "build_actor",
     "load_search_config",
+    "trained_actor",
 ]

@@ -4,8 +4,10 @@ from __future__ import annotations
 
 from torchrl.modules import QValueActor
 
+from vigil.config import from_dict
 from vigil.envs.visual_search import VisualSearchEnv
 
+from .config import SearchConfig
 from .qnet import MentalMapQNet, QNetConfig
 
 
@@ -21,3 +23,10 @@ def build_actor(env: VisualSearchEnv, config: QNetConfig) -> QValueActor:
     channels = m.history * m.channels_per_frame
     qnet = MentalMapQNet(channels, m.size, vector_size, env.action_spec.shape[-1], config)
     return QValueActor(qnet, in_keys=["mental_map", *keys], spec=env.action_spec)
+
+
+def trained_actor(env: VisualSearchEnv, state: dict) -> QValueActor:
+    """The actor of a `vigil train-search` checkpoint (`state` as loaded), for `env`, in eval mode."""
+    actor = build_actor(env, from_dict(SearchConfig, state["config"]).qnet)
+    actor.load_state_dict(state["actor"])
+    return actor.eval()

@@ -21,4 +21,16 @@ def test_search_env_benchmark_compares_loops(tmp_path):
     result = json.loads((tmp_path / "search_env.json").read_text())
     assert result["env_steps_per_s"] > 0 and result["collector_2_workers_steps_per_s"] > 0
     assert result["env_default_shader_steps_per_s"] > 0 and result["shader"] == "minimal"
+    assert result["env_baseline_steps_per_s"] > 0 and result["env_60hz_steps_per_s"] > 0
+    assert result["hal_loop_60hz_steps_per_s"] > 0 and result["physics_hz"] == 30.0
     assert 0 < result["env_over_hal"] <= 1.5
+
+
+def test_search_physics_benchmark_runs_the_shipped_policy_at_both_rates(tmp_path, capsys):
+    assert main(["bench", "search-physics", "--steps", "20", "--actions", "16", "--out", str(tmp_path)]) == 0
+    result = json.loads((tmp_path / "search_physics.json").read_text())
+    assert set(result["rates_hz"]) == {"60", "30"} and result["search_robot_hz"] == 30.0
+    for row in result["rates_hz"].values():
+        assert 0.0 <= row["policy"]["success_rate"] <= 1.0 and row["policy"]["steps"] >= 20
+        assert sum(a["count"] for a in row["actions"].values()) == 16
+    assert "30 Hz" in capsys.readouterr().out

@@ -1,5 +1,5 @@
-"""`vigil bench hal-sim`, `vigil bench search-env` and `vigil bench planning`: throughput and
-timing benchmarks."""
+"""`vigil bench hal-sim`, `vigil bench search-env`, `vigil bench search-physics` and `vigil
+bench planning`: throughput, timing and physics-rate benchmarks."""
 
 from __future__ import annotations
 
@@ -11,6 +11,8 @@ from .bench import bench_subparsers
 BENCHMARKS = {
     "hal-sim": ("hal_sim", "HAL step rate and frame capture time per resolution"),
     "search-env": ("search_env", "visual-search environment steps per second"),
+    "search-physics": ("search_physics", "the search actions and the shipped policy at 60 Hz and the search "
+                                         "robot's physics rate"),
     "planning": ("planning", "planning time per sub-goal, Fast Downward direct and through UP"),
 }
 

@@ -44,7 +44,7 @@ def run(args: argparse.Namespace) -> int:
     from vigil.checkpoint import load_checkpoint
     from vigil.config import from_dict, replace
     from vigil.envs.factory import make_search_env
-    from vigil.policies.actor import build_actor
+    from vigil.policies.actor import trained_actor
     from vigil.policies.baselines import GreedyQSearcher, OracleSearcher, RandomSearcher, SweepSearcher
     from vigil.policies.config import SearchConfig
     from vigil.policies.evaluate import evaluate
@@ -65,9 +65,7 @@ def run(args: argparse.Namespace) -> int:
     searchers = []
     for name in names:
         if name == "trained":
-            actor = build_actor(env, config.qnet)
-            actor.load_state_dict(state["actor"])
-            searchers.append(GreedyQSearcher(actor.eval()))
+            searchers.append(GreedyQSearcher(trained_actor(env, state)))
         else:
             searchers.append(known[name]())
     start = time.time()
