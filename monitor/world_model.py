@@ -208,7 +208,7 @@ class PerceivedWorld:
             if obj.name == held and _distance(gripper, obj.geometry) > self.config.at_hand_distance:
                 continue
             seen.add(obj.name)
-            self.memory[obj.name] = self._remembered(self.memory.get(obj.name), obj)
+            self.memory[obj.name] = self._remembered(self.memory.get(obj.name), obj, frame)
         forgotten = []
         if self.config.forget_unseen:
             unseen = [n for n in self.memory if n not in seen and n != held]
@@ -231,19 +231,22 @@ class PerceivedWorld:
                 np.r_[toolbox.middle[:2], toolbox.low[2] + c.lid_view_height], frame):
             self._lid_open = False
 
-    def _remembered(self, known: ObjectGeometry | None, seen: PerceivedObject) -> ObjectGeometry:
+    def _remembered(self, known: ObjectGeometry | None, seen: PerceivedObject,
+                    frame: Frame) -> ObjectGeometry:
         """The extent kept after a view: still furniture adds each view near it to its extent;
-        a large thing keeps its extent when the view is of a part of it, cut by the frame's
-        border, and so does a fixed one when the view shows a small part of it; anything else
-        is where it is seen now."""
+        so does a large thing a view of a part of it, cut by the frame's border or with the
+        known extent's near side out of sight (the held object hides a person's reaching arm);
+        a fixed one keeps its extent when the view shows a small part of it; anything else is
+        where it is seen now."""
         if known is None:
             return seen.geometry
         kind, c = kind_of(seen.name), self.config
         if kind in STILL_KINDS and known.overlaps(seen.geometry, c.merge_margin):
             return known.merged(seen.geometry)
-        if (kind in c.partial_view_kinds and known.contains(seen.geometry, c.part_margin)
-                and _cut_by_border(seen.mask, c.visible_margin)):
-            return known
+        if (kind in c.partial_view_kinds and known.overlaps(seen.geometry, c.part_margin)
+                and (_cut_by_border(seen.mask, c.visible_margin)
+                     or not self._should_see(_near_side(known, frame), frame))):
+            return known.merged(seen.geometry)
         if (kind in c.fixed_kinds and known.contains(seen.geometry, c.part_margin)
                 and _footprint_area(seen.geometry) < c.part_cover * _footprint_area(known)):
             return known
@@ -298,6 +301,11 @@ class PerceivedWorld:
 
 def _footprint_area(g: ObjectGeometry) -> float:
     return float(np.prod(g.size[:2]))
+
+
+def _near_side(g: ObjectGeometry, frame: Frame) -> np.ndarray:
+    """The point of the extent nearest the camera in the floor plane, at the extent's mid-height."""
+    return np.r_[np.clip(frame.pose.position[:2], g.low[:2], g.high[:2]), g.middle[2]]
 
 
 def _cut_by_border(mask: np.ndarray, margin: int) -> bool:

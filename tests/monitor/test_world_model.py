@@ -187,28 +187,43 @@ def test_a_blocked_camera_sees_nothing_and_forgets_nothing_until_it_stays_blocke
 def test_a_near_view_of_part_of_a_person_keeps_their_extent_a_whole_or_other_one_replaces_it(fresh_scene):
     from types import SimpleNamespace
 
+    from vigil.hal.types import Frame, Intrinsics
+
     robot, world = fresh_scene
     frame = robot.camera.read()
     grip = world._gripper_point()
     whole = ObjectGeometry(np.array([1.0, 0.0, 0.8]), np.array([0.8, -0.2, 0.0]), np.array([1.3, 0.2, 1.7]))
-    legs = ObjectGeometry(np.array([0.9, 0.0, 0.4]), np.array([0.8, -0.2, 0.0]), np.array([0.95, 0.2, 0.8]))
+    legs = ObjectGeometry(np.array([1.2, 0.0, 0.4]), np.array([1.15, -0.2, 0.0]), np.array([1.3, 0.2, 0.8]))
     cut, inside = np.zeros(frame.depth.shape, dtype=bool), np.zeros(frame.depth.shape, dtype=bool)
     cut[:80, 100:140] = True  # reaches the top of the frame
     inside[60:120, 100:140] = True
+    # a camera 1 m up at the origin looking along +x (optical x right, y down, z forward)
+    ahead = Pose.from_matrix(np.array([[0, 0, 1, 0], [-1, 0, 0, 0], [0, -1, 0, 1.0], [0, 0, 0, 1]], float))
+    intrinsics = Intrinsics.from_fovy(320, 240, 0.8)
+    empty = Frame(frame.rgb, np.zeros((240, 320), np.float32), intrinsics, 0.0, ahead)
+    hidden = replace(empty, depth=np.full((240, 320), 0.4, np.float32))  # something held 0.4 m ahead
 
-    def see(geometry: ObjectGeometry, mask: np.ndarray) -> ObjectGeometry:
+    def see(geometry: ObjectGeometry, mask: np.ndarray, view=frame) -> ObjectGeometry:
         world.memory = {"person_0": whole}
         seen = SimpleNamespace(name="person_0", geometry=geometry, mask=mask)
-        world._update(SimpleNamespace(objects=[seen]), frame, grip)
+        world._update(SimpleNamespace(objects=[seen]), view, grip)
         return world.memory["person_0"]
 
     kept = see(legs, cut)
     assert np.allclose(kept.low, whole.low) and np.allclose(kept.high, whole.high)
-    assert np.allclose(see(legs, inside).high, legs.high)  # all of them in view: they are what is seen
+    # in view, the near side of what was known is gone: they are what is seen (an arm drawn back)
+    assert np.allclose(see(legs, inside, empty).low, legs.low)
+    # the near side hidden by what the hand holds: the far part seen says nothing of the rest
+    assert np.allclose(see(legs, inside, hidden).low, whole.low)
     walked = legs.shifted(np.array([1.5, 0.0, 0.0]))
     assert np.allclose(see(walked, cut).low, walked.low)  # a part seen elsewhere: they walked off
     stepped = legs.shifted(np.array([0.0, 0.15, 0.0]))
-    assert np.allclose(see(stepped, cut).high, stepped.high)  # a part beyond the extent: they stepped
+    grown = see(stepped, cut)  # a part beyond the extent: they stepped, or it shows more of them
+    assert grown.high[1] == pytest.approx(stepped.high[1]) and np.allclose(grown.low, whole.low)
+    world.memory = {"person_0": legs}  # two parts seen in turn with the near side hidden add up
+    seen = SimpleNamespace(name="person_0", geometry=legs.shifted(np.array([-0.1, 0.1, 0.0])), mask=inside)
+    world._update(SimpleNamespace(objects=[seen]), hidden, grip)
+    assert world.memory["person_0"].size[0] == pytest.approx(legs.size[0] + 0.1)
 
 
 def test_a_view_of_a_small_part_of_the_toolbox_keeps_its_extent_and_its_lid_open(fresh_scene):
