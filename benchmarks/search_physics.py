@@ -29,8 +29,9 @@ def action_motion(env, actions: int, seed: int = 1) -> dict[str, dict[str, float
         action = SearchAction(int(rng.integers(len(SearchAction))))
         before = _pose(env)
         env.apply(action)
-        (dx, dy, turn), head = _pose(env)[:3] - before[:3], _pose(env)[3:] - before[3:]
-        change = [np.hypot(dx, dy), np.degrees((turn + np.pi) % (2 * np.pi) - np.pi), *np.degrees(head)]
+        dx, dy, turn, pan, tilt = _pose(env) - before
+        change = [np.hypot(dx, dy), np.degrees((turn + np.pi) % (2 * np.pi) - np.pi), np.degrees(pan),
+                  np.degrees(tilt)]
         moved.setdefault(action.name.lower(), []).append(np.array(change))
     keys = ("move_m", "turn_deg", "pan_deg", "tilt_deg")
     return {name: {**{k: round(float(v), 3) for k, v in zip(keys, np.mean(rows, axis=0), strict=True)},
