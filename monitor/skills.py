@@ -91,6 +91,10 @@ class SkillConfig:
     blocked_back_off: float = 0.3  # m the base backs off when something blocks the arm, before trying again
     reposition_steps: tuple[float, ...] = (0.0, 0.15)  # m further back, per re-approach when out of reach
     release_clearance: float = 0.02  # m between an object's bottom and its support when released
+    # the release point seen anew when lowering (the held object in full view now) more than
+    # this far aside (m) or turned (degrees) from the hand over it: it is held over it first
+    rehover_distance: float = 0.02
+    rehover_deg: float = 10.0
     release_inset: float = 0.08  # m inside a surface's edge where what is placed on it is let go
     container_rim_height: float = 0.18  # m above a container's bottom (the toolbox's walls)
     # m beyond a container's middle, away from the base, where what is put in it is let go: the near
@@ -750,9 +754,13 @@ class HalSkills:
     def _lower_and_release(self, item: str, support: str) -> None:
         """Lower the object straight down onto or into `support` (not swinging into it) and let
         go; blocked on the way down with the hand over a container's opening, or where the arm
-        would swing round (through a toolbox's open lid), it lets go there: the object drops in."""
+        would swing round (through a toolbox's open lid), it lets go there: the object drops in.
+        A release point moved or turned since the hover (a fuller view of what is held) is
+        hovered over first: the hand turns above the support, not in it."""
         try:
             with self._noting_blocked_side(support):
+                if not self._held_over(self._release_pose(item, support)):
+                    self._move_grasp_to(self._hover_pose(item, support))
                 self._slide_to(self._release_pose(item, support), self.config.slide_joint_jump)
         except HardwareError:
             if kind_of(support) != "container" or not self._over_opening(support):
@@ -766,6 +774,14 @@ class HalSkills:
                 self._looked_from.pop(support, None)  # what is inside changed: every side is worth a look
                 with contextlib.suppress(SkillError):  # what was let go is in; a view of it is recovery's
                     self.look_from_another_side(support)
+
+    def _held_over(self, release: Pose) -> bool:
+        """The hand is above `release`, turned as it is let go there (within `rehover_*`)."""
+        grasp, c = self._current_grasp(), self.config
+        aside = float(np.linalg.norm(grasp.position[:2] - release.position[:2]))
+        cos = (np.trace(grasp.rotation.T @ release.rotation) - 1.0) / 2.0
+        turned = float(np.degrees(np.arccos(np.clip(cos, -1.0, 1.0))))
+        return aside <= c.rehover_distance and turned <= c.rehover_deg
 
     def _bottom(self, container: str) -> tuple[np.ndarray, np.ndarray]:
         """The (x, y) bounds of the container's bottom: `interior_inset` inside its extent."""

@@ -235,6 +235,53 @@ def test_a_tool_from_the_table_is_dropped_into_the_open_toolbox_where_the_camera
         robot.close()
 
 
+class SeenTurned(GroundTruthGeometry):
+    """The truth, but the objects in `turned` seen with their long axis a quarter turn off (a
+    view of a held tool the hand half hides)."""
+
+    def __init__(self, world) -> None:
+        super().__init__(world)
+        self.turned: set[str] = set()
+
+    def geometry(self, name: str) -> ObjectGeometry | None:
+        g = super().geometry(name)
+        if name not in self.turned or g is None:
+            return g
+        return dataclasses.replace(g, axis=np.array([-g.axis[1], g.axis[0], 0.0]))
+
+
+def test_a_release_point_turned_since_the_hover_is_hovered_over_before_the_hand_goes_down(monkeypatch):
+    layout = {"sim.layout.distractors_max": 0, "sim.layout.toolbox_lid_open": True}
+    seed = seed_with(load_robot_config("backend/sim", layout).sim.layout, "hammer", ("table_0",), 0)
+    robot = make_robot(load_robot_config("backend/sim", {**layout, "sim.seed": seed})).connect()
+    try:
+        world = SeenTurned(robot.world)
+        skills = HalSkills(robot, world)
+        skills.focus = "hammer_0"
+        for name, *args in [("approach", "table_0"), ("open_hand",), ("grasp_start", "hammer_0", "table_0"),
+                            ("grasp_end", "hammer_0", "table_0"), ("leave", "table_0"),
+                            ("approach", "toolbox_0")]:
+            skills.execute(_step(name, *args))
+        world.turned.add("hammer_0")
+        skills.execute(_step("dispose_start", "hammer_0", "toolbox_0"))
+        world.turned.clear()  # over the toolbox, the hammer is seen whole
+        slide, turns = skills._slide_to, []
+
+        def recorded(pose, max_jump=None, turn=False):
+            grasp = skills._current_grasp()
+            cos = (np.trace(grasp.rotation.T @ pose.rotation) - 1.0) / 2.0
+            turns.append(float(np.degrees(np.arccos(np.clip(cos, -1.0, 1.0)))))
+            slide(pose, max_jump, turn)
+
+        monkeypatch.setattr(skills, "_slide_to", recorded)
+        skills.execute(_step("dispose_end", "hammer_0", "toolbox_0"))
+        robot.world.step(60)
+        assert turns and turns[0] <= skills.config.rehover_deg  # the hand went down already turned
+        assert ("inside", "hammer_0", "toolbox_0") in ground_truth(robot.world).relations
+    finally:
+        robot.close()
+
+
 def test_a_leave_blocked_straight_out_goes_out_at_an_angle_and_fails_when_boxed_in(setup, monkeypatch):
     robot, skills = setup
     tried = []
