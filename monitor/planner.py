@@ -5,6 +5,7 @@ and validation that they reach the goal."""
 from __future__ import annotations
 
 import functools
+import itertools
 import time
 from dataclasses import dataclass
 from importlib import resources
@@ -23,13 +24,16 @@ class PlanningError(RuntimeError):
 
 @dataclass(frozen=True)
 class Step:
-    """A ground action with its grounded preconditions and effects."""
+    """A ground action with its grounded preconditions and effects. `releases` are the
+    deletes of its `forall` effects beyond `deletes`: the model's, not checked by perception
+    (left, the robot is close to nothing; what else it stands near is for perception to say)."""
 
     action: GroundAction
     requires: frozenset[Atom]
     forbids: frozenset[Atom]
     adds: frozenset[Atom]
     deletes: frozenset[Atom]
+    releases: frozenset[Atom] = frozenset()
 
     @property
     def name(self) -> str:
@@ -156,7 +160,7 @@ class Planner:
                 if len(self._solutions) >= self.cache_size:
                     self._solutions.pop(next(iter(self._solutions)))
                 self._solutions[key] = actions
-        steps = ground(self.domain, actions)
+        steps = ground(self.domain, actions, objects)
         states = progress(frozenset(init), steps)
         missing = sorted(goal - states[-1])
         if missing:
@@ -201,21 +205,41 @@ def _literals(node, bindings: dict[str, str]) -> list[tuple[bool, Atom]]:
     raise PlanningError(f"unsupported precondition {node}: the domain must be STRIPS with negations")
 
 
-def ground(problem, actions: tuple[GroundAction, ...]) -> tuple[Step, ...]:
-    """Preconditions and effects of each plan action, with its parameters bound."""
+def _of_type(problem, type_name: str, wanted) -> bool:
+    """The domain type `type_name` is `wanted` or one of its subtypes."""
+    t = problem.user_type(type_name)
+    while t is not None and t != wanted:
+        t = t.father
+    return t is not None
+
+
+def _effects(problem, effect, bindings: dict[str, str], objects: dict[str, str]) -> list[tuple[bool, Atom]]:
+    """(positive, atom) pairs of one effect, a `forall` one for each of `objects` of its types."""
+    choices = [[n for n, t in objects.items() if _of_type(problem, t, v.type)] for v in effect.forall]
+    value, names = bool(effect.value.is_true()), [v.name for v in effect.forall]
+    return [(value, _literals(effect.fluent, {**bindings, **dict(zip(names, chosen, strict=True))})[0][1])
+            for chosen in itertools.product(*choices)]
+
+
+def ground(problem, actions: tuple[GroundAction, ...], objects: dict[str, str]) -> tuple[Step, ...]:
+    """Preconditions and effects of each plan action, with its parameters bound (and its
+    `forall` effects over `objects`, names to types)."""
     steps = []
     for name, *args in actions:
         action = problem.action(name)
         bindings = {p.name: a for p, a in zip(action.parameters, args, strict=True)}
         literals = [lit for pre in action.preconditions for lit in _literals(pre, bindings)]
-        effects = [(bool(e.value.is_true()), _literals(e.fluent, bindings)[0][1]) for e in action.effects]
+        plain, quantified = ([lit for e in action.effects if bool(e.forall) == q
+                              for lit in _effects(problem, e, bindings, objects)] for q in (False, True))
+        deletes = frozenset(a for p, a in plain if not p)
         steps.append(
             Step(
                 (name, *args),
                 frozenset(a for p, a in literals if p),
                 frozenset(a for p, a in literals if not p),
-                frozenset(a for p, a in effects if p),
-                frozenset(a for p, a in effects if not p),
+                frozenset(a for p, a in plain + quantified if p),
+                deletes,
+                frozenset(a for p, a in quantified if not p) - deletes,
             )
         )
     return tuple(steps)
@@ -231,7 +255,7 @@ def apply(state: frozenset[Atom], step: Step) -> frozenset[Atom]:
         raise PlanningError(
             f"{step.name}({', '.join(step.action[1:])}): precondition not {_atom_text(atom)} does not hold"
         )
-    return frozenset((state - step.deletes) | step.adds)
+    return frozenset((state - step.deletes - step.releases) | step.adds)
 
 
 def progress(init: frozenset[Atom], steps: tuple[Step, ...]) -> tuple[frozenset[Atom], ...]:

@@ -167,6 +167,7 @@ class PerceivedWorld:
         if held_by_robot:
             self._held = (sorted(held_by_robot)[0], gripper.copy())
         elif not feels:
+            atoms = self._forget_slipped(atoms)
             self._held = None
         return frozenset(atoms)
 
@@ -261,6 +262,20 @@ class PerceivedWorld:
         object's centre may lie far from where it is held)."""
         near = sorted((_distance(gripper, g), n) for n, g in self.memory.items() if kind_of(n) == "item")
         return [n for d, n in near[:1] if d <= self.config.felt_distance]
+
+    def _forget_slipped(self, atoms: set[Atom]) -> set[Atom]:
+        """The item last seen held, now out of the empty hand and believed where it was held,
+        in mid-air (resting on nothing, held by no one), slipped on the way: it is forgotten,
+        so that it is searched for, and the atoms about it go."""
+        name = None if self._held is None else self._held[0]
+        supported = ({a[1] for a in atoms if a[0] in ("on", "inside")}
+                     | {a[2] for a in atoms if a[0] == "holding"})
+        if name is None or name not in self.memory or name in supported:
+            return atoms
+        del self.memory[name]
+        if self.last_view is not None:
+            self.last_view.forgotten.append(name)
+        return {a for a in atoms if name not in a[1:]}
 
     def _on_floor_by_elimination(self, held_by_robot: set[str], atoms: set[Atom]) -> set[Atom]:
         """An object low in the room that rests on nothing perceived lies on the floor (its

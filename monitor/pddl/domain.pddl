@@ -4,7 +4,7 @@
 ; hand); transformation actions change the world and are durable: each is split into a
 ; -start and an -end action, and a plan holds at most one transformation (start + end).
 (define (domain vigil)
-  (:requirements :strips :typing :negative-preconditions)
+  (:requirements :strips :typing :negative-preconditions :conditional-effects)
   (:types
     entity - object
     agent thing support - entity
@@ -65,10 +65,10 @@
     :parameters (?r - robot ?e - entity)
     :precondition (and (found ?r ?e) (away ?r))
     :effect (and (close_to ?r ?e) (not (away ?r))))
-  (:action leave
+  (:action leave  ; close to nothing after: near an item on the floor, the robot is near both
     :parameters (?r - robot ?e - entity)
     :precondition (close_to ?r ?e)
-    :effect (and (not (close_to ?r ?e)) (away ?r)))
+    :effect (and (not (close_to ?r ?e)) (forall (?x - entity) (not (close_to ?r ?x))) (away ?r)))
   (:action look_up :parameters (?r - robot) :effect (gaze_moved ?r))
   (:action look_down :parameters (?r - robot) :effect (gaze_moved ?r))
   (:action look_left :parameters (?r - robot) :effect (gaze_moved ?r))

@@ -54,10 +54,26 @@ def test_hand_over_plan_from_a_holding_state(planner):
     assert ("hand_free", "robot_0") in plan.final_state
 
 
+def test_leaving_one_thing_leaves_the_robot_close_to_nothing_so_a_dropped_item_is_grasped_first(planner):
+    objects = {**OBJECTS, "floor_0": "floor"}
+    near_the_drop = {("close_to", "robot_0", "cup_0"), ("close_to", "robot_0", "floor_0"),
+                     ("on", "cup_0", "floor_0"), ("found", "robot_0", "cup_0"),
+                     ("found", "robot_0", "toolbox_0"),
+                     ("free", "robot_0", "cup_0"), ("hand_free", "robot_0"), ("hand_open", "robot_0"),
+                     ("lid_open", "toolbox_0")}
+    leave = ground(planner.domain, (("leave", "robot_0", "cup_0"),), objects)
+    left = progress(frozenset(near_the_drop), leave)[-1]
+    assert not any(a[0] == "close_to" for a in left) and ("away", "robot_0") in left
+    plan = planner.solve(objects, near_the_drop, {("inside", "cup_0", "toolbox_0")})
+    names = [a[0] for a in plan.actions]
+    assert names.index("grasp_end") < names.index("approach")  # not after walking away from it
+    assert ("inside", "cup_0", "toolbox_0") in plan.final_state
+
+
 def test_progression_rejects_an_action_whose_precondition_fails(planner):
     problem = planner.parse(problem_text(OBJECTS, START, {("holding", "robot_0", "cup_0")}))
     with pytest.raises(PlanningError, match=r"grasp_end\(robot_0, cup_0, table_0\): precondition \(close_to"):
-        progress(frozenset(START), ground(problem, (("grasp_end", "robot_0", "cup_0", "table_0"),)))
+        progress(frozenset(START), ground(problem, (("grasp_end", "robot_0", "cup_0", "table_0"),), OBJECTS))
 
 
 def test_unreachable_goal_unknown_object_and_malformed_pddl_are_clear(planner):

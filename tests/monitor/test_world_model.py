@@ -259,3 +259,24 @@ def test_a_forgotten_item_is_no_longer_found_until_seen_again(fresh_scene):
     world.forget(ITEM)
     world.forget(ITEM)  # forgetting twice is no error
     assert ("found", ROBOT, ITEM) not in world.atoms(frame, grip)
+
+
+def test_an_item_that_slipped_from_the_hand_is_forgotten_where_it_was_held_not_where_it_lies(fresh_scene,
+                                                                                               monkeypatch):
+    robot, world = fresh_scene
+    frame = robot.camera.read()
+    held_at = np.array([1.0, 0.5, 1.0])  # the carry pose, in mid-air
+    cup = ObjectGeometry(held_at, held_at - 0.03, held_at + 0.03)
+    monkeypatch.setattr(robot.arm, "gripper_state", lambda: GripperState(0.03, True, True))
+    world.memory = {ITEM: cup}
+    assert ("holding", ROBOT, ITEM) in world.atoms(frame, held_at)
+    monkeypatch.setattr(robot.arm, "gripper_state", lambda: GripperState(0.16, False, False))  # it slipped
+    atoms = world.atoms(frame, held_at)
+    assert ITEM not in world.memory and not any(ITEM in a for a in atoms)  # to be searched for
+    monkeypatch.setattr(robot.arm, "gripper_state", lambda: GripperState(0.03, True, True))
+    world.memory = {ITEM: cup}
+    world.atoms(frame, held_at)
+    lying = cup.shifted(np.array([0.3, 0.0, -0.97]))  # seen on the floor after it fell
+    world.memory = {ITEM: lying}
+    monkeypatch.setattr(robot.arm, "gripper_state", lambda: GripperState(0.16, False, False))
+    assert ("on", ITEM, "floor_0") in world.atoms(frame, held_at) and ITEM in world.memory
