@@ -205,17 +205,10 @@ def _literals(node, bindings: dict[str, str]) -> list[tuple[bool, Atom]]:
     raise PlanningError(f"unsupported precondition {node}: the domain must be STRIPS with negations")
 
 
-def _of_type(problem, type_name: str, wanted) -> bool:
-    """The domain type `type_name` is `wanted` or one of its subtypes."""
-    t = problem.user_type(type_name)
-    while t is not None and t != wanted:
-        t = t.father
-    return t is not None
-
-
 def _effects(problem, effect, bindings: dict[str, str], objects: dict[str, str]) -> list[tuple[bool, Atom]]:
     """(positive, atom) pairs of one effect, a `forall` one for each of `objects` of its types."""
-    choices = [[n for n, t in objects.items() if _of_type(problem, t, v.type)] for v in effect.forall]
+    choices = [[n for n, t in objects.items() if problem.user_type(t).is_subtype(v.type)]
+               for v in effect.forall]
     value, names = bool(effect.value.is_true()), [v.name for v in effect.forall]
     return [(value, _literals(effect.fluent, {**bindings, **dict(zip(names, chosen, strict=True))})[0][1])
             for chosen in itertools.product(*choices)]
@@ -229,17 +222,17 @@ def ground(problem, actions: tuple[GroundAction, ...], objects: dict[str, str]) 
         action = problem.action(name)
         bindings = {p.name: a for p, a in zip(action.parameters, args, strict=True)}
         literals = [lit for pre in action.preconditions for lit in _literals(pre, bindings)]
-        plain, quantified = ([lit for e in action.effects if bool(e.forall) == q
-                              for lit in _effects(problem, e, bindings, objects)] for q in (False, True))
-        deletes = frozenset(a for p, a in plain if not p)
+        effects = [(bool(e.forall), *lit) for e in action.effects
+                   for lit in _effects(problem, e, bindings, objects)]
+        deletes = frozenset(a for quantified, p, a in effects if not p and not quantified)
         steps.append(
             Step(
                 (name, *args),
                 frozenset(a for p, a in literals if p),
                 frozenset(a for p, a in literals if not p),
-                frozenset(a for p, a in plain + quantified if p),
+                frozenset(a for _, p, a in effects if p),
                 deletes,
-                frozenset(a for p, a in quantified if not p) - deletes,
+                frozenset(a for quantified, p, a in effects if not p and quantified) - deletes,
             )
         )
     return tuple(steps)

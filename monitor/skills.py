@@ -759,9 +759,11 @@ class HalSkills:
         hovered over first: the hand turns above the support, not in it."""
         try:
             with self._noting_blocked_side(support):
-                if not self._held_over(self._release_pose(item, support)):
+                release = self._release_pose(item, support)
+                if not self._held_over(release):
                     self._move_grasp_to(self._hover_pose(item, support))
-                self._slide_to(self._release_pose(item, support), self.config.slide_joint_jump)
+                    release = self._release_pose(item, support)  # the base may have moved
+                self._slide_to(release, self.config.slide_joint_jump)
         except HardwareError:
             if kind_of(support) != "container" or not self._over_opening(support):
                 raise
@@ -779,9 +781,7 @@ class HalSkills:
         """The hand is above `release`, turned as it is let go there (within `rehover_*`)."""
         grasp, c = self._current_grasp(), self.config
         aside = float(np.linalg.norm(grasp.position[:2] - release.position[:2]))
-        cos = (np.trace(grasp.rotation.T @ release.rotation) - 1.0) / 2.0
-        turned = float(np.degrees(np.arccos(np.clip(cos, -1.0, 1.0))))
-        return aside <= c.rehover_distance and turned <= c.rehover_deg
+        return aside <= c.rehover_distance and np.degrees(grasp.distance_to(release)[1]) <= c.rehover_deg
 
     def _bottom(self, container: str) -> tuple[np.ndarray, np.ndarray]:
         """The (x, y) bounds of the container's bottom: `interior_inset` inside its extent."""

@@ -268,8 +268,7 @@ class PerceivedWorld:
         in mid-air (resting on nothing, held by no one), slipped on the way: it is forgotten,
         so that it is searched for, and the atoms about it go."""
         name = None if self._held is None else self._held[0]
-        supported = ({a[1] for a in atoms if a[0] in ("on", "inside")}
-                     | {a[2] for a in atoms if a[0] == "holding"})
+        supported = _resting(atoms) | {a[2] for a in atoms if a[0] == "holding"}
         if name is None or name not in self.memory or name in supported:
             return atoms
         del self.memory[name]
@@ -280,7 +279,7 @@ class PerceivedWorld:
     def _on_floor_by_elimination(self, held_by_robot: set[str], atoms: set[Atom]) -> set[Atom]:
         """An object low in the room that rests on nothing perceived lies on the floor (its
         bottom is often out of view when it lies near the base)."""
-        resting = {a[1] for a in atoms if a[0] in ("on", "inside")} | held_by_robot
+        resting = _resting(atoms) | held_by_robot
         return {("on", n, FLOOR) for n, g in self.memory.items()
                 if kind_of(n) == "item" and n not in resting
                 and g.low[2] < self.config.floor_inference_height}
@@ -289,7 +288,7 @@ class PerceivedWorld:
         person = self.memory.get(PERSON)
         if person is None:
             return set()
-        resting = {a[1] for a in atoms if a[0] in ("on", "inside")}
+        resting = _resting(atoms)
         return {("holding", PERSON, n) for n, g in self.memory.items()
                 if kind_of(n) == "item" and n not in held_by_robot | resting
                 and g.low[2] >= self.config.floor_inference_height
@@ -312,6 +311,11 @@ class PerceivedWorld:
         if any(("close_to", ROBOT, n) in close for n in on_floor):
             close.add(("close_to", ROBOT, FLOOR))
         return close
+
+
+def _resting(atoms: set[Atom]) -> set[str]:
+    """What rests on or inside something, by the atoms."""
+    return {a[1] for a in atoms if a[0] in ("on", "inside")}
 
 
 def _footprint_area(g: ObjectGeometry) -> float:

@@ -268,9 +268,7 @@ def test_a_release_point_turned_since_the_hover_is_hovered_over_before_the_hand_
         slide, turns = skills._slide_to, []
 
         def recorded(pose, max_jump=None, turn=False):
-            grasp = skills._current_grasp()
-            cos = (np.trace(grasp.rotation.T @ pose.rotation) - 1.0) / 2.0
-            turns.append(float(np.degrees(np.arccos(np.clip(cos, -1.0, 1.0)))))
+            turns.append(float(np.degrees(skills._current_grasp().distance_to(pose)[1])))
             slide(pose, max_jump, turn)
 
         monkeypatch.setattr(skills, "_slide_to", recorded)
