@@ -41,10 +41,16 @@ def source_of(atom: Atom) -> str:
 
 
 def belief(
-    perceived: frozenset[Atom], robot_state: frozenset[Atom], in_progress: frozenset[Atom], robot: str
+    perceived: frozenset[Atom],
+    robot_state: frozenset[Atom],
+    in_progress: frozenset[Atom],
+    robot: str,
+    distrusted: frozenset[Atom] = frozenset(),
 ) -> frozenset[Atom]:
-    """Everything the monitor holds true now."""
-    atoms = set(perceived) | set(robot_state) | set(in_progress)
-    if not any(a[0] == "close_to" and a[1] == robot for a in perceived):
+    """Everything the monitor holds true now: perceived atoms but the `distrusted` ones (a
+    failure showed them wrong), and `away` derived from the CloseTo atoms left."""
+    seen = perceived - distrusted
+    atoms = set(seen) | set(robot_state) | set(in_progress)
+    if not any(a[0] == "close_to" and a[1] == robot for a in seen):
         atoms.add(("away", robot))
     return frozenset(atoms)

@@ -154,15 +154,23 @@ class ExecutionMonitor:
         # nor skips an action that makes them hold, though a look may show them (at the edge of a
         # relation's threshold, one look shows the robot close to the person and the next not)
         self.doubted: frozenset[Atom] = frozenset()
+        # CloseTo atoms a failed action showed wrong to stand by (the person did not take what
+        # was held out from there): not believed, whatever fails next, until the robot approaches
+        self.stood_wrong: frozenset[Atom] = frozenset()
 
-    def belief(self) -> frozenset[Atom]:
-        return belief(self.perception.perceive(), self.skills.robot_state(), self.in_progress, ROBOT)
+    def belief(self, distrusted: frozenset[Atom] = frozenset()) -> frozenset[Atom]:
+        return belief(self.perception.perceive(), self.skills.robot_state(), self.in_progress, ROBOT,
+                      distrusted)
+
+    def _planning_state(self) -> frozenset[Atom]:
+        """What the next plan starts from: the belief without what the last failures showed wrong."""
+        return self.belief(self.doubted | self.stood_wrong)
 
     def run(self, task: Task) -> MonitorResult:
         result = MonitorResult(success=False)
         self.log.emit("task", kind=task.kind, item=task.item, subgoals=[sorted(g) for g in task.subgoals])
         first = (task.source,) if task.source else ()
-        self.doubted = frozenset()
+        self.doubted = self.stood_wrong = frozenset()
         self.places = first + tuple(p for p in self.config.item_places if p not in first)
         try:
             for index, goal in enumerate(task.subgoals):
@@ -181,7 +189,7 @@ class ExecutionMonitor:
 
     def _achieve(self, index: int, goal: frozenset[Atom], result: MonitorResult) -> bool:
         for attempt in range(self.config.max_replans + 1):
-            state = self.belief() - self.doubted
+            state = self._planning_state()
             if goal <= state:
                 return self._reached(index, attempt, result)
             state = self._find_goal_objects(goal, state)
@@ -210,7 +218,8 @@ class ExecutionMonitor:
             if failure is None:
                 self.doubted = frozenset()
                 return self._reached(index, attempt, result)
-            self.doubted = failure.missing | self._stood_wrong(failure)
+            self.doubted = failure.missing
+            self.stood_wrong |= self._stood_wrong(failure)
             result.failures.append(failure)
             self._recover(failure)
         if goal <= self.belief():  # the last recovery may have shown the goal reached after all
@@ -222,7 +231,7 @@ class ExecutionMonitor:
     def _stood_wrong(self, failure: Failure) -> frozenset[Atom]:
         """CloseTo the failed action's last object, when that action is one of
         `approach_again_after`: where the robot stood did not do (the person did not take
-        what was held out from there), so the next plan approaches again."""
+        what was held out from there), so a later plan approaches again."""
         if failure.action[0] not in self.config.approach_again_after:
             return frozenset()
         return frozenset({("close_to", ROBOT, failure.action[-1])})
@@ -244,7 +253,7 @@ class ExecutionMonitor:
         missing = [n for n in names if ("found", ROBOT, n) not in state]
         for name in missing:
             self._search(name, "subgoal")
-        return self.belief() if missing else state
+        return self._planning_state() if missing else state
 
     def _execute(self, steps: tuple[Step, ...]) -> Failure | None:
         for step in steps:
@@ -278,6 +287,7 @@ class ExecutionMonitor:
                     step.adds,
                     self.perception.perceive(),
                 )
+            self.stood_wrong -= step.adds
             planned = {a for a in step.adds if source_of(a) == "plan"}
             self.in_progress = frozenset((self.in_progress - step.deletes) | planned)
             failure = self._check(step, step.adds, "postcondition", search=False, absent=step.deletes)
@@ -288,7 +298,8 @@ class ExecutionMonitor:
     def _already_done(self, step: Step) -> bool:
         """An ecological action whose perceived effects hold already (a `leave` from something
         the robot is no longer close to); derived atoms are left to the next precondition check."""
-        if step.name.endswith(("_start", "_end")) or step.name == "localize" or step.adds & self.doubted:
+        distrusted = self.doubted | self.stood_wrong
+        if step.name.endswith(("_start", "_end")) or step.name == "localize" or step.adds & distrusted:
             return False
         state = self._perceive_for(step)
         perceived = {a for a in step.adds | step.deletes if source_of(a) in ("perception", "robot")}

@@ -257,6 +257,29 @@ def test_a_hand_over_the_person_did_not_take_is_tried_again_after_approaching_th
     assert world.approached and ("holding", PERSON, CUP) in world.atoms
 
 
+class FumblingBesideThePersonWorld(BesideThePersonWorld):
+    """As BesideThePersonWorld, but the first grasp of the cup from the floor closes on nothing."""
+
+    def __init__(self, atoms):
+        super().__init__(atoms)
+        self.fumbled = False
+
+    def execute(self, step):
+        if step.action == ("grasp_start", ROBOT, CUP, "floor_0") and not self.fumbled:
+            self.fumbled = True
+            raise SkillError("the gripper closed on nothing at cup_0")
+        super().execute(step)
+
+
+def test_after_a_hand_over_not_taken_the_person_is_approached_again_even_past_other_failures(tmp_path):
+    world = FumblingBesideThePersonWorld(START)
+    monitor, log = _monitor(world, tmp_path)
+    result = monitor.run(parse_task("collect the cup from the table and hand it to the person"))
+    assert result.success, result.reason
+    assert [f.action[0] for f in result.failures] == ["hand_over_end", "grasp_start"]
+    assert world.fumbled and world.approached and ("holding", PERSON, CUP) in world.atoms
+
+
 class FumblingNearWallWorld(NearWallWorld):
     """As NearWallWorld, but the first dispose is blocked before the hand lets go."""
 
