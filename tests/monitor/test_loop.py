@@ -257,22 +257,24 @@ def test_a_hand_over_the_person_did_not_take_is_tried_again_after_approaching_th
     assert world.approached and ("holding", PERSON, CUP) in world.atoms
 
 
-class FumblingBesideThePersonWorld(BesideThePersonWorld):
-    """As BesideThePersonWorld, but the first grasp of the cup from the floor closes on nothing."""
+def _fumbling(world, fumbles, error):
+    """`world`, whose first step that `fumbles` is true of raises SkillError(error) instead."""
+    execute, world.fumbled = world.execute, False
 
-    def __init__(self, atoms):
-        super().__init__(atoms)
-        self.fumbled = False
+    def fumbling_execute(step):
+        if fumbles(step) and not world.fumbled:
+            world.fumbled = True
+            raise SkillError(error)
+        execute(step)
 
-    def execute(self, step):
-        if step.action == ("grasp_start", ROBOT, CUP, "floor_0") and not self.fumbled:
-            self.fumbled = True
-            raise SkillError("the gripper closed on nothing at cup_0")
-        super().execute(step)
+    world.execute = fumbling_execute
+    return world
 
 
 def test_after_a_hand_over_not_taken_the_person_is_approached_again_even_past_other_failures(tmp_path):
-    world = FumblingBesideThePersonWorld(START)
+    floor_grasp = ("grasp_start", ROBOT, CUP, "floor_0")
+    world = _fumbling(BesideThePersonWorld(START), lambda step: step.action == floor_grasp,
+                      "the gripper closed on nothing at cup_0")
     monitor, log = _monitor(world, tmp_path)
     result = monitor.run(parse_task("collect the cup from the table and hand it to the person"))
     assert result.success, result.reason
@@ -280,22 +282,9 @@ def test_after_a_hand_over_not_taken_the_person_is_approached_again_even_past_ot
     assert world.fumbled and world.approached and ("holding", PERSON, CUP) in world.atoms
 
 
-class FumblingNearWallWorld(NearWallWorld):
-    """As NearWallWorld, but the first dispose is blocked before the hand lets go."""
-
-    def __init__(self, atoms):
-        super().__init__(atoms)
-        self.blocked = True
-
-    def execute(self, step):
-        if step.name == "dispose_end" and self.blocked:
-            self.blocked = False
-            raise SkillError("dispose_end: [arm] joint target not reached")
-        super().execute(step)
-
-
 def test_a_tool_still_in_the_hand_is_not_looked_for_around_the_container(tmp_path):
-    world = FumblingNearWallWorld(TOOL_ON_TABLE)
+    world = _fumbling(NearWallWorld(TOOL_ON_TABLE), lambda step: step.name == "dispose_end",
+                      "dispose_end: [arm] joint target not reached")
     result, _ = _put_away(world, tmp_path)
     assert [f.phase for f in result.failures] == ["skill", "postcondition"]
     assert world.looked_from == [TOOLBOX]  # only once the hand had let go
