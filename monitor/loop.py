@@ -162,9 +162,14 @@ class ExecutionMonitor:
         return belief(self.perception.perceive(), self.skills.robot_state(), self.in_progress, ROBOT,
                       distrusted)
 
+    @property
+    def _distrusted(self) -> frozenset[Atom]:
+        """Perceived atoms the last failures showed wrong: not planned from, nor taken as done."""
+        return self.doubted | self.stood_wrong
+
     def _planning_state(self) -> frozenset[Atom]:
-        """What the next plan starts from: the belief without what the last failures showed wrong."""
-        return self.belief(self.doubted | self.stood_wrong)
+        """What the next plan starts from: the belief without the distrusted atoms."""
+        return self.belief(self._distrusted)
 
     def run(self, task: Task) -> MonitorResult:
         result = MonitorResult(success=False)
@@ -219,7 +224,7 @@ class ExecutionMonitor:
                 self.doubted = frozenset()
                 return self._reached(index, attempt, result)
             self.doubted = failure.missing
-            self.stood_wrong |= self._stood_wrong(failure)
+            self.stood_wrong |= self._wrong_stand(failure)
             result.failures.append(failure)
             self._recover(failure)
         if goal <= self.belief():  # the last recovery may have shown the goal reached after all
@@ -228,7 +233,7 @@ class ExecutionMonitor:
             f" (last: {result.reason})" if result.reason else "")
         return False
 
-    def _stood_wrong(self, failure: Failure) -> frozenset[Atom]:
+    def _wrong_stand(self, failure: Failure) -> frozenset[Atom]:
         """CloseTo the failed action's last object, when that action is one of
         `approach_again_after`: where the robot stood did not do (the person did not take
         what was held out from there), so a later plan approaches again."""
@@ -298,8 +303,7 @@ class ExecutionMonitor:
     def _already_done(self, step: Step) -> bool:
         """An ecological action whose perceived effects hold already (a `leave` from something
         the robot is no longer close to); derived atoms are left to the next precondition check."""
-        distrusted = self.doubted | self.stood_wrong
-        if step.name.endswith(("_start", "_end")) or step.name == "localize" or step.adds & distrusted:
+        if step.name.endswith(("_start", "_end")) or step.name == "localize" or step.adds & self._distrusted:
             return False
         state = self._perceive_for(step)
         perceived = {a for a in step.adds | step.deletes if source_of(a) in ("perception", "robot")}
