@@ -9,6 +9,7 @@ from vigil.config import check
 from vigil.perception.mental_map import MentalMapConfig
 from vigil.perception.sim_detector import DETECTABLE_CLASSES, SimDetectorConfig
 
+from .target_sampling import TargetSamplingConfig
 from .view_memory import ViewMemoryConfig
 
 SEARCH_TARGETS = DETECTABLE_CLASSES
@@ -44,6 +45,7 @@ class SearchEnvConfig:
     start_tilt_deg: tuple[float, float] = (-35.0, 15.0)
     start_pan_deg: tuple[float, float] = (-90.0, 90.0)
     targets: tuple[str, ...] = SEARCH_TARGETS
+    target_sampling: TargetSamplingConfig = field(default_factory=TargetSamplingConfig)  # training only
     steps: ActionSteps = field(default_factory=ActionSteps)
     reward: RewardConfig = field(default_factory=RewardConfig)
     mental_map: MentalMapConfig = field(default_factory=MentalMapConfig)

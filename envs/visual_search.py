@@ -25,6 +25,7 @@ from vigil.perception.mental_map import MentalMap
 from .actions import SearchAction, apply_search_action
 from .config import RewardConfig, SearchEnvConfig
 from .scene import Scene
+from .target_sampling import TargetSampler, TargetSamplingConfig
 from .view_memory import ViewMemory
 
 
@@ -46,6 +47,10 @@ class VisualSearchEnv(EnvBase):
         self.targets = config.targets
         self.mental_map = MentalMap(config.mental_map, detector.classes)
         self.view_memory = ViewMemory(config.view_memory)
+        # evaluation draws its targets uniformly whatever the training recipe says
+        sampling = config.target_sampling if config.mode == "train" else TargetSamplingConfig()
+        self.target_sampler = TargetSampler(sampling, self.targets)
+        self._found = False  # whether this episode has detected its target yet
         self._rng = np.random.default_rng(0)
         self.target = self.targets[0]
         self.steps_taken = 0
@@ -103,7 +108,8 @@ class VisualSearchEnv(EnvBase):
         rng = np.random.default_rng(episode_seed)
         present = self.scene.reset(episode_seed)
         candidates = [t for t in self.targets if t in present] or list(self.targets)
-        self.target = str(rng.choice(candidates))
+        self.target = self.target_sampler.draw(candidates, rng)
+        self._found = False
         self.detector.reset(episode_seed)
         self.mental_map.reset()
         self.view_memory.reset()
@@ -126,6 +132,7 @@ class VisualSearchEnv(EnvBase):
         self.steps_taken += 1
         score = self._observe()
         success = score >= self.config.success_threshold
+        self._found |= success
         out = self._observation(score, int(tensordict.get("episode_seed", torch.tensor(0))))
         out["reward"] = torch.tensor([search_reward(score, self.config.reward)], dtype=torch.float32)
         truncated = self.steps_taken >= self.config.episode_steps or blocked
@@ -133,6 +140,8 @@ class VisualSearchEnv(EnvBase):
         out["terminated"] = torch.tensor([terminated])
         out["truncated"] = torch.tensor([truncated and not terminated])
         out["done"] = torch.tensor([terminated or truncated])
+        if terminated or truncated:
+            self.target_sampler.record(self.target, self._found)
         return out
 
     # -- acting and observing -----------------------------------------------------------

@@ -51,7 +51,9 @@ class MentalMapQNet(nn.Module):
     def forward(self, mental_map: torch.Tensor, *vectors: torch.Tensor) -> torch.Tensor:
         """Q-values from the maps (..., C, H, W) and vectors (..., n), joined in order."""
         batch_shape = mental_map.shape[:-3]
-        x = mental_map.reshape(-1, *mental_map.shape[-3:]).float().mul_(1.0 / 255.0)
+        x = mental_map.reshape(-1, *mental_map.shape[-3:])
+        # channels-last input: the first convolution runs about 2x faster on CPU here
+        x = x.to(torch.float32, memory_format=torch.channels_last).mul_(1.0 / 255.0)
         flat = [v.reshape(-1, v.shape[-1]) for v in vectors]
         h = self.hidden(torch.cat([self.conv(x), *flat], dim=-1))
         q = self.advantage(h)

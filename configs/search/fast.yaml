@@ -2,9 +2,12 @@
 # a dueling head, 3-step returns, a larger replay, more updates per step, random-shift
 # augmentation and soft target updates. Mental maps draw the searched class salient (brighter
 # with its score) above the other classes, at 64x64 (a third of the update cost of 84x84 here);
-# the view memory tells the policy where it has looked and glimpsed the target.
+# the view memory tells the policy where it has looked and glimpsed the target. Training draws
+# the targets it finds least more often (evaluation always draws uniformly). Two collector
+# workers step in turn with the learner (a MultiSyncCollector), so the learner takes both cores.
 env:
   episode_steps: 50
+  target_sampling: {mode: adaptive, smoothing: 0.05, floor: 0.2}
   mental_map: {history: 15, size: 64}
   view_memory: {enabled: true, heading_bins: 12}
   # the paper's reward shape, scaled by 1/50 (score**5 in [0, 1], penalty -0.002): DQN learns
@@ -14,8 +17,9 @@ qnet:
   conv: paper
   dueling: true
 train:
-  total_steps: 150000
+  total_steps: 160000
   frames_per_batch: 100
+  workers: 2
   replay_size: 100000
   learning_starts: 1000
   batch_size: 32
@@ -31,4 +35,4 @@ train:
   eps_end: 0.05
   random_shift: 4
   checkpoint_every: 8000
-  threads: 1
+  threads: 2

@@ -20,6 +20,7 @@ SHORT = {
     "train.frames_per_batch": 50,
     "train.checkpoint_every": 100,
     "train.updates_per_step": 0.25,
+    "train.workers": 1,
 }
 
 
