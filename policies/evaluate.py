@@ -25,6 +25,7 @@ class EpisodeResult:
     seed: int
     success: bool
     steps: int
+    target: str = ""
 
 
 @dataclass
@@ -43,7 +44,17 @@ class SearcherResult:
             "mean_success_steps": float(np.mean([e.steps for e in wins])) if wins else 0.0,
             "spl": self.spl,
             "steps": sum(e.steps for e in self.episodes),
+            "by_target": self.by_target(),
         }
+
+    def by_target(self) -> dict[str, dict[str, float | int]]:
+        """Episodes and success rate per target class."""
+        targets = sorted({e.target for e in self.episodes})
+        rows = {}
+        for target in targets:
+            found = [e.success for e in self.episodes if e.target == target]
+            rows[target] = {"episodes": len(found), "success_rate": sum(found) / len(found)}
+        return rows
 
 
 def run_episode(env: VisualSearchEnv, searcher: Searcher, seed: int) -> EpisodeResult:
@@ -56,8 +67,8 @@ def run_episode(env: VisualSearchEnv, searcher: Searcher, seed: int) -> EpisodeR
         )
         observation = env.step(observation)["next"]
         if bool(observation["success"]):
-            return EpisodeResult(seed, True, step)
-    return EpisodeResult(seed, False, env.config.episode_steps)
+            return EpisodeResult(seed, True, step, env.target)
+    return EpisodeResult(seed, False, env.config.episode_steps, env.target)
 
 
 def evaluate(

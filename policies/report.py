@@ -53,6 +53,20 @@ def table(summaries: dict[str, dict]) -> str:
     return "\n".join(lines)
 
 
+def target_table(summaries: dict[str, dict]) -> str:
+    """Markdown table: success rate per target class (episodes in brackets), per searcher."""
+    names = list(summaries)
+    targets = sorted({t for summary in summaries.values() for t in summary.get("by_target", {})})
+    lines = ["| target | " + " | ".join(names) + " |", "|---|" + "---|" * len(names)]
+    for target in targets:
+        cells = []
+        for name in names:
+            row = summaries[name].get("by_target", {}).get(target)
+            cells.append(f"{100 * row['success_rate']:.1f}% [{row['episodes']}]" if row else "-")
+        lines.append(f"| {target} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
 def plot_success_curves(results: dict[str, SearcherResult], path: Path) -> Path:
     """Fraction of episodes solved within k steps, per searcher."""
     import matplotlib

@@ -48,7 +48,7 @@ def run(args: argparse.Namespace) -> int:
     from vigil.policies.baselines import GreedyQSearcher, OracleSearcher, RandomSearcher, SweepSearcher
     from vigil.policies.config import SearchConfig
     from vigil.policies.evaluate import evaluate
-    from vigil.policies.report import plot_learning_curve, plot_success_curves, table
+    from vigil.policies.report import plot_learning_curve, plot_success_curves, table, target_table
 
     names = [n.strip() for n in args.searchers.split(",") if n.strip()]
     known = {"oracle": OracleSearcher, "random": RandomSearcher, "sweep": SweepSearcher, "trained": None}
@@ -73,7 +73,7 @@ def run(args: argparse.Namespace) -> int:
     wall = time.time() - start
     summaries = {name: result.summary() for name, result in results.items()}
     args.out.mkdir(parents=True, exist_ok=True)
-    markdown = table(summaries)
+    markdown = table(summaries) + "\n\nSuccess per target class (episodes):\n\n" + target_table(summaries)
     (args.out / "visual_search.md").write_text(markdown + "\n")
     plot_success_curves(results, args.out / "visual_search_success.png")
     train_state = load_checkpoint(args.train_log) if args.train_log else state
