@@ -67,6 +67,16 @@ def target_table(summaries: dict[str, dict]) -> str:
     return "\n".join(lines)
 
 
+def training_hours(history: list[dict]) -> float:
+    """Wall time of a training run from its history: each batch's steps over its rate."""
+    hours, previous = 0.0, 0
+    for record in history:
+        if record.get("steps_per_s"):
+            hours += (record["step"] - previous) / record["steps_per_s"] / 3600.0
+        previous = record["step"]
+    return hours
+
+
 def plot_success_curves(results: dict[str, SearcherResult], path: Path) -> Path:
     """Fraction of episodes solved within k steps, per searcher."""
     import matplotlib

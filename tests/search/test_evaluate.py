@@ -3,12 +3,14 @@ the success per target class."""
 
 from __future__ import annotations
 
+import pytest
+
 from vigil.config import from_dict
 from vigil.envs.config import SearchEnvConfig
 from vigil.envs.factory import make_search_env
 from vigil.policies.baselines import OracleSearcher, RandomSearcher
 from vigil.policies.evaluate import evaluate
-from vigil.policies.report import target_table
+from vigil.policies.report import target_table, training_hours
 
 
 def test_evaluation_spends_its_budget_on_shared_seeds_and_breaks_success_down_by_target():
@@ -29,3 +31,10 @@ def test_evaluation_spends_its_budget_on_shared_seeds_and_breaks_success_down_by
     assert 0.0 < oracle.spl <= 1.0 and random.spl <= oracle.spl
     table = target_table({"oracle": summary, "random": random.summary()})
     assert all(f"| {target} |" in table for target in by_target)
+
+
+def test_training_hours_add_each_batch_steps_over_its_rate_whatever_the_batch_size():
+    history = [{"step": 200, "steps_per_s": 100.0}, {"step": 300, "steps_per_s": 50.0, "loss": 0.1},
+               {"step": 700, "steps_per_s": 40.0}]
+    assert training_hours(history) == pytest.approx((2.0 + 2.0 + 10.0) / 3600.0)
+    assert training_hours([]) == 0.0

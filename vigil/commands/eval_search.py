@@ -48,7 +48,13 @@ def run(args: argparse.Namespace) -> int:
     from vigil.policies.baselines import GreedyQSearcher, OracleSearcher, RandomSearcher, SweepSearcher
     from vigil.policies.config import SearchConfig
     from vigil.policies.evaluate import evaluate
-    from vigil.policies.report import plot_learning_curve, plot_success_curves, table, target_table
+    from vigil.policies.report import (
+        plot_learning_curve,
+        plot_success_curves,
+        table,
+        target_table,
+        training_hours,
+    )
 
     names = [n.strip() for n in args.searchers.split(",") if n.strip()]
     known = {"oracle": OracleSearcher, "random": RandomSearcher, "sweep": SweepSearcher, "trained": None}
@@ -80,7 +86,6 @@ def run(args: argparse.Namespace) -> int:
     history = train_state.get("history", []) if train_state else []
     if history:
         plot_learning_curve(history, args.out / "visual_search_learning.png")
-    train_rates = [h["steps_per_s"] for h in history if "steps_per_s" in h]
     total_eval_steps = sum(s["steps"] for s in summaries.values())
     write_result(
         "visual_search",
@@ -88,7 +93,7 @@ def run(args: argparse.Namespace) -> int:
             "policies": summaries,
             "eval_steps": args.steps,
             "train_env_steps": state["steps"] if state else 0,
-            "train_wall_h": (sum(1.0 / r * 100 for r in train_rates) / 3600.0) if train_rates else 0.0,
+            "train_wall_h": training_hours(history),
             "env_steps_per_s": total_eval_steps / wall,
             "config": config.env.robot_config,
             "policy": str(args.policy or "shipped policy"),
