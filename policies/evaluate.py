@@ -25,7 +25,7 @@ class EpisodeResult:
     seed: int
     success: bool
     steps: int
-    target: str = ""
+    target: str
 
 
 @dataclass

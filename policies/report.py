@@ -56,12 +56,12 @@ def table(summaries: dict[str, dict]) -> str:
 def target_table(summaries: dict[str, dict]) -> str:
     """Markdown table: success rate per target class (episodes in brackets), per searcher."""
     names = list(summaries)
-    targets = sorted({t for summary in summaries.values() for t in summary.get("by_target", {})})
+    targets = sorted({t for summary in summaries.values() for t in summary["by_target"]})
     lines = ["| target | " + " | ".join(names) + " |", "|---|" + "---|" * len(names)]
     for target in targets:
         cells = []
         for name in names:
-            row = summaries[name].get("by_target", {}).get(target)
+            row = summaries[name]["by_target"].get(target)
             cells.append(f"{100 * row['success_rate']:.1f}% [{row['episodes']}]" if row else "-")
         lines.append(f"| {target} | " + " | ".join(cells) + " |")
     return "\n".join(lines)

@@ -4,7 +4,8 @@
 # with its score) above the other classes, at 64x64 (a third of the update cost of 84x84 here);
 # the view memory tells the policy where it has looked and glimpsed the target. Training draws
 # the targets it finds least more often (evaluation always draws uniformly). Two collector
-# workers step in turn with the learner (a MultiSyncCollector), so the learner takes both cores.
+# workers; the learner on two threads (here 47 ms an update against 68 ms on one, measured
+# alone).
 env:
   episode_steps: 50
   target_sampling: {mode: adaptive, smoothing: 0.05, floor: 0.2}
