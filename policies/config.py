@@ -18,6 +18,7 @@ DEFAULT_POLICY = Path(str(resources.files("vigil.policies").joinpath("weights/se
 @dataclass(frozen=True)
 class TrainConfig:
     total_steps: int = 200_000  # environment steps
+    time_budget_s: float = 0.0  # wall-clock seconds after which training ends early (0: no limit)
     frames_per_batch: int = 100  # environment steps per collector batch
     updates_per_step: float = 0.25  # gradient updates per environment step (0.25: every 4 steps)
     replay_size: int = 1000
@@ -57,6 +58,7 @@ class TrainConfig:
               f"frames_per_batch: {self.frames_per_batch} does not split evenly over {self.workers} "
               "Ray workers")
         check(self.updates_per_step > 0, "updates_per_step must be > 0")
+        check(self.time_budget_s >= 0, "time_budget_s must be >= 0 (0: no limit)")
 
 
 @dataclass(frozen=True)

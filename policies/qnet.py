@@ -24,6 +24,15 @@ class QNetConfig:
     dueling: bool = False
 
 
+def as_network_input(mental_map: torch.Tensor) -> torch.Tensor:
+    """uint8 maps as floats in [0, 1]; float maps are taken as converted already, so a batch
+    that several forward passes read (the next states, for the online and the target network)
+    is converted once."""
+    if mental_map.dtype != torch.uint8:
+        return mental_map
+    return mental_map.to(torch.float32).mul_(1.0 / 255.0)
+
+
 class MentalMapQNet(nn.Module):
     def __init__(self, in_channels: int, size: int, vector_size: int, n_actions: int, config: QNetConfig):
         super().__init__()
@@ -49,11 +58,10 @@ class MentalMapQNet(nn.Module):
         self.value = nn.Linear(config.hidden, 1) if config.dueling else None
 
     def forward(self, mental_map: torch.Tensor, *vectors: torch.Tensor) -> torch.Tensor:
-        """Q-values from the maps (..., C, H, W) and vectors (..., n), joined in order."""
+        """Q-values from the maps (..., C, H, W), uint8 or already `as_network_input`, and
+        vectors (..., n), joined in order."""
         batch_shape = mental_map.shape[:-3]
-        x = mental_map.reshape(-1, *mental_map.shape[-3:])
-        # channels-last input: the first convolution runs about 2x faster on CPU here
-        x = x.to(torch.float32, memory_format=torch.channels_last).mul_(1.0 / 255.0)
+        x = as_network_input(mental_map.reshape(-1, *mental_map.shape[-3:]))
         flat = [v.reshape(-1, v.shape[-1]) for v in vectors]
         h = self.hidden(torch.cat([self.conv(x), *flat], dim=-1))
         q = self.advantage(h)

@@ -23,6 +23,7 @@ from .actor import build_actor, vector_keys
 from .augment import random_shift
 from .collectors import collects_elsewhere, make_collector
 from .config import SearchConfig
+from .qnet import as_network_input
 from .replay import COLLECTOR_TRAJ, FrameStackReplay
 
 
@@ -104,6 +105,7 @@ class SearchTrainer:
                                        tuple(vector_keys(self.env)))
         self.steps = 0
         self.updates = 0
+        self.wall_s = 0.0  # training wall time, over resumes
         self.history: list[dict[str, float]] = []
         self.logger = make_logger(t.logger, self.run_dir)
         self._update_debt = 0.0
@@ -120,6 +122,7 @@ class SearchTrainer:
             "optimizer": self.optimizer.state_dict(),
             "steps": self.steps,
             "updates": self.updates,
+            "wall_s": self.wall_s,
             "history": self.history,
             "config": to_dict(self.config),
             "torch_rng": torch.get_rng_state(),
@@ -137,6 +140,7 @@ class SearchTrainer:
         self.egreedy.load_state_dict(state["egreedy"])
         self.optimizer.load_state_dict(state["optimizer"])
         self.steps, self.updates, self.history = state["steps"], state["updates"], state["history"]
+        self.wall_s = state.get("wall_s", 0.0)
         torch.set_rng_state(state["torch_rng"])
 
     def _learn(self, frames: int) -> float | None:
@@ -151,6 +155,8 @@ class SearchTrainer:
             if t.random_shift:
                 sample["mental_map"] = random_shift(sample["mental_map"], t.random_shift)
                 sample["next", "mental_map"] = random_shift(sample["next", "mental_map"], t.random_shift)
+            for key in ("mental_map", ("next", "mental_map")):
+                sample[key] = as_network_input(sample[key])
             loss = self.loss(sample)["loss"]
             self.optimizer.zero_grad()
             loss.backward()
@@ -161,10 +167,14 @@ class SearchTrainer:
             losses.append(loss.item())
         return float(np.mean(losses)) if losses else None
 
+    def _out_of_time(self) -> bool:
+        budget = self.config.train.time_budget_s
+        return budget > 0 and self.wall_s >= budget
+
     def train(self, progress: bool = True) -> Path:
         t = self.config.train
         remaining = t.total_steps - self.steps
-        if remaining <= 0:
+        if remaining <= 0 or self._out_of_time():
             return self.run_dir / "policy.pt"
         collector = make_collector(t, self.config.env, self.env, self.policy, remaining,
                                    first_seed=t.seed * 1000 + self.steps)
@@ -183,13 +193,14 @@ class SearchTrainer:
                 loss = self._learn(frames)
                 if collects_elsewhere(t):
                     collector.update_policy_weights_()
+                elapsed, start = time.time() - start, time.time()
+                self.wall_s += elapsed
                 record = {
                     "step": self.steps,
                     "epsilon": float(self.egreedy.eps),
                     **tracker.summary(),
-                    "steps_per_s": frames / max(1e-9, time.time() - start),
+                    "steps_per_s": frames / max(1e-9, elapsed),
                 }
-                start = time.time()
                 if loss is not None:
                     record["loss"] = loss
                 self.history.append(record)
@@ -203,6 +214,8 @@ class SearchTrainer:
                 if self.steps >= next_checkpoint:
                     self.save()
                     next_checkpoint += t.checkpoint_every
+                if self._out_of_time():
+                    break
         finally:
             collector.shutdown()
             bar.close()

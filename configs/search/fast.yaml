@@ -5,20 +5,23 @@
 # the view memory tells the policy where it has looked and glimpsed the target. Training draws
 # the targets it finds least more often (evaluation always draws uniformly). Two collector
 # workers; the learner on two threads (here 47 ms an update against 68 ms on one, measured
-# alone).
+# alone). Training ends at 160k steps or after an hour, whichever comes first.
 env:
   episode_steps: 50
   target_sampling: {mode: adaptive, smoothing: 0.05, floor: 0.2}
   mental_map: {history: 15, size: 64}
   view_memory: {enabled: true, heading_bins: 12}
-  # the paper's reward shape, scaled by 1/50 (score**5 in [0, 1], penalty -0.002): DQN learns
-  # far better with rewards of order one (Mnih et al. clipped theirs to [-1, 1])
-  reward: {scale: 1.0, penalty: -0.002}
+  # the paper's reward scaled by 1/50 (penalty -0.002): DQN learns far better with rewards of
+  # order one (Mnih et al. clipped theirs to [-1, 1]). score**2 instead of the paper's score**5:
+  # a small tool seen at 0.35 is worth 0.005 a step with the fifth power, too little to learn
+  # to approach it beside furniture at 0.9 (0.59); the square gives 0.12 against 0.81
+  reward: {scale: 1.0, power: 2.0, penalty: -0.002}
 qnet:
   conv: paper
   dueling: true
 train:
   total_steps: 160000
+  time_budget_s: 3600
   frames_per_batch: 100
   workers: 2
   replay_size: 100000

@@ -43,6 +43,22 @@ def test_short_run_learns_checkpoints_and_resumes(tmp_path):
     assert (tmp_path / "policy.pt").is_file()
 
 
+def test_time_budget_ends_the_run_and_counts_over_resumes(tmp_path):
+    config = load_search_config("search/fast", {**SHORT, "train.time_budget_s": 1e-3})
+    trainer = SearchTrainer(config, tmp_path)
+    trainer.train(progress=False)
+    assert trainer.steps == 50 and trainer.wall_s > 0  # the first batch spends the budget
+    spent = SearchTrainer(config, tmp_path)
+    spent.resume()
+    spent.train(progress=False)
+    assert spent.steps == 50 and spent.wall_s == trainer.wall_s
+
+    more = SearchTrainer(load_search_config("search/fast", {**SHORT, "train.time_budget_s": 3600}), tmp_path)
+    more.resume()
+    more.train(progress=False)
+    assert more.steps == 200 and more.wall_s > trainer.wall_s
+
+
 def test_view_memory_reaches_the_q_network_in_training(tmp_path):
     config = load_search_config("search/fast", {**SHORT, "env.view_memory.enabled": True,
                                                 "train.total_steps": 100})
