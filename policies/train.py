@@ -25,6 +25,7 @@ from .collectors import collects_elsewhere, make_collector
 from .config import SearchConfig
 from .qnet import as_network_input
 from .replay import COLLECTOR_TRAJ, FrameStackReplay
+from .report import training_hours
 
 
 def make_logger(kind: str, run_dir: Path):
@@ -105,7 +106,6 @@ class SearchTrainer:
                                        tuple(vector_keys(self.env)))
         self.steps = 0
         self.updates = 0
-        self.wall_s = 0.0  # training wall time, over resumes
         self.history: list[dict[str, float]] = []
         self.logger = make_logger(t.logger, self.run_dir)
         self._update_debt = 0.0
@@ -122,7 +122,6 @@ class SearchTrainer:
             "optimizer": self.optimizer.state_dict(),
             "steps": self.steps,
             "updates": self.updates,
-            "wall_s": self.wall_s,
             "history": self.history,
             "config": to_dict(self.config),
             "torch_rng": torch.get_rng_state(),
@@ -140,7 +139,6 @@ class SearchTrainer:
         self.egreedy.load_state_dict(state["egreedy"])
         self.optimizer.load_state_dict(state["optimizer"])
         self.steps, self.updates, self.history = state["steps"], state["updates"], state["history"]
-        self.wall_s = state.get("wall_s", 0.0)
         torch.set_rng_state(state["torch_rng"])
 
     def _learn(self, frames: int) -> float | None:
@@ -166,6 +164,12 @@ class SearchTrainer:
             self.updates += 1
             losses.append(loss.item())
         return float(np.mean(losses)) if losses else None
+
+    @property
+    def wall_s(self) -> float:
+        """Training wall time so far, over resumes: the history's batches, each its steps over
+        its rate."""
+        return training_hours(self.history) * 3600.0
 
     def _out_of_time(self) -> bool:
         budget = self.config.train.time_budget_s
@@ -194,7 +198,6 @@ class SearchTrainer:
                 if collects_elsewhere(t):
                     collector.update_policy_weights_()
                 elapsed, start = time.time() - start, time.time()
-                self.wall_s += elapsed
                 record = {
                     "step": self.steps,
                     "epsilon": float(self.egreedy.eps),
