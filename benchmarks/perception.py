@@ -219,10 +219,11 @@ def balanced_accuracy(records: list[tuple[str, bool, dict[str, bool]]], rng: np.
 
 def run(detectors: dict[str, Detector], scored: str, perception_config: PerceptionConfig, config: BenchConfig,
         detector_metrics: dict | None, out: Path = RESULTS_DIR / "perception.json",
-        progress: bool = True) -> dict:
+        progress: bool = True, settings: dict | None = None) -> dict:
     """Score `config.scenes` scenes with `detectors[scored]`, time every detector's pipeline on
     the same frames, and write JSON, markdown and a PNG chart beside `out`. `detector_metrics`
-    are those stored with the learned detector's weights (None without them)."""
+    are those stored with the learned detector's weights (None without them); `settings` (the
+    command's choices: config, thresholds) are written with the result."""
     import dataclasses
 
     from vigil.hal import load_robot_config, make_robot
@@ -277,6 +278,7 @@ def run(detectors: dict[str, Detector], scored: str, perception_config: Percepti
         "latency_ms_320x240": latency.get("learned", latency[scored]),
         "scenes": scenes,
         "seeds": [config.first_seed, config.first_seed + config.scenes - 1],
+        "settings": settings or {},
     }
     write_result(out.stem, result, out.parent)
     result = json.loads(out.read_text())
@@ -321,7 +323,8 @@ def table(result: dict) -> str:
 def markdown(result: dict) -> str:
     lines = ["# Predicate grounding (vigil bench perception)", "",
              f"{result['scenes']} scenes, detector `{result['detector']}`, commit `{result['commit']}`, "
-             f"{result['machine']['cpu']}, {result['machine']['cores']} cores.", "",
+             f"{result['machine']['cpu']}, {result['machine']['cores']} cores, settings "
+             f"{result.get('settings') or 'default'}.", "",
              "| Predicate | " + " | ".join(f"{LABELS[c]} (ours) | {LABELS[c]} (paper)" for c in COLUMNS)
              + " | cases |",
              "|---|" + "---:|" * (2 * len(COLUMNS) + 1)]

@@ -9,7 +9,7 @@ the small tools of L. Its backbone features also serve segmentation inside the b
 from __future__ import annotations
 
 from collections import OrderedDict
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -108,14 +108,18 @@ def to_tensor(rgb: np.ndarray) -> torch.Tensor:
 class LearnedDetector:
     """Detections from a trained checkpoint (see `vigil train-detector`)."""
 
-    def __init__(self, weights: str | Path = DEFAULT_WEIGHTS, feature_frames: int = 10) -> None:
+    def __init__(self, weights: str | Path = DEFAULT_WEIGHTS, feature_frames: int = 10,
+                 score_threshold: float | None = None) -> None:
         """`feature_frames`: how many of the last frames keep their backbone features for
-        segmentation (a perception batch: 10 in the paper)."""
+        segmentation (a perception batch: 10 in the paper). `score_threshold`: report detections
+        from this score on instead of the threshold stored with the weights."""
         path = Path(weights)
         if not path.is_file():
             raise FileNotFoundError(f"no detector weights at {path}: run `vigil train-detector` first")
         saved = torch.load(path, map_location="cpu", weights_only=False)
         self.config: DetectorModelConfig = saved["model_config"]
+        if score_threshold is not None:
+            self.config = replace(self.config, score_threshold=score_threshold)
         self.classes = self.config.classes
         self.metrics: dict = saved.get("metrics", {})
         torch.set_num_threads(self.config.threads)

@@ -68,6 +68,11 @@ def test_checkpoint_resumes_and_export_loads_as_a_detector(trained, tmp_path):
     assert all(isinstance(d, Detection) and d.label in detector.classes for d in found)
     features = detector.sample(frame, np.array([0, 120, 239]), np.array([0, 160, 319]))
     assert features.shape[0] == 3
+    assert all(d.score >= detector.config.score_threshold for d in found)
+    lower = LearnedDetector(path, score_threshold=0.0).detect(frame)
+    assert {(d.label, d.box) for d in found} <= {(d.label, d.box) for d in lower}
+    with pytest.raises(ConfigError, match="score_threshold"):
+        LearnedDetector(path, score_threshold=1.5)
     assert np.allclose(np.linalg.norm(features, axis=1), 1.0, atol=1e-3)
     stacked = Perception(detector).segmenter.source.sample(frame, np.array([5]), np.array([5]))
     assert stacked.shape == (1, 3 + features.shape[1])  # colour beside the backbone

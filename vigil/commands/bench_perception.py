@@ -18,6 +18,9 @@ def register(subparsers) -> None:
                         help="auto: the learned detector when its weights exist, else the simulator's")
     parser.add_argument("--weights", type=Path, default=None, help="learned detector weights")
     parser.add_argument("--config", default="perception/default", help="perception config or YAML path")
+    parser.add_argument("--score-threshold", type=float, default=None,
+                        help="learned detector: report detections from this score on (default: the "
+                             "threshold stored with its weights); pair with --config perception/learned")
     parser.add_argument("--out", type=Path, default=None,
                         help="JSON path (default benchmarks/results/perception.json)")
     parser.set_defaults(func=run)
@@ -38,11 +41,13 @@ def run(args: argparse.Namespace) -> int:
     detectors = {"sim": SimDetector()}
     metrics = None
     if weights.is_file():
-        detectors["learned"] = LearnedDetector(weights)
+        detectors["learned"] = LearnedDetector(weights, score_threshold=args.score_threshold)
         metrics = detectors["learned"].metrics
     scored = "sim" if args.detector == "sim" or "learned" not in detectors else "learned"
     config = perception.BenchConfig(scenes=args.scenes)
     kwargs = {"out": args.out} if args.out else {}
-    result = perception.run(detectors, scored, load_perception_config(args.config), config, metrics, **kwargs)
+    settings = {"config": args.config, "score_threshold": args.score_threshold}
+    result = perception.run(detectors, scored, load_perception_config(args.config), config, metrics,
+                            settings=settings, **kwargs)
     print(perception.table(result))
     return 0
