@@ -324,7 +324,7 @@ def markdown(result: dict) -> str:
     lines = ["# Predicate grounding (vigil bench perception)", "",
              f"{result['scenes']} scenes, detector `{result['detector']}`, commit `{result['commit']}`, "
              f"{result['machine']['cpu']}, {result['machine']['cores']} cores, settings "
-             f"{result.get('settings') or 'default'}.", "",
+             f"{result['settings'] or 'default'}.", "",
              "| Predicate | " + " | ".join(f"{LABELS[c]} (ours) | {LABELS[c]} (paper)" for c in COLUMNS)
              + " | cases |",
              "|---|" + "---:|" * (2 * len(COLUMNS) + 1)]

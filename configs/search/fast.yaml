@@ -5,7 +5,8 @@
 # the view memory tells the policy where it has looked and glimpsed the target. Training draws
 # the targets it finds least more often (evaluation always draws uniformly). Two collector
 # workers; the learner on two threads (here 47 ms an update against 68 ms on one, measured
-# alone, and 42 ms on two since the maps are converted once). Training ends at 160k steps or after an hour, whichever comes first.
+# alone, and 42 ms on two since the maps are converted once). Training ends at 160k steps or
+# after an hour, whichever comes first.
 env:
   episode_steps: 50
   target_sampling: {mode: adaptive, smoothing: 0.05, floor: 0.2}
