@@ -10,12 +10,12 @@ from pathlib import Path
 from typing import Any
 
 from vigil.checkpoint import load_checkpoint
-from vigil.config import from_dict, load_yaml, replace, resolve_config_path
+from vigil.config import ConfigError, from_dict, load_yaml, replace, resolve_config_path
 from vigil.envs.config import SearchEnvConfig
 from vigil.envs.scene import StaticScene
 from vigil.envs.visual_search import VisualSearchEnv
 from vigil.hal import Robot, load_robot_config, make_robot
-from vigil.perception.pipeline import Perception, load_perception_config
+from vigil.perception.pipeline import Perception, PerceptionConfig, load_perception_config
 from vigil.perception.sim_detector import SimDetector, SimDetectorConfig
 from vigil.policies.actor import trained_actor
 from vigil.policies.baselines import GreedyQSearcher, SweepSearcher
@@ -85,6 +85,17 @@ def search_service(robot: Robot, config: RunConfig,
                          retrace=config.search_retrace, guard=guard), env
 
 
+def monitor_perception_config(name: str) -> PerceptionConfig:
+    """The monitor's perception config; it runs the simulated detector (`RunConfig.detector`,
+    whose miss rate the faults set), so a config naming another is refused, not ignored."""
+    config = load_perception_config(name)
+    if config.detector.backend != "sim":
+        raise ConfigError(f"perception {name!r}: detector.backend {config.detector.backend!r}; the monitor "
+                          "runs the simulated detector (set by `detector` in the run config): use a "
+                          "perception config whose detector.backend is sim, e.g. perception/monitor")
+    return config
+
+
 def run_task(text: str, config: RunConfig, events_path: Path | None = None) -> RunRecord:
     """Parse `text`, lay the world out (simulation), run the monitor; the robot is left stopped."""
     task = parse_task(text)
@@ -99,7 +110,7 @@ def run_task(text: str, config: RunConfig, events_path: Path | None = None) -> R
     robot = make_robot(robot_config).connect()
     try:
         perception = Perception(SimDetector(replace(config.detector, {"seed": seed})),
-                                load_perception_config(config.perception))
+                                monitor_perception_config(config.perception))
         world = PerceivedWorld(robot, perception, config.world)
         skills = HalSkills(robot, world, config.skills)
         searcher, env = search_service(robot, config, skills)

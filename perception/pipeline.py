@@ -12,6 +12,7 @@ from vigil.config import from_dict, load_yaml, resolve_config_path
 from vigil.hal.types import Frame
 
 from .detection import Detection, Detector
+from .detector_config import DetectorConfig
 from .features import ColorFeatures, FeatureSource, FeatureStack
 from .localisation import LocalisationConfig, ObjectGeometry, localise, require_depth
 from .relations import RelationConfig, Relations, RelationScene, SceneObject, Viewpoint
@@ -24,6 +25,7 @@ BLAS = ThreadpoolController()
 
 @dataclass(frozen=True)
 class PerceptionConfig:
+    detector: DetectorConfig = field(default_factory=DetectorConfig)  # what `make_detector` builds
     segmentation: SegmentationConfig = field(default_factory=SegmentationConfig)
     temporal: TemporalConfig = field(default_factory=TemporalConfig)
     localisation: LocalisationConfig = field(default_factory=LocalisationConfig)

@@ -1,5 +1,7 @@
 # Perception pipeline: segmentation inside the box, the batch-of-10 rule, 3D localisation and
 # the thresholds of the predicates of L. Every value has a default in perception/pipeline.py.
+detector:
+  backend: sim        # sim | learned (the trained Faster R-CNN; see learned.yaml)
 segmentation:
   mode: full          # full | bb | gt_masks | no_depth
   clusters: 8

@@ -34,3 +34,10 @@ def test_unknown_tasks_and_objects_are_refused_clearly(tmp_path):
     with pytest.raises(SystemExit, match="valid objects: spray_bottle"):
         main(["run-task", "collect the teapot from the table and hand it to the person",
               "--out", str(tmp_path)])
+
+
+def test_a_perception_config_naming_the_learned_detector_is_refused_not_ignored(tmp_path, capsys):
+    config = tmp_path / "run.yaml"
+    config.write_text("perception: perception/learned\n")
+    assert main(["run-task", "--config", str(config), "--out", str(tmp_path)]) == 2
+    assert "the monitor runs the simulated detector" in capsys.readouterr().err

@@ -10,9 +10,11 @@ from vigil.config import ConfigError
 from vigil.hal.geometry import Pose
 from vigil.hal.types import Frame, Intrinsics
 from vigil.perception.detection import Detection
+from vigil.perception.detector_config import DetectorConfig, make_detector
 from vigil.perception.detector_training import DetectorTrainer, load_detector_config, split_by_layout
 from vigil.perception.learned_detector import DetectorModelConfig, LearnedDetector
-from vigil.perception.pipeline import Perception
+from vigil.perception.pipeline import Perception, load_perception_config
+from vigil.perception.sim_detector import SimDetector
 
 # a few renders and steps of the shipped recipe (configs/perception/detector.yaml)
 TINY = {"renders.layouts": 2, "renders.views_per_layout": 2, "holdout.layouts": 1,
@@ -73,6 +75,8 @@ def test_checkpoint_resumes_and_export_loads_as_a_detector(trained, tmp_path):
     assert {(d.label, d.box) for d in found} <= {(d.label, d.box) for d in lower}
     with pytest.raises(ConfigError, match="score_threshold"):
         LearnedDetector(path, score_threshold=1.5)
+    configured = make_detector(DetectorConfig(backend="learned", weights=str(path), score_threshold=0.0))
+    assert {(d.label, d.box) for d in configured.detect(frame)} == {(d.label, d.box) for d in lower}
     assert np.allclose(np.linalg.norm(features, axis=1), 1.0, atol=1e-3)
     stacked = Perception(detector).segmenter.source.sample(frame, np.array([5]), np.array([5]))
     assert stacked.shape == (1, 3 + features.shape[1])  # colour beside the backbone
@@ -93,6 +97,16 @@ def test_a_new_run_starts_from_exported_weights_of_the_same_model_only(trained, 
                             tmp_path / "other")
     with pytest.raises(ConfigError, match="another model config"):
         other.start_from(path)
+
+
+def test_the_learned_config_names_the_learned_detector_at_its_operating_point(tmp_path):
+    config = load_perception_config("perception/learned").detector
+    assert (config.backend, config.score_threshold) == ("learned", 0.05)
+    assert isinstance(make_detector(load_perception_config().detector), SimDetector)
+    with pytest.raises(ConfigError, match="no learned detector weights at .*none.pt"):
+        make_detector(config, tmp_path / "none.pt")
+    with pytest.raises(ConfigError, match="score_threshold"):
+        DetectorConfig(score_threshold=-0.1)
 
 
 def test_missing_weights_and_unknown_classes_are_clear_errors(tmp_path):

@@ -14,40 +14,40 @@ def register(subparsers) -> None:
     parser = bench_subparsers(subparsers).add_parser("perception", help="predicate grounding accuracy",
                                                      description=__doc__)
     parser.add_argument("--scenes", type=int, default=200, help="scenes (viewpoints) to score")
-    parser.add_argument("--detector", choices=("auto", "sim", "learned"), default="auto",
-                        help="auto: the learned detector when its weights exist, else the simulator's")
+    parser.add_argument("--detector", choices=("sim", "learned"), default=None,
+                        help="the detector scored (default: the config's detector.backend); both are timed "
+                             "when the learned detector's weights exist")
     parser.add_argument("--weights", type=Path, default=None, help="learned detector weights")
-    parser.add_argument("--config", default="perception/default", help="perception config or YAML path")
-    parser.add_argument("--score-threshold", type=float, default=None,
-                        help="learned detector: report detections from this score on (default: the "
-                             "threshold stored with its weights); pair with --config perception/learned")
+    parser.add_argument("--config", default="perception/default",
+                        help="perception config or YAML path; perception/learned runs the learned "
+                             "detector at its operating point")
     parser.add_argument("--out", type=Path, default=None,
                         help="JSON path (default benchmarks/results/perception.json)")
     parser.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
+    from dataclasses import replace
+
     from vigil.benchmarks import perception
     from vigil.config import ConfigError
-    from vigil.perception.learned_detector import DEFAULT_WEIGHTS, LearnedDetector
+    from vigil.perception.detector_config import make_detector
+    from vigil.perception.learned_detector import DEFAULT_WEIGHTS
     from vigil.perception.pipeline import load_perception_config
-    from vigil.perception.sim_detector import SimDetector
 
     if args.scenes < 1:
         raise ConfigError(f"--scenes: {args.scenes} must be >= 1")
-    weights = args.weights or DEFAULT_WEIGHTS
-    if args.detector == "learned" and not weights.is_file():
-        raise ConfigError(f"--detector learned: no weights at {weights}; run `vigil train-detector` first")
-    detectors = {"sim": SimDetector()}
-    metrics = None
-    if weights.is_file():
-        detectors["learned"] = LearnedDetector(weights, score_threshold=args.score_threshold)
-        metrics = detectors["learned"].metrics
-    scored = "sim" if args.detector == "sim" or "learned" not in detectors else "learned"
-    config = perception.BenchConfig(scenes=args.scenes)
+    config = load_perception_config(args.config)
+    scored = args.detector or config.detector.backend
+    weights = Path(args.weights or config.detector.weights or DEFAULT_WEIGHTS)
+    detectors = {"sim": make_detector(replace(config.detector, backend="sim"))}
+    if scored == "learned" or weights.is_file():
+        detectors["learned"] = make_detector(replace(config.detector, backend="learned"), weights)
+    learned = detectors.get("learned")
+    settings = {"config": args.config, "detector": scored,
+                "score_threshold": learned.config.score_threshold if scored == "learned" else None}
     kwargs = {"out": args.out} if args.out else {}
-    settings = {"config": args.config, "score_threshold": args.score_threshold}
-    result = perception.run(detectors, scored, load_perception_config(args.config), config, metrics,
-                            settings=settings, **kwargs)
+    result = perception.run(detectors, scored, config, perception.BenchConfig(scenes=args.scenes),
+                            learned.metrics if learned else None, settings=settings, **kwargs)
     print(perception.table(result))
     return 0
