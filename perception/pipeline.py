@@ -11,6 +11,7 @@ from threadpoolctl import ThreadpoolController
 from vigil.config import from_dict, load_yaml, resolve_config_path
 from vigil.hal.types import Frame
 
+from .aliases import AliasConfig, same_objects
 from .detection import Detection, Detector
 from .detector_config import DetectorConfig
 from .features import ColorFeatures, FeatureSource, FeatureStack
@@ -27,6 +28,7 @@ BLAS = ThreadpoolController()
 class PerceptionConfig:
     detector: DetectorConfig = field(default_factory=DetectorConfig)  # what `make_detector` builds
     segmentation: SegmentationConfig = field(default_factory=SegmentationConfig)
+    aliases: AliasConfig = field(default_factory=AliasConfig)
     temporal: TemporalConfig = field(default_factory=TemporalConfig)
     localisation: LocalisationConfig = field(default_factory=LocalisationConfig)
     relations: RelationConfig = field(default_factory=RelationConfig)
@@ -109,7 +111,9 @@ class Perception:
     def relate(self, objects: list[PerceivedObject], camera: Frame,
                gripper: np.ndarray | None) -> PerceivedScene:
         """Relations between located objects, seen from `camera`'s pose."""
-        named = {o.name: SceneObject(o.name, o.label, o.geometry, o.confidence) for o in objects}
+        aliases = same_objects(objects, camera, self.config.relations.movables, self.config.aliases)
+        named = {o.name: SceneObject(o.name, o.label, o.geometry, o.confidence,
+                                     aliases.get(o.name, frozenset())) for o in objects}
         scene = RelationScene(named, Viewpoint.from_camera(camera.pose), gripper)
         return PerceivedScene(objects, scene, perceived_state(scene, self.relations))
 

@@ -66,6 +66,9 @@ class SceneObject:
     label: str
     geometry: ObjectGeometry
     confidence: float = 1.0
+    # other objects of the scene that are this one seen again under another label (a detector's
+    # second hypothesis for it): they do not count as its neighbours
+    same_as: frozenset[str] = frozenset()
 
 
 @dataclass(frozen=True)
@@ -240,7 +243,8 @@ class Relations:
         band = x.geometry.low[2] + c.free_band * x.geometry.size[2]
         return (x.label in c.movables and not self._holding(x, scene)
                 and all(gap(grasped, o.geometry) >= c.free_clearance for o in scene.objects.values()
-                        if o.name != x.name and o.label in c.movables and o.geometry.high[2] > band))
+                        if o.name != x.name and o.name not in x.same_as and o.label in c.movables
+                        and o.geometry.high[2] > band))
 
     def _clear(self, y: SceneObject, scene: RelationScene) -> bool:
         movables = [x for x in scene.objects.values() if x.name != y.name and x.label in self.config.movables]

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -57,6 +59,11 @@ CASES = [  # predicate, args, scene, expected
     # 2 cm apart: the lying hammer stays below where the hand closes on the bottle, not the other way
     ("Free", ("spray_bottle_0",), scene(TABLE, HAMMER, BOTTLE_BY_HAMMER_MIDDLE), True),
     ("Free", ("hammer_0",), scene(TABLE, HAMMER, BOTTLE_BY_HAMMER_MIDDLE), False),
+    # the hammer seen again as a brush: a second hypothesis for it, not a neighbour
+    ("Free", ("hammer_0",), scene(TABLE, dataclasses.replace(HAMMER, same_as=frozenset({"brush_1"})),
+                                  dataclasses.replace(HAMMER, name="brush_1", label="brush")), True),
+    ("Free", ("hammer_0",), scene(TABLE, HAMMER, dataclasses.replace(HAMMER, name="brush_1", label="brush")),
+     False),
     ("Holding", ("brush_0",), ALL, True),
     ("Holding", ("cup_0",), ALL, False),
     ("Inside", ("spanner_0", "toolbox_0"), ALL, True),
