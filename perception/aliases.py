@@ -14,6 +14,8 @@ import numpy as np
 from vigil.config import check
 from vigil.hal.types import Frame
 
+from .detection import box_area, box_intersection
+
 if TYPE_CHECKING:
     from .pipeline import PerceivedObject
 
@@ -50,10 +52,8 @@ def same_objects(objects: list[PerceivedObject], frame: Frame, movables: tuple[s
 
 def _smaller_inside(a: tuple[int, int, int, int], b: tuple[int, int, int, int]) -> float:
     """Fraction of the smaller box's area inside the other."""
-    width = min(a[2], b[2]) - max(a[0], b[0])
-    height = min(a[3], b[3]) - max(a[1], b[1])
-    smaller = min((a[2] - a[0]) * (a[3] - a[1]), (b[2] - b[0]) * (b[3] - b[1]))
-    return max(0, width) * max(0, height) / smaller if smaller > 0 else 0.0
+    smaller = min(box_area(a), box_area(b))
+    return box_intersection(a, b) / smaller if smaller > 0 else 0.0
 
 
 def _median_depth(frame: Frame, box: tuple[int, int, int, int]) -> float | None:

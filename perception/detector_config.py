@@ -25,15 +25,21 @@ class DetectorConfig:
               f"score_threshold: {self.score_threshold} not in [0, 1]")
 
 
-def make_detector(config: DetectorConfig, weights: str | Path | None = None) -> Detector:
-    """The configured detector; `weights` replaces the configured checkpoint of a learned one."""
+def learned_weights(config: DetectorConfig) -> Path:
+    """The learned detector's checkpoint: the configured one, else the shipped weights."""
+    from .learned_detector import DEFAULT_WEIGHTS
+
+    return Path(config.weights) if config.weights else DEFAULT_WEIGHTS
+
+
+def make_detector(config: DetectorConfig) -> Detector:
+    """The configured detector."""
     if config.backend == "sim":
         return SimDetector(config.sim)
-    from .learned_detector import DEFAULT_WEIGHTS, LearnedDetector
+    from .learned_detector import LearnedDetector
 
-    path = Path(weights or config.weights or DEFAULT_WEIGHTS)
+    path = learned_weights(config)
     if not path.is_file():
         raise ConfigError(f"detector: no learned detector weights at {path}; "
                           "run `vigil train-detector` first")
     return LearnedDetector(path, score_threshold=config.score_threshold)
-

@@ -18,7 +18,7 @@ import numpy as np
 from vigil.config import check
 from vigil.hal.types import Frame
 
-from .detection import Detection
+from .detection import Detection, box_area
 from .features import FeatureSource
 from .sim_detector import object_masks
 
@@ -108,9 +108,9 @@ class BoxSegmenter:
     def _claimed(self, detection: Detection, context: list[Detection], shape: tuple[int, int]) -> np.ndarray:
         """Pixels of the boxes of other, much smaller detections."""
         claimed = np.zeros(shape, dtype=bool)
-        area = _area(detection.box)
+        area = box_area(detection.box)
         for other in context:
-            if other is not detection and _area(other.box) < self.config.claim_ratio * area:
+            if other is not detection and box_area(other.box) < self.config.claim_ratio * area:
                 claimed |= box_mask(other.box, shape)
         return claimed
 
@@ -238,10 +238,6 @@ def _depth_edges(depth: np.ndarray, absolute: float, relative: float) -> np.ndar
     edges[:, 1:] |= horizontal
     edges[:, :-1] |= horizontal
     return edges
-
-
-def _area(box: tuple[int, int, int, int]) -> int:
-    return max(0, box[2] - box[0]) * max(0, box[3] - box[1])
 
 
 def _squared_distances(a: np.ndarray, b: np.ndarray) -> np.ndarray:

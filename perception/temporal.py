@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 
 from vigil.config import check
 
-from .detection import Detection
+from .detection import Detection, box_area, box_intersection
 
 
 @dataclass(frozen=True)
@@ -50,12 +50,8 @@ def vote(observations: list[Detection], batch: int) -> tuple[str, float]:
 
 
 def box_iou(a: tuple[int, int, int, int], b: tuple[int, int, int, int]) -> float:
-    width = min(a[2], b[2]) - max(a[0], b[0])
-    height = min(a[3], b[3]) - max(a[1], b[1])
-    if width <= 0 or height <= 0:
-        return 0.0
-    inter = width * height
-    return inter / ((a[2] - a[0]) * (a[3] - a[1]) + (b[2] - b[0]) * (b[3] - b[1]) - inter)
+    inter = box_intersection(a, b)
+    return inter / (box_area(a) + box_area(b) - inter) if inter else 0.0
 
 
 def track(batch: list[list[Detection]], config: TemporalConfig) -> list[Track]:

@@ -3,6 +3,8 @@ and the detector interface on a rendered frame."""
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -104,7 +106,7 @@ def test_the_learned_config_names_the_learned_detector_at_its_operating_point(tm
     assert (config.backend, config.score_threshold) == ("learned", 0.05)
     assert isinstance(make_detector(load_perception_config().detector), SimDetector)
     with pytest.raises(ConfigError, match="no learned detector weights at .*none.pt"):
-        make_detector(config, tmp_path / "none.pt")
+        make_detector(dataclasses.replace(config, weights=str(tmp_path / "none.pt")))
     with pytest.raises(ConfigError, match="score_threshold"):
         DetectorConfig(score_threshold=-0.1)
 

@@ -31,18 +31,18 @@ def run(args: argparse.Namespace) -> int:
 
     from vigil.benchmarks import perception
     from vigil.config import ConfigError
-    from vigil.perception.detector_config import make_detector
-    from vigil.perception.learned_detector import DEFAULT_WEIGHTS
+    from vigil.perception.detector_config import learned_weights, make_detector
     from vigil.perception.pipeline import load_perception_config
 
     if args.scenes < 1:
         raise ConfigError(f"--scenes: {args.scenes} must be >= 1")
     config = load_perception_config(args.config)
     scored = args.detector or config.detector.backend
-    weights = Path(args.weights or config.detector.weights or DEFAULT_WEIGHTS)
+    learned_config = replace(config.detector, backend="learned",
+                             weights=str(args.weights) if args.weights else config.detector.weights)
     detectors = {"sim": make_detector(replace(config.detector, backend="sim"))}
-    if scored == "learned" or weights.is_file():
-        detectors["learned"] = make_detector(replace(config.detector, backend="learned"), weights)
+    if scored == "learned" or learned_weights(learned_config).is_file():
+        detectors["learned"] = make_detector(learned_config)
     learned = detectors.get("learned")
     settings = {"config": args.config, "detector": scored,
                 "score_threshold": learned.config.score_threshold if scored == "learned" else None}
