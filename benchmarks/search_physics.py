@@ -57,7 +57,7 @@ def run(args: argparse.Namespace) -> int:
     from vigil.envs.factory import make_search_env
     from vigil.hal import load_robot_config
     from vigil.policies.actor import trained_actor
-    from vigil.policies.baselines import GreedyQSearcher
+    from vigil.policies.baselines import QSearcher
     from vigil.policies.config import DEFAULT_POLICY, SearchConfig
     from vigil.policies.evaluate import evaluate
 
@@ -68,7 +68,7 @@ def run(args: argparse.Namespace) -> int:
     for hz in dict.fromkeys((BASELINE_HZ, rate)):
         env = make_search_env(config, seed=0, robot_overrides={"sim.physics_hz": hz})
         motion = action_motion(env, args.actions)
-        found = evaluate(env, [GreedyQSearcher(trained_actor(env, state))], args.steps)["trained"].summary()
+        found = evaluate(env, [QSearcher(trained_actor(env, state))], args.steps)["trained"].summary()
         env.robot.close()
         rows[f"{hz:g}"] = {"policy": found, "actions": motion}
     result = {"rates_hz": rows, "baseline_hz": BASELINE_HZ, "search_robot_hz": rate,

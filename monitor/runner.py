@@ -18,7 +18,7 @@ from vigil.hal import Robot, load_robot_config, make_robot
 from vigil.perception.pipeline import Perception, PerceptionConfig, load_perception_config
 from vigil.perception.sim_detector import SimDetector, SimDetectorConfig
 from vigil.policies.actor import trained_actor
-from vigil.policies.baselines import GreedyQSearcher, SweepSearcher
+from vigil.policies.baselines import QSearcher, SweepSearcher
 from vigil.policies.config import DEFAULT_POLICY, SearchConfig
 from vigil.policies.searcher import SearchService
 
@@ -81,7 +81,7 @@ def search_service(robot: Robot, config: RunConfig,
     guard = SearchGuard(skills.navigator, skills.obstacles, env_config.steps,
                         config.search_clearance) if skills else None
     sweep = [SweepSearcher(config.sweep_tilts_deg)] if config.search_fallback else []
-    return SearchService(env, [GreedyQSearcher(trained_actor(env, state)), *sweep], config.search_steps,
+    return SearchService(env, [QSearcher(trained_actor(env, state)), *sweep], config.search_steps,
                          retrace=config.search_retrace, guard=guard), env
 
 

@@ -102,19 +102,33 @@ class OracleSearcher(Searcher):
         return SearchAction.MOVE_BACKWARD
 
 
-class GreedyQSearcher(Searcher):
-    """The trained policy, acting greedily on its Q-values."""
+class QSearcher(Searcher):
+    """The trained policy: the action of highest Q-value, or with probability `epsilon` a
+    random one (DQN's evaluation protocol, Mnih et al. 2015, with 0.05: a rare random action
+    breaks the loops a purely greedy policy can fall into, such as turning left and right in
+    turn). Seeded by each episode's seed."""
 
     name = "trained"
 
-    def __init__(self, actor) -> None:
-        self.actor = actor
+    def __init__(self, actor, epsilon: float = 0.0) -> None:
+        if not 0.0 <= epsilon <= 1.0:
+            raise ValueError(f"epsilon: {epsilon} is outside [0, 1]")
+        self.actor, self.epsilon = actor, epsilon
+        self._rng = np.random.default_rng(0)
+
+    def reset(self, env, seed) -> None:
+        self._rng = np.random.default_rng(seed)
 
     def act(self, env, observation) -> SearchAction:
         return self.ranked(env, observation)[0]
 
     @torch.no_grad()
     def ranked(self, env, observation) -> list[SearchAction]:
-        """Every action, by Q-value, highest first."""
+        """Every action, by Q-value, highest first; with probability `epsilon` a random action
+        goes first."""
         out = self.actor(observation.select(*self.actor.in_keys).unsqueeze(0))
-        return [SearchAction(int(a)) for a in out["action_value"].reshape(-1).argsort(descending=True)]
+        order = [SearchAction(int(a)) for a in out["action_value"].reshape(-1).argsort(descending=True)]
+        if self.epsilon > 0.0 and self._rng.random() < self.epsilon:
+            pick = order.pop(int(self._rng.integers(len(order))))
+            order.insert(0, pick)
+        return order

@@ -4,11 +4,14 @@ the success per target class."""
 from __future__ import annotations
 
 import pytest
+import torch
+from tensordict import TensorDict
 
 from vigil.config import from_dict
+from vigil.envs.actions import SearchAction
 from vigil.envs.config import SearchEnvConfig
 from vigil.envs.factory import make_search_env
-from vigil.policies.baselines import OracleSearcher, RandomSearcher
+from vigil.policies.baselines import OracleSearcher, QSearcher, RandomSearcher
 from vigil.policies.evaluate import evaluate
 from vigil.policies.report import target_table, training_hours
 
@@ -38,3 +41,32 @@ def test_training_hours_add_each_batch_steps_over_its_rate_whatever_the_batch_si
                {"step": 700, "steps_per_s": 40.0}]
     assert training_hours(history) == pytest.approx((2.0 + 2.0 + 10.0) / 3600.0)
     assert training_hours([]) == 0.0
+
+
+class _FixedQ:
+    """An actor whose Q-values are always 0, 1, ..., 7 (LOOK_UP worst, TURN_RIGHT best)."""
+
+    in_keys = ["target"]
+
+    def __call__(self, observation):
+        return TensorDict({"action_value": torch.arange(8.0).unsqueeze(0)}, batch_size=[1])
+
+
+def _first_actions(searcher: QSearcher, seed: int, n: int = 200) -> list[SearchAction]:
+    searcher.reset(None, seed)
+    observation = TensorDict({"target": torch.zeros(3)}, batch_size=[])
+    return [searcher.act(None, observation) for _ in range(n)]
+
+
+def test_q_searcher_is_greedy_at_epsilon_zero_and_random_at_the_rate_it_is_given_by_seed():
+    assert set(_first_actions(QSearcher(_FixedQ()), seed=3)) == {SearchAction.TURN_RIGHT}
+    searcher = QSearcher(_FixedQ(), epsilon=0.25)
+    actions = _first_actions(searcher, seed=3)
+    random_share = sum(a is not SearchAction.TURN_RIGHT for a in actions) / len(actions)
+    assert 0.1 < random_share < 0.3  # 0.25 * 7/8 expected
+    assert _first_actions(searcher, seed=3) == actions
+    assert _first_actions(searcher, seed=4) != actions
+    ranked = searcher.ranked(None, TensorDict({"target": torch.zeros(3)}, batch_size=[]))
+    assert sorted(ranked) == list(SearchAction)
+    with pytest.raises(ValueError, match="epsilon"):
+        QSearcher(_FixedQ(), epsilon=1.5)

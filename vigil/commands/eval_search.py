@@ -33,6 +33,12 @@ def register(subparsers) -> None:
         default=None,
         help="checkpoint.pt of the training run, for the learning curve",
     )
+    parser.add_argument(
+        "--epsilon",
+        type=float,
+        default=0.05,
+        help="the trained policy's chance of a random action (DQN's evaluation protocol; 0: greedy)",
+    )
     add_set_argument(parser)
     parser.set_defaults(func=run)
 
@@ -45,7 +51,7 @@ def run(args: argparse.Namespace) -> int:
     from vigil.config import from_dict, replace
     from vigil.envs.factory import make_search_env
     from vigil.policies.actor import trained_actor
-    from vigil.policies.baselines import GreedyQSearcher, OracleSearcher, RandomSearcher, SweepSearcher
+    from vigil.policies.baselines import OracleSearcher, QSearcher, RandomSearcher, SweepSearcher
     from vigil.policies.config import SearchConfig
     from vigil.policies.evaluate import evaluate
     from vigil.policies.report import (
@@ -56,6 +62,8 @@ def run(args: argparse.Namespace) -> int:
         training_hours,
     )
 
+    if not 0.0 <= args.epsilon <= 1.0:
+        raise SystemExit(f"eval-search: --epsilon {args.epsilon} is outside [0, 1]")
     names = [n.strip() for n in args.searchers.split(",") if n.strip()]
     known = {"oracle": OracleSearcher, "random": RandomSearcher, "sweep": SweepSearcher, "trained": None}
     unknown = sorted(set(names) - set(known))
@@ -71,7 +79,7 @@ def run(args: argparse.Namespace) -> int:
     searchers = []
     for name in names:
         if name == "trained":
-            searchers.append(GreedyQSearcher(trained_actor(env, state)))
+            searchers.append(QSearcher(trained_actor(env, state), args.epsilon))
         else:
             searchers.append(known[name]())
     start = time.time()
@@ -79,7 +87,12 @@ def run(args: argparse.Namespace) -> int:
     wall = time.time() - start
     summaries = {name: result.summary() for name, result in results.items()}
     args.out.mkdir(parents=True, exist_ok=True)
-    markdown = table(summaries) + "\n\nSuccess per target class (episodes):\n\n" + target_table(summaries)
+    markdown = "\n\n".join([
+        table(summaries),
+        f"The trained policy takes a random action with probability {args.epsilon}.",
+        "Success per target class (episodes):",
+        target_table(summaries),
+    ])
     (args.out / "visual_search.md").write_text(markdown + "\n")
     plot_success_curves(results, args.out / "visual_search_success.png")
     train_state = load_checkpoint(args.train_log) if args.train_log else state
@@ -97,6 +110,7 @@ def run(args: argparse.Namespace) -> int:
             "env_steps_per_s": total_eval_steps / wall,
             "config": config.env.robot_config,
             "policy": str(args.policy or "shipped policy"),
+            "trained_epsilon": args.epsilon,
         },
         args.out,
     )
