@@ -61,6 +61,20 @@ class PerceivedScene:
     state: PerceivedState
 
 
+def box_lateral(seen: PerceivedObject, camera: Frame, view: Viewpoint) -> tuple[float, float] | None:
+    """The lateral interval (m) the object's detection box spans from `view` at the median
+    depth of its mask; None without depth under the mask."""
+    depth = camera.depth[seen.mask & (camera.depth > 0)]
+    if depth.size == 0:
+        return None
+    x0, y0, x1, y1 = seen.detection.box
+    z = np.full(2, float(np.median(depth)))
+    sides = camera.intrinsics.unproject(np.array([x0, x1], dtype=np.float64),
+                                        np.full(2, (y0 + y1) / 2.0), z)
+    lateral = sorted(view.lateral(p) for p in camera.pose.apply(sides))
+    return lateral[0], lateral[1]
+
+
 class Perception:
     """Runs the pipeline with `detector`; segmentation uses colour and, when the detector has a
     backbone (a `sample(frame, rows, cols)` method), its features too."""
@@ -112,9 +126,11 @@ class Perception:
                gripper: np.ndarray | None) -> PerceivedScene:
         """Relations between located objects, seen from `camera`'s pose."""
         aliases = same_objects(objects, camera, self.config.relations.movables, self.config.aliases)
+        view = Viewpoint.from_camera(camera.pose)
         named = {o.name: SceneObject(o.name, o.label, o.geometry, o.confidence,
-                                     aliases.get(o.name, frozenset())) for o in objects}
-        scene = RelationScene(named, Viewpoint.from_camera(camera.pose), gripper)
+                                     aliases.get(o.name, frozenset()),
+                                     box_lateral(o, camera, view)) for o in objects}
+        scene = RelationScene(named, view, gripper)
         return PerceivedScene(objects, scene, perceived_state(scene, self.relations))
 
     def perceive(self, frames: list[Frame], gripper: np.ndarray | None = None) -> PerceivedScene:

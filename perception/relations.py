@@ -69,6 +69,10 @@ class SceneObject:
     # other objects of the scene that are this one seen again under another label (a detector's
     # second hypothesis for it): they do not count as its neighbours
     same_as: frozenset[str] = frozenset()
+    # the lateral interval (m, from the viewpoint) its detection box spans at its depth: what
+    # the object covers across the view, the parts hidden behind a nearer object included
+    # (None: from the geometry alone)
+    box_lateral: tuple[float, float] | None = None
 
 
 @dataclass(frozen=True)
@@ -121,6 +125,14 @@ class RelationScene:
 
 
 # -- geometry helpers -----------------------------------------------------------------------------
+def _across(x: SceneObject, view: Viewpoint) -> tuple[float, float]:
+    """The lateral interval x covers from `view`: its extent's, widened to its box's span."""
+    low, high = view.lateral_interval(x.geometry)
+    if x.box_lateral is None:
+        return low, high
+    return min(low, x.box_lateral[0]), max(high, x.box_lateral[1])
+
+
 def gap(a: ObjectGeometry, b: ObjectGeometry) -> float:
     """Euclidean distance between two axis-aligned extents (0 when they touch or overlap)."""
     separation = np.maximum(0.0, np.maximum(a.low - b.high, b.low - a.high))
@@ -216,7 +228,7 @@ class Relations:
         c = self.config
         if view.depth_interval(x.geometry)[1] > view.depth_interval(y.geometry)[0] + c.front_margin:
             return False
-        (xl, xh), (yl, yh) = view.lateral_interval(x.geometry), view.lateral_interval(y.geometry)
+        (xl, xh), (yl, yh) = _across(x, view), _across(y, view)
         overlap = min(xh, yh) - max(xl, yl)
         return overlap >= c.overlap_fraction * max(1e-3, min(xh - xl, yh - yl))
 

@@ -9,7 +9,8 @@ from vigil.hal import load_robot_config, make_robot
 from vigil.hal.sim.ground_truth import ground_truth
 from vigil.hal.sim.robot_model import HEAD_JOINTS
 from vigil.hal.sim.staging import approach_pose, look_at
-from vigil.perception.pipeline import Perception, load_perception_config
+from vigil.perception.pipeline import Perception, box_lateral, load_perception_config
+from vigil.perception.relations import Viewpoint
 from vigil.perception.sim_detector import SimDetector
 
 
@@ -57,3 +58,15 @@ def test_a_frame_without_depth_is_refused(frames):
     flat = dataclasses.replace(batch[0], depth=np.zeros_like(batch[0].depth))
     with pytest.raises(ValueError, match="no valid depth"):
         Perception(SimDetector()).perceive([flat])
+
+
+def test_the_box_spans_across_the_view_what_its_object_covers(frames):
+    batch, _ = frames
+    perception = Perception(SimDetector(), load_perception_config())
+    cup = next(o for o in perception.locate(batch, perception.detect(batch)) if o.label == "cup")
+    view = Viewpoint.from_camera(batch[-1].pose)
+    low, high = box_lateral(cup, batch[-1], view)
+    x0, _, x1, _ = cup.detection.box
+    depth = float(np.median(batch[-1].depth[cup.mask & (batch[-1].depth > 0)]))
+    assert high - low == pytest.approx((x1 - x0) * depth / batch[-1].intrinsics.fx, rel=0.02)
+    assert low <= view.lateral(cup.geometry.middle) <= high

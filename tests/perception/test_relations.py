@@ -139,3 +139,14 @@ def test_left_and_right_use_the_middle_of_the_extent_not_the_mean_point():
     table = SceneObject("table_0", "table", seen)
     cup = box("cup_0", "cup", (2.0, -0.4, 0.75), (2.05, -0.35, 0.85))
     assert Relations().holds("Right", ("cup_0", "table_0"), scene(table, cup))
+
+
+def test_in_front_counts_what_a_nearer_object_hides_of_the_one_behind_by_its_box():
+    # the held brush hides the table's middle: the table's points lie only to the brush's left
+    seen_part = box("table_0", "table", (1.7, 0.1, 0.0), (2.3, 0.6, 0.75))
+    relations = Relations()
+    assert not relations.holds("InFront", ("brush_0", "table_0"), scene(seen_part, HELD))
+    whole_box = dataclasses.replace(seen_part, box_lateral=(-0.6, 0.6))
+    assert relations.holds("InFront", ("brush_0", "table_0"), scene(whole_box, HELD))
+    aside = dataclasses.replace(seen_part, box_lateral=(0.1, 0.6))
+    assert not relations.holds("InFront", ("brush_0", "table_0"), scene(aside, HELD))
