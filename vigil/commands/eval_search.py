@@ -36,8 +36,8 @@ def register(subparsers) -> None:
     parser.add_argument(
         "--epsilon",
         type=float,
-        default=0.05,
-        help="the trained policy's chance of a random action (DQN's evaluation protocol; 0: greedy)",
+        default=0.0,
+        help="the trained policy's chance of a random action (0: greedy; DQN papers evaluate at 0.05)",
     )
     add_set_argument(parser)
     parser.set_defaults(func=run)
@@ -89,7 +89,8 @@ def run(args: argparse.Namespace) -> int:
     args.out.mkdir(parents=True, exist_ok=True)
     markdown = "\n\n".join([
         table(summaries),
-        f"The trained policy takes a random action with probability {args.epsilon}.",
+        (f"The trained policy takes a random action with probability {args.epsilon}." if args.epsilon
+         else "The trained policy acts greedily."),
         "Success per target class (episodes):",
         target_table(summaries),
     ])
