@@ -45,6 +45,9 @@ class RelationConfig:
     side_margin: float = 0.1  # m across the view between the extents' midpoints for Left/Right
     holding_distance: float = 0.1  # m between an object's extent and the grasp point for Holding
     found_confidence: float = 0.3  # batch confidence for Found
+    # batch confidence from which a neighbour keeps an object from being Free: weaker ones are
+    # likelier a second, stray box than a second object
+    blocker_confidence: float = 0.0
     movables: tuple[str, ...] = ("cup", "spray_bottle", "hammer", "screwdriver", "spanner", "brush")
     surfaces: tuple[str, ...] = ("table", "shelf", "chair")
     containers: tuple[str, ...] = ("toolbox",)
@@ -57,7 +60,9 @@ class RelationConfig:
             check(0.0 <= value <= 5.0, f"{name}: {value} m is outside [0, 5]")
         check(0.0 <= self.free_band <= 1.0, f"free_band: {self.free_band} not in [0, 1]")
         check(0.0 < self.overlap_fraction <= 1.0, f"overlap_fraction: {self.overlap_fraction} not in (0, 1]")
-        check(0.0 <= self.found_confidence <= 1.0, f"found_confidence: {self.found_confidence} not in [0, 1]")
+        for name in ("found_confidence", "blocker_confidence"):
+            value = getattr(self, name)
+            check(0.0 <= value <= 1.0, f"{name}: {value} not in [0, 1]")
 
 
 @dataclass(frozen=True)
@@ -256,7 +261,7 @@ class Relations:
         return (x.label in c.movables and not self._holding(x, scene)
                 and all(gap(grasped, o.geometry) >= c.free_clearance for o in scene.objects.values()
                         if o.name != x.name and o.name not in x.same_as and o.label in c.movables
-                        and o.geometry.high[2] > band))
+                        and o.confidence >= c.blocker_confidence and o.geometry.high[2] > band))
 
     def _clear(self, y: SceneObject, scene: RelationScene) -> bool:
         movables = [x for x in scene.objects.values() if x.name != y.name and x.label in self.config.movables]

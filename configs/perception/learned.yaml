@@ -10,3 +10,6 @@ temporal:
   min_confidence: 0.05  # batch confidence from which a track is kept
 relations:
   found_confidence: 0.2
+  # a neighbour too weak to be Found does not keep an object from being Free: most are a stray
+  # second box of the tool itself (tuning scenes: Free 76% -> 80%, Full 87.1% -> 87.4%)
+  blocker_confidence: 0.2

@@ -150,3 +150,14 @@ def test_in_front_counts_what_a_nearer_object_hides_of_the_one_behind_by_its_box
     assert relations.holds("InFront", ("brush_0", "table_0"), scene(whole_box, HELD))
     aside = dataclasses.replace(seen_part, box_lateral=(0.1, 0.6))
     assert not relations.holds("InFront", ("brush_0", "table_0"), scene(aside, HELD))
+
+
+def test_a_neighbour_too_weak_to_be_found_does_not_block_free_when_configured():
+    weak_bottle = dataclasses.replace(BOTTLE_BY_CUP, confidence=0.1)
+    where = scene(TABLE, CUP, weak_bottle)
+    lenient = Relations(RelationConfig(blocker_confidence=0.2))
+    assert not Relations().holds("Free", ("cup_0",), where)
+    assert lenient.holds("Free", ("cup_0",), where)
+    assert not lenient.holds("Free", ("cup_0",), scene(TABLE, CUP, BOTTLE_BY_CUP))
+    with pytest.raises(ValueError, match="blocker_confidence"):
+        RelationConfig(blocker_confidence=1.5)
