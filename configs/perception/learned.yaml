@@ -1,7 +1,8 @@
 # Perception with the learned detector, at the operating point chosen on 200 tuning scenes
 # (seeds 30000-30199, neither the benchmark's nor the detector's): detections reported from a
-# score of 0.05, tracks kept from a batch confidence of 0.05 and Found from 0.2 (Full there:
-# 84% against 78% at the defaults' 0.3 / 0.15 / 0.3, 82% at 0.1 / 0.1 / 0.2).
+# score of 0.05, tracks kept from a batch confidence of 0.05 and Found from 0.2 (Full there,
+# when chosen: 84% against 78% at the defaults' 0.3 / 0.15 / 0.3, 82% at 0.1 / 0.1 / 0.2;
+# 87.4% now).
 # Every other value is the default of perception/pipeline.py, as in default.yaml.
 detector:
   backend: learned
