@@ -7,6 +7,7 @@ import numpy as np
 import torch
 from tensordict import TensorDict
 
+from vigil.config import check
 from vigil.envs.visual_search import SearchAction, VisualSearchEnv
 from vigil.hal.geometry import wrap_angle
 
@@ -104,15 +105,13 @@ class OracleSearcher(Searcher):
 
 class QSearcher(Searcher):
     """The trained policy: the action of highest Q-value, or with probability `epsilon` a
-    random one (DQN's evaluation protocol, Mnih et al. 2015, with 0.05: a rare random action
-    breaks the loops a purely greedy policy can fall into, such as turning left and right in
-    turn). Seeded by each episode's seed."""
+    random one (DQN papers evaluate at 0.05, after Mnih et al. 2015), seeded by each episode's
+    seed."""
 
     name = "trained"
 
     def __init__(self, actor, epsilon: float = 0.0) -> None:
-        if not 0.0 <= epsilon <= 1.0:
-            raise ValueError(f"epsilon: {epsilon} is outside [0, 1]")
+        check(0.0 <= epsilon <= 1.0, f"epsilon: {epsilon} is outside [0, 1] (0 acts greedily)")
         self.actor, self.epsilon = actor, epsilon
         self._rng = np.random.default_rng(0)
 

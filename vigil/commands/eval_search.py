@@ -62,8 +62,6 @@ def run(args: argparse.Namespace) -> int:
         training_hours,
     )
 
-    if not 0.0 <= args.epsilon <= 1.0:
-        raise SystemExit(f"eval-search: --epsilon {args.epsilon} is outside [0, 1]")
     names = [n.strip() for n in args.searchers.split(",") if n.strip()]
     known = {"oracle": OracleSearcher, "random": RandomSearcher, "sweep": SweepSearcher, "trained": None}
     unknown = sorted(set(names) - set(known))
