@@ -76,6 +76,20 @@ class GripperConfig:
 
 
 @dataclass(frozen=True)
+class BodyFilterConfig:
+    """Which of the robot's links its frames mark as its own body (`Frame.body`)."""
+
+    enabled: bool = True
+    links: tuple[str, ...] = ("base_link", "arm_base_link", "arm_link_1", "arm_link_2", "arm_link_3",
+                              "arm_link_4", "arm_link_5", "hand_link", "finger_left_link",
+                              "finger_right_link")
+    margin: float = 0.015  # m between measured and model depth still taken for the robot
+
+    def __post_init__(self) -> None:
+        check(self.margin >= 0, f"margin: {self.margin} must be >= 0")
+
+
+@dataclass(frozen=True)
 class CameraConfig:
     """RGB-D camera (Asus Xtion PRO Live class)."""
 
@@ -86,6 +100,7 @@ class CameraConfig:
     far: float = 10.0  # m
     min_depth: float = 0.15  # m; closer returns read as 0 (no depth)
     max_depth: float = 8.0  # m; farther returns read as 0 (no depth)
+    body_filter: BodyFilterConfig = field(default_factory=BodyFilterConfig)
 
     def __post_init__(self) -> None:
         check(16 <= self.width <= 4096, f"width: {self.width} is outside [16, 4096]")

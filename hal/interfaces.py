@@ -11,10 +11,12 @@ from __future__ import annotations
 import time
 from abc import ABC, abstractmethod
 from collections.abc import Callable
+from dataclasses import replace
 from enum import StrEnum
 
 import numpy as np
 
+from .body_model import BodyModel
 from .config import ArmConfig, BaseConfig, GripperConfig, PanTiltConfig
 from .errors import (
     DeviceTimeoutError,
@@ -275,9 +277,14 @@ class RGBDCamera(Device):
     @abstractmethod
     def intrinsics(self) -> Intrinsics: ...
 
+    body: BodyModel | None = None  # the robot's self filter, attached by the robot's builder
+
     def read(self, timeout: float | None = None) -> Frame:
         self._require_connected()
-        return self._capture(timeout)
+        frame = self._capture(timeout)
+        if self.body is None:
+            return frame
+        return replace(frame, body=self.body.mask(frame.pose, frame.intrinsics, frame.depth))
 
     def _halt(self) -> None:
         """A camera has nothing to stop."""

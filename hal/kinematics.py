@@ -14,6 +14,8 @@ from .errors import UnreachablePoseError
 from .geometry import Pose
 
 MOVING = ("revolute", "continuous", "prismatic")
+ARM_JOINTS = tuple(f"arm_joint_{i}" for i in range(1, 7))
+FINGER_JOINTS = ("finger_left_joint", "finger_right_joint")  # each at half the gripper's opening
 # Optical frame (x right, y down, z forward) from a camera link (x forward, y left, z up).
 OPTICAL_FROM_CAMERA = np.array([[0.0, 0.0, 1.0], [-1.0, 0.0, 0.0], [0.0, -1.0, 0.0]])
 

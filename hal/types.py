@@ -47,7 +47,8 @@ class Frame:
 
     `pose` is the optical frame (x right, y down, z forward) in the world frame. In simulation
     `segmentation` holds an instance id per pixel and `labels` maps ids to class labels; they
-    are ground truth, for training and evaluation only.
+    are ground truth, for training and evaluation only. `body` marks the pixels of the robot's
+    own body, from its description and joint readings (None where no self filter runs).
     """
 
     rgb: np.ndarray
@@ -58,6 +59,7 @@ class Frame:
     segmentation: np.ndarray | None = None
     labels: dict[int, str] = field(default_factory=dict)
     names: dict[int, str] = field(default_factory=dict)
+    body: np.ndarray | None = None
 
     def project(self, points_world: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Pixels (..., 2) of world points and their depth along the optical axis."""

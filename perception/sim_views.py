@@ -10,8 +10,9 @@ import numpy as np
 
 from vigil.config import check
 from vigil.hal.geometry import Pose
+from vigil.hal.kinematics import ARM_JOINTS
 from vigil.hal.sim.objects import TOOLBOX_LID_OPEN
-from vigil.hal.sim.robot_model import ARM_JOINTS, HEAD_JOINTS
+from vigil.hal.sim.robot_model import HEAD_JOINTS
 from vigil.hal.sim.staging import look_at
 from vigil.hal.sim.world import SimWorld
 

@@ -9,6 +9,7 @@ backend: sim
 camera:
   width: 84
   height: 84
+  body_filter: {enabled: false}  # the SimDetector reads the simulator's segmentation, not Frame.body
 sim:
   physics_hz: 30.0
   shader: minimal

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..body_model import attach_self_filter
 from ..config import RobotConfig
 from ..geometry import Pose
 from ..interfaces import Clock, Robot, WallClock
@@ -43,10 +44,14 @@ def build_serial_robot(config: RobotConfig) -> Robot:
     optical[:3, :3] = OPTICAL_FROM_CAMERA
     optical_pose = Pose.from_matrix(optical)
 
-    def camera_pose() -> Pose:
+    def base_pose() -> Pose:
         odometry = base.odometry()
-        world_base = Pose.from_xyz_rpy([odometry.x, odometry.y, 0.0], [0.0, 0.0, odometry.yaw])
-        return world_base @ head.forward(pan_tilt.angles()) @ optical_pose
+        return Pose.from_xyz_rpy([odometry.x, odometry.y, 0.0], [0.0, 0.0, odometry.yaw])
+
+    def camera_pose() -> Pose:
+        return base_pose() @ head.forward(pan_tilt.angles()) @ optical_pose
 
     camera = OpenCVCamera("camera", clock, config.camera, serial.camera, camera_pose)
-    return Robot(base, arm, camera, pan_tilt, clock)
+    robot = Robot(base, arm, camera, pan_tilt, clock)
+    attach_self_filter(robot, config.camera.body_filter, base_pose)
+    return robot

@@ -8,8 +8,8 @@ import numpy as np
 from ..config import ArmConfig, GripperConfig
 from ..geometry import Pose
 from ..interfaces import Arm, Clock
+from ..kinematics import ARM_JOINTS, FINGER_JOINTS
 from ..types import GripperState
-from .robot_model import ARM_JOINTS, FINGER_JOINTS
 from .world import SimWorld
 
 FINGER_SETTLED = 0.002  # m/s; finger speed below which the gripper counts as settled

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from ..body_model import attach_self_filter
 from ..config import RobotConfig
 from ..interfaces import Robot
 from .arm import SimArm
@@ -26,6 +27,7 @@ class SimRobot(Robot):
             clock=clock,
         )
         self.world = world
+        attach_self_filter(self, config.camera.body_filter, world.base_pose)
 
 
 def build_sim_robot(config: RobotConfig) -> SimRobot:

@@ -11,10 +11,9 @@ import sapien
 from ..config import RobotConfig
 from ..errors import UnreachablePoseError
 from ..geometry import Pose
+from ..kinematics import ARM_JOINTS, FINGER_JOINTS
 
 BASE_JOINTS = ("base_x", "base_y", "base_yaw")
-ARM_JOINTS = tuple(f"arm_joint_{i}" for i in range(1, 7))
-FINGER_JOINTS = ("finger_left_joint", "finger_right_joint")
 HEAD_JOINTS = ("pan_joint", "tilt_joint")
 ROBOT_COLLISION_BIT = 1 << 0  # shapes sharing this bit in group 2 never collide with each other
 

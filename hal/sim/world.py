@@ -16,12 +16,12 @@ with warnings.catch_warnings():  # SAPIEN warns when it falls back to its bundle
 from ..config import RobotConfig
 from ..errors import BackendUnavailableError
 from ..geometry import Pose
-from ..kinematics import OPTICAL_FROM_CAMERA
+from ..kinematics import ARM_JOINTS, FINGER_JOINTS, OPTICAL_FROM_CAMERA
 from .grasp import GraspConstraint
 from .layout import Layout, furniture_inventory, movable_inventory, sample_layout
 from .lid import LidHandle
 from .objects import PERSON_HAND, SPECS, TOOLBOX_LID_OPEN, SimObject, build_object
-from .robot_model import ARM_JOINTS, BASE_JOINTS, FINGER_JOINTS, HEAD_JOINTS, RobotModel, from_sapien
+from .robot_model import BASE_JOINTS, HEAD_JOINTS, RobotModel, from_sapien
 
 PARKING_X = 100.0  # m; unused objects wait here, out of every view
 WALL_HEIGHT = 2.6

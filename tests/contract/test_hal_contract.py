@@ -94,6 +94,21 @@ def test_frame_holds_rgb_depth_and_intrinsics(robot):
     assert np.isfinite(frame.depth).all() and frame.depth.max() > 0.3
 
 
+def test_frames_mark_the_raised_arm_as_the_robots_own_body(robot):
+    """The self filter's model, posed from the arm's joint readings, lies on the measured depth."""
+    # the gripper in front of the camera; the model follows the readings, wherever the arm stops
+    robot.arm.move_joints([0.0, 0.5, 0.6, 0.0, 0.6, 0.0], wait=False)
+    robot.pan_tilt.set_angles(0.0, -0.4)
+    robot.sleep(3.0)
+    frame = robot.camera.read()
+    model = robot.camera.body.depth_image(frame.pose, frame.intrinsics)
+    seen = np.isfinite(model) & (frame.depth > 0)
+    assert seen.sum() > 2000
+    assert np.median(np.abs(frame.depth - model)[seen]) < 0.005
+    assert frame.body.sum() > 0.9 * seen.sum()
+    robot.arm.move_joints(robot.arm.config.home)
+
+
 def test_gripper_grasps_the_cup_and_lifts_it_ten_centimetres(harness, robot):
     from vigil.hal.motions import pick_from_above
 
