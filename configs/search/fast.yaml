@@ -5,8 +5,10 @@
 # the view memory tells the policy where it has looked and glimpsed the target. Training draws
 # the targets it finds least more often (evaluation always draws uniformly). Two collector
 # workers; the learner on two threads (here 47 ms an update against 68 ms on one, measured
-# alone, and 42 ms on two since the maps are converted once). Training ends at 160k steps or
-# after an hour, whichever comes first.
+# alone, and 42 ms on two since the maps are converted once). Training ends at 200k steps or
+# after an hour, whichever comes first: the shipped policy's run reached 128.9k steps in the
+# hour on a slow day and was resumed to 200k with --set train.time_budget_s=0 (88.7 min in all).
+# 200k steps at 0.2 updates a step beat 160k at 0.25 (the same 40k updates over more data).
 env:
   episode_steps: 50
   target_sampling: {mode: adaptive, smoothing: 0.05, floor: 0.2}
@@ -21,14 +23,14 @@ qnet:
   conv: paper
   dueling: true
 train:
-  total_steps: 160000
+  total_steps: 200000
   time_budget_s: 3600
   frames_per_batch: 100
   workers: 2
   replay_size: 100000
   learning_starts: 1000
   batch_size: 32
-  updates_per_step: 0.25
+  updates_per_step: 0.2
   n_steps: 3
   double_dqn: true
   loss: smooth_l1
