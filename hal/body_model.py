@@ -22,8 +22,9 @@ if TYPE_CHECKING:
     from .interfaces import Robot
 
 ROOT_LINK = "base_link"
-NEAREST_Z = 0.02  # m; a shape reaching this close to the camera plane is cast over the whole image
+NEAREST_Z = 0.02  # m; bounding boxes are cut at this depth before they are projected
 CORNERS = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], dtype=np.float64)
+EDGES = [(i, j) for i in range(8) for j in range(i + 1, 8) if (i ^ j) in (1, 2, 4)]  # the box's 12 edges
 
 
 @dataclass(frozen=True)
@@ -180,11 +181,14 @@ class BodyModel:
 
 
 def _window(corners: np.ndarray, intrinsics: Intrinsics) -> tuple[tuple[int, int], tuple[int, int]]:
-    """The pixels (start, end) that a box with these optical-frame corners can cover; the whole
-    image when it reaches the camera plane."""
-    if corners[:, 2].min() <= NEAREST_Z:
-        return (0, 0), (intrinsics.width, intrinsics.height)
-    pixels = intrinsics.project(corners)
+    """The pixels (start, end) that a box with these optical-frame corners can cover: the
+    projection of its part beyond `NEAREST_Z` (its corners there and its edges' crossings)."""
+    front = corners[:, 2] > NEAREST_Z
+    if not front.any():
+        return (0, 0), (0, 0)
+    crossings = [corners[i] + (NEAREST_Z - corners[i, 2]) / (corners[j, 2] - corners[i, 2])
+                 * (corners[j] - corners[i]) for i, j in EDGES if front[i] != front[j]]
+    pixels = intrinsics.project(np.concatenate([corners[front], np.reshape(crossings, (-1, 3))]))
     low = np.maximum(np.floor(pixels.min(axis=0)).astype(int), 0)
     high = np.minimum(np.ceil(pixels.max(axis=0)).astype(int) + 1, [intrinsics.width, intrinsics.height])
     return (int(low[0]), int(low[1])), (int(high[0]), int(high[1]))
