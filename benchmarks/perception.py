@@ -19,6 +19,7 @@ import numpy as np
 from tqdm import tqdm
 
 from vigil.bench import RESULTS_DIR, write_result
+from vigil.hal.body_model import BodyModel
 from vigil.hal.sim.ground_truth import ground_truth
 from vigil.hal.types import Frame
 from vigil.io import write_bytes_atomic
@@ -90,14 +91,14 @@ def _pixels_by_name(frame: Frame, segmentation: np.ndarray, scale: float = 1.0) 
     return pixels
 
 
-def sensor_frame(frame: Frame, rng: np.random.Generator, noise: float) -> Frame:
-    """The frame with depth noise, and with the robot's own body cut from the depth image, as a
-    robot's self-filter does from its model."""
+def sensor_frame(frame: Frame, rng: np.random.Generator, noise: float, body: BodyModel | None) -> Frame:
+    """The frame with depth noise, its robot pixels found again on the noisy depth by the robot's
+    self filter (`body`, the camera's), as a robot's camera would give it."""
     import dataclasses
 
-    own = np.isin(frame.segmentation, [i for i, label in frame.labels.items() if label == "robot"])
-    depth = frame.depth * (1.0 + rng.normal(0.0, noise, frame.depth.shape)).astype(np.float32)
-    return dataclasses.replace(frame, depth=np.where((frame.depth > 0) & ~own, depth, 0.0).astype(np.float32))
+    depth = (frame.depth * (1.0 + rng.normal(0.0, noise, frame.depth.shape))).astype(np.float32)
+    return dataclasses.replace(frame, depth=depth, body=None if body is None
+                               else body.mask(frame.pose, frame.intrinsics, depth))
 
 
 def associate(objects: list[PerceivedObject], frames: list[Frame]) -> list[PerceivedObject]:
@@ -243,7 +244,7 @@ def run(detectors: dict[str, Detector], scored: str, perception_config: Percepti
                          disable=not progress):
             if not stage_scene(robot, seed, config, rng):
                 continue
-            frames = [sensor_frame(robot.camera.read(), rng, config.depth_noise)
+            frames = [sensor_frame(robot.camera.read(), rng, config.depth_noise, robot.camera.body)
                       for _ in range(config.frames)]
             latency_frames.append(frames[0])
             detector.reset(seed)

@@ -46,6 +46,9 @@ class SegmentationConfig:
     part_fraction: float = 0.25  # parts at least this fraction of the largest one's area are kept
     depth_jump: tuple[float, float] = (0.03, 0.03)  # m + fraction of depth between neighbours that splits
     claim_ratio: float = 0.5  # other detections with boxes under this fraction of the area keep their pixels
+    # the robot's own pixels (`Frame.body`) belong to no object's mask; the ring's statistics
+    # keep them, as the background a box around a held tool mostly shows
+    exclude_body: bool = True
     floor_height: float = 0.015  # m; pixels whose world point lies lower are floor, not object
     seed: int = 0
 
@@ -96,14 +99,15 @@ class BoxSegmenter:
         frame: the boxes of much smaller ones inside a box are left to their own objects."""
         mode = self.config.mode
         shape = frame.depth.shape
+        kept = ~frame.body if self.config.exclude_body and frame.body is not None else np.ones(shape, bool)
         if mode == "bb":
-            return [box_mask(d.box, shape) for d in detections]
+            return [box_mask(d.box, shape) & kept for d in detections]
         if mode == "gt_masks":
             return [ground_truth_mask(frame, d) for d in detections]
         if not detections:
             return []
         context = detections if context is None else context
-        return [self._segment_box(frame, d.box, self._claimed(d, context, shape)) for d in detections]
+        return [self._segment_box(frame, d.box, self._claimed(d, context, shape), kept) for d in detections]
 
     def _claimed(self, detection: Detection, context: list[Detection], shape: tuple[int, int]) -> np.ndarray:
         """Pixels of the boxes of other, much smaller detections."""
@@ -115,7 +119,9 @@ class BoxSegmenter:
         return claimed
 
     # -- the paper's segmentation ----------------------------------------------------------
-    def _segment_box(self, frame: Frame, box: tuple[int, int, int, int], claimed: np.ndarray) -> np.ndarray:
+    def _segment_box(self, frame: Frame, box: tuple[int, int, int, int], claimed: np.ndarray,
+                     kept: np.ndarray) -> np.ndarray:
+        """The box's mask, within the pixels `kept` (all but the robot's)."""
         c = self.config
         height, width = frame.depth.shape
         x0, y0, x1, y1 = box
@@ -129,7 +135,7 @@ class BoxSegmenter:
         inside = (grid_u >= x0) & (grid_u < x1) & (grid_v >= y0) & (grid_v < y1)
         free = ~claimed[grid_v, grid_u]
         if (inside | ~free).all() or not (inside & free).any():  # no ring left, or nothing to segment
-            whole = box_mask(box, (height, width)) & ~claimed
+            whole = box_mask(box, (height, width)) & ~claimed & kept
             return self._depth_gate(frame, whole, box) if c.mode == "full" else whole
         flat = self.source.sample(frame, grid_v[free], grid_u[free]).astype(np.float32)
         probability = self._cluster_probability(flat, inside[free])
@@ -142,7 +148,7 @@ class BoxSegmenter:
         # each sampled pixel stands for the stride x stride block it starts
         block = np.kron(coarse, np.ones((stride, stride), dtype=bool))
         mask[ey0:ey1, ex0:ex1] = block[:ey1 - ey0, :ex1 - ex0]
-        mask &= box_mask(box, (height, width)) & ~claimed
+        mask &= box_mask(box, (height, width)) & ~claimed & kept
         return self._depth_gate(frame, mask, box) if c.mode == "full" else mask
 
     def _cluster_probability(self, flat: np.ndarray, inside: np.ndarray) -> np.ndarray:

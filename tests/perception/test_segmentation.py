@@ -78,3 +78,22 @@ def test_background_behind_a_depth_jump_is_cut_off():
     config = SegmentationConfig(depth_margin=0.5, depth_margin_factor=0.0, part_fraction=0.5)
     mask = BoxSegmenter(config, ColorFeatures()).segment(frame, [wide])[0]
     assert iou(mask, frame.segmentation == 2) > 0.9
+
+
+def test_the_robots_own_pixels_belong_to_no_object():
+    """A grey arm held beside the grey block, at its depth, across the box and the ring."""
+    frame = square_frame(color=(90, 90, 90))
+    rgb, depth = frame.rgb.copy(), frame.depth.copy()
+    arm = np.zeros(depth.shape, dtype=bool)
+    arm[30:90, 100:106] = True
+    rgb[arm], depth[arm] = (90, 90, 90), 0.8
+    frame = dataclasses.replace(frame, rgb=rgb, depth=depth, body=arm)
+    wide = Detection("cup", 0.9, (52, 32, 112, 88))
+    truth = frame.segmentation == 2
+    mask = BoxSegmenter(SegmentationConfig(), ColorFeatures()).segment(frame, [wide])[0]
+    assert not (mask & arm).any()
+    assert iou(mask, truth) > 0.9
+    box = BoxSegmenter(SegmentationConfig(mode="bb"), ColorFeatures()).segment(frame, [wide])[0]
+    assert not (box & arm).any() and box[32:88, 52:100].all()
+    ignored = BoxSegmenter(SegmentationConfig(exclude_body=False), ColorFeatures()).segment(frame, [wide])[0]
+    assert (ignored & arm).sum() > 100  # without the self filter the arm joins the block
