@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .config import BodyFilterConfig
-from .geometry import Pose
+from .geometry import Pose, primitive_half_extents
 from .kinematics import ARM_JOINTS, FINGER_JOINTS, KinematicChain, robot_urdf
 from .types import Intrinsics
 
@@ -47,11 +47,7 @@ class BodyShape:
 
     def half_extents(self) -> np.ndarray:
         """Half extents of the shape's bounding box in its own frame."""
-        if self.kind == "box":
-            return np.array(self.size)
-        if self.kind == "cylinder":
-            return np.array([self.size[0], self.size[0], self.size[1]])
-        return np.full(3, self.size[0])
+        return primitive_half_extents(self.kind, self.size)
 
     def entry_depth(self, start: np.ndarray, rays: np.ndarray) -> np.ndarray:
         """Ray parameter where each ray `start + t * rays[i]` (shape frame) first enters the

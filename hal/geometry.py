@@ -80,6 +80,16 @@ def wrap_angle(angle: float) -> float:
     return float((angle + np.pi) % (2 * np.pi) - np.pi)
 
 
+def primitive_half_extents(kind: str, size: tuple[float, ...]) -> np.ndarray:
+    """Bounding-box half extents of a primitive centred on its frame: a box (`size` = half
+    extents), a cylinder along z (radius, half length) or a sphere (radius)."""
+    if kind == "box":
+        return np.asarray(size, dtype=np.float64)
+    if kind == "cylinder":
+        return np.array([size[0], size[0], size[1]], dtype=np.float64)
+    return np.full(3, float(size[0]))
+
+
 @dataclass(frozen=True)
 class Pose:
     """A rigid transform: `position` in metres and `quaternion` (w, x, y, z)."""

@@ -13,7 +13,7 @@ from typing import Literal
 import numpy as np
 import sapien
 
-from ..geometry import Pose
+from ..geometry import Pose, primitive_half_extents
 from .language import FURNITURE_CLASSES, MOVABLE_CLASSES
 from .robot_model import from_sapien, to_sapien
 
@@ -32,11 +32,7 @@ class Part:
     color: tuple[float, float, float]
 
     def half_extents(self) -> np.ndarray:
-        if self.shape == "box":
-            return np.asarray(self.size)
-        if self.shape == "cylinder":
-            return np.array([self.size[0], self.size[0], self.size[1]])
-        return np.full(3, self.size[0])
+        return primitive_half_extents(self.shape, self.size)
 
 
 @dataclass(frozen=True)
