@@ -15,7 +15,7 @@ import numpy as np
 
 from .config import BodyFilterConfig
 from .geometry import Pose, primitive_half_extents
-from .kinematics import ARM_JOINTS, FINGER_JOINTS, KinematicChain, robot_urdf
+from .kinematics import ARM_JOINTS, FINGER_JOINTS, KinematicChain, robot_urdf, urdf_origin
 from .types import Intrinsics
 
 if TYPE_CHECKING:
@@ -54,7 +54,7 @@ class BodyShape:
         shape, inf where it misses."""
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             if self.kind == "box":
-                return _box_entry(start, rays, np.array(self.size))
+                return _box_entry(start, rays, self.half_extents())
             if self.kind == "cylinder":
                 return _cylinder_entry(start, rays, *self.size)
             return _sphere_entry(start, rays, self.size[0])
@@ -105,14 +105,6 @@ def primitive(geometry: ET.Element) -> tuple[str, tuple[float, ...]] | None:
     return None
 
 
-def _origin(node: ET.Element) -> Pose:
-    origin = node.find("origin")
-    if origin is None:
-        return Pose()
-    return Pose.from_xyz_rpy([float(v) for v in origin.get("xyz", "0 0 0").split()],
-                             [float(v) for v in origin.get("rpy", "0 0 0").split()])
-
-
 def link_shapes(urdf: str | Path, links: tuple[str, ...]) -> list[BodyShape]:
     """The visual primitives of `links` (meshes are skipped)."""
     by_name = {link.get("name"): link for link in ET.parse(urdf).getroot().iter("link")}
@@ -124,7 +116,7 @@ def link_shapes(urdf: str | Path, links: tuple[str, ...]) -> list[BodyShape]:
         for visual in by_name[name].iter("visual"):
             found = primitive(visual.find("geometry"))
             if found is not None:
-                shapes.append(BodyShape(name, *found, _origin(visual).matrix()))
+                shapes.append(BodyShape(name, *found, urdf_origin(visual).matrix()))
     return shapes
 
 

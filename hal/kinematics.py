@@ -25,6 +25,15 @@ def robot_urdf() -> Path:
     return Path(str(resources.files("vigil.hal.sim").joinpath("assets/vigil_robot.urdf")))
 
 
+def urdf_origin(node: ET.Element) -> Pose:
+    """The pose a URDF joint or visual's `<origin>` gives (identity without one)."""
+    origin = node.find("origin")
+    if origin is None:
+        return Pose()
+    return Pose.from_xyz_rpy([float(v) for v in origin.get("xyz", "0 0 0").split()],
+                             [float(v) for v in origin.get("rpy", "0 0 0").split()])
+
+
 @dataclass(frozen=True)
 class ChainJoint:
     name: str
@@ -73,15 +82,12 @@ class KinematicChain:
     def from_urdf(cls, urdf: str | Path, root: str, tip: str) -> KinematicChain:
         by_child = {}
         for joint in ET.parse(urdf).getroot().iter("joint"):
-            origin = joint.find("origin")
-            xyz = [float(v) for v in (origin.get("xyz", "0 0 0") if origin is not None else "0 0 0").split()]
-            rpy = [float(v) for v in (origin.get("rpy", "0 0 0") if origin is not None else "0 0 0").split()]
             axis_node = joint.find("axis")
             axis = np.array([float(v) for v in (axis_node.get("xyz") if axis_node is not None
                                                 else "1 0 0").split()])
             by_child[joint.find("child").get("link")] = (
                 joint.find("parent").get("link"),
-                ChainJoint(joint.get("name"), joint.get("type"), Pose.from_xyz_rpy(xyz, rpy).matrix(),
+                ChainJoint(joint.get("name"), joint.get("type"), urdf_origin(joint).matrix(),
                            axis / np.linalg.norm(axis)))
         chain, link = [], tip
         while link != root:
