@@ -28,12 +28,14 @@ class ActionSteps:
 @dataclass(frozen=True)
 class RewardConfig:
     """The paper's reward: scale * score ** power when the target's score exceeds
-    `threshold`, else `penalty`."""
+    `threshold`, else `penalty`; plus `success_bonus` (ours; the paper: 0) when the score
+    reaches the environment's decision threshold, the evaluation's criterion of success."""
 
     scale: float = 50.0
     power: float = 5.0
     threshold: float = 0.3
     penalty: float = -0.1
+    success_bonus: float = 0.0
 
 
 @dataclass(frozen=True)

@@ -29,11 +29,13 @@ from .target_sampling import TargetSampler, TargetSamplingConfig
 from .view_memory import ViewMemory
 
 
-def search_reward(score: float, config: RewardConfig) -> float:
-    """The paper's reward for a target detected with `score` (0 when not detected)."""
-    if score > config.threshold:
-        return float(config.scale * score**config.power)
-    return float(config.penalty)
+def search_reward(score: float, config: RewardConfig, success_threshold: float) -> float:
+    """The paper's reward for a target detected with `score` (0 when not detected), with the
+    bonus for a score at or above `success_threshold`."""
+    if score <= config.threshold:
+        return float(config.penalty)
+    bonus = config.success_bonus if score >= success_threshold else 0.0
+    return float(config.scale * score**config.power + bonus)
 
 
 def target_score(detections: list[Detection], target: str) -> float:
@@ -134,7 +136,8 @@ class VisualSearchEnv(EnvBase):
         success = score >= self.config.success_threshold
         self._found |= success
         out = self._observation(score, int(tensordict.get("episode_seed", torch.tensor(0))))
-        out["reward"] = torch.tensor([search_reward(score, self.config.reward)], dtype=torch.float32)
+        reward = search_reward(score, self.config.reward, self.config.success_threshold)
+        out["reward"] = torch.tensor([reward], dtype=torch.float32)
         truncated = self.steps_taken >= self.config.episode_steps or blocked
         terminated = success and self.config.mode == "eval"
         out["terminated"] = torch.tensor([terminated])
