@@ -66,10 +66,14 @@ def run(args: argparse.Namespace) -> int:
     rate = load_robot_config(config.robot_config).sim.physics_hz
     rows = {}
     for hz in dict.fromkeys((BASELINE_HZ, rate)):
-        env = make_search_env(config, seed=0, robot_overrides={"sim.physics_hz": hz})
+        def make_env(hz=hz):
+            return make_search_env(config, seed=0, robot_overrides={"sim.physics_hz": hz})
+
+        env = make_env()
         motion = action_motion(env, args.actions)
-        found = evaluate(env, [QSearcher(trained_actor(env, state))], args.steps)["trained"].summary()
+        searcher = QSearcher(trained_actor(env, state))
         env.robot.close()
+        found = evaluate(make_env, [searcher], args.steps)["trained"].summary()
         rows[f"{hz:g}"] = {"policy": found, "actions": motion}
     result = {"rates_hz": rows, "baseline_hz": BASELINE_HZ, "search_robot_hz": rate,
               "eval_steps": args.steps, "config": config.robot_config}

@@ -3,6 +3,8 @@ ending on success or after the step limit, and SPL against a privileged oracle."
 
 from __future__ import annotations
 
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -72,33 +74,54 @@ def run_episode(env: VisualSearchEnv, searcher: Searcher, seed: int) -> EpisodeR
 
 
 def evaluate(
-    env: VisualSearchEnv, searchers: list[Searcher], budget_steps: int, progress: bool = True
+    make_env: Callable[[], VisualSearchEnv],
+    searchers: list[Searcher],
+    budget_steps: int,
+    progress: bool = True,
 ) -> dict[str, SearcherResult]:
-    """Run each searcher on the same seed sequence until it has used `budget_steps` steps."""
-    if env.config.mode != "eval":
-        raise ValueError("evaluate needs an environment in eval mode (env.mode: eval)")
+    """Run each searcher on the same seed sequence until it has used `budget_steps` steps, each
+    in a fresh environment from `make_env`: the physics engine keeps sub-millimetre traces of
+    earlier episodes, so in a shared one a searcher's results would depend on those run before
+    it. The oracle's shortest paths for SPL come from one more fresh environment."""
     results = {}
-    oracle_steps: dict[int, int] = {}
-    oracle = OracleSearcher()
     for searcher in searchers:
-        result = SearcherResult(searcher.name)
-        used, k = 0, 0
-        with tqdm(total=budget_steps, desc=f"eval {searcher.name}", disable=not progress, unit="step") as bar:
-            while used < budget_steps:
-                episode = run_episode(env, searcher, eval_seed(k))
-                result.episodes.append(episode)
-                used += episode.steps
-                bar.update(episode.steps)
-                k += 1
-        for episode in result.episodes:
-            if episode.seed not in oracle_steps:
-                reference = (
-                    episode if searcher.name == oracle.name else run_episode(env, oracle, episode.seed)
-                )
-                oracle_steps[episode.seed] = reference.steps
-        result.spl = spl(result.episodes, oracle_steps)
-        results[searcher.name] = result
+        with _opened(make_env) as env:
+            results[searcher.name] = _run_searcher(env, searcher, budget_steps, progress)
+    oracle_run = results.get(OracleSearcher.name)
+    shortest = {e.seed: e.steps for e in oracle_run.episodes} if oracle_run else {}
+    missing = sorted({e.seed for r in results.values() for e in r.episodes} - set(shortest))
+    if missing:
+        with _opened(make_env) as env:
+            oracle = OracleSearcher()
+            shortest.update({seed: run_episode(env, oracle, seed).steps for seed in missing})
+    for result in results.values():
+        result.spl = spl(result.episodes, shortest)
     return results
+
+
+@contextmanager
+def _opened(make_env: Callable[[], VisualSearchEnv]) -> Iterator[VisualSearchEnv]:
+    env = make_env()
+    try:
+        if env.config.mode != "eval":
+            raise ValueError("evaluate needs an environment in eval mode (env.mode: eval)")
+        yield env
+    finally:
+        env.robot.close()
+
+
+def _run_searcher(env: VisualSearchEnv, searcher: Searcher, budget_steps: int,
+                  progress: bool) -> SearcherResult:
+    result = SearcherResult(searcher.name)
+    used, k = 0, 0
+    with tqdm(total=budget_steps, desc=f"eval {searcher.name}", disable=not progress, unit="step") as bar:
+        while used < budget_steps:
+            episode = run_episode(env, searcher, eval_seed(k))
+            result.episodes.append(episode)
+            used += episode.steps
+            bar.update(episode.steps)
+            k += 1
+    return result
 
 
 def spl(episodes: list[EpisodeResult], shortest: dict[int, int]) -> float:

@@ -11,16 +11,16 @@ from vigil.config import from_dict
 from vigil.envs.actions import SearchAction
 from vigil.envs.config import SearchEnvConfig
 from vigil.envs.factory import make_search_env
-from vigil.policies.baselines import OracleSearcher, QSearcher, RandomSearcher
+from vigil.hal import DeviceState
+from vigil.policies.baselines import OracleSearcher, QSearcher, RandomSearcher, SweepSearcher
 from vigil.policies.evaluate import evaluate
 from vigil.policies.report import target_table, training_hours
 
 
 def test_evaluation_spends_its_budget_on_shared_seeds_and_breaks_success_down_by_target():
     config = from_dict(SearchEnvConfig, {"mode": "eval", "mental_map": {"history": 2, "size": 32}})
-    env = make_search_env(config, seed=0)
-    results = evaluate(env, [OracleSearcher(), RandomSearcher()], budget_steps=60, progress=False)
-    env.robot.close()
+    results = evaluate(lambda: make_search_env(config, seed=0), [OracleSearcher(), RandomSearcher()],
+                       budget_steps=60, progress=False)
     oracle, random = results["oracle"], results["random"]
     assert sum(e.steps for e in random.episodes) >= 60 > sum(e.steps for e in random.episodes[:-1])
     shared = min(len(oracle.episodes), len(random.episodes))
@@ -34,6 +34,31 @@ def test_evaluation_spends_its_budget_on_shared_seeds_and_breaks_success_down_by
     assert 0.0 < oracle.spl <= 1.0 and random.spl <= oracle.spl
     table = target_table({"oracle": summary, "random": random.summary()})
     assert all(f"| {target} |" in table for target in by_target)
+
+
+def test_each_searcher_runs_in_a_fresh_environment_that_is_closed_after_it():
+    config = from_dict(SearchEnvConfig, {"mode": "eval", "mental_map": {"history": 2, "size": 32}})
+    made = []
+
+    def make_env():
+        made.append(make_search_env(config, seed=0))
+        return made[-1]
+
+    alone = evaluate(make_env, [RandomSearcher()], budget_steps=100, progress=False)["random"]
+    assert len(made) == 2  # the searcher's, then the oracle's for the shortest paths
+    made.clear()
+    searchers = [SweepSearcher(), RandomSearcher()]
+    after = evaluate(make_env, searchers, budget_steps=100, progress=False)["random"]
+    assert len(made) == 3
+    assert all(device.state is DeviceState.DISCONNECTED for env in made for device in env.robot.devices)
+    assert alone.episodes == after.episodes and alone.spl == after.spl
+
+
+def test_evaluation_refuses_a_training_environment():
+    training = from_dict(SearchEnvConfig, {"mental_map": {"history": 2, "size": 32}})
+    with pytest.raises(ValueError, match="eval mode"):
+        evaluate(lambda: make_search_env(training, seed=0), [RandomSearcher()], budget_steps=10,
+                 progress=False)
 
 
 def test_training_hours_add_each_batch_steps_over_its_rate_whatever_the_batch_size():

@@ -73,15 +73,20 @@ def run(args: argparse.Namespace) -> int:
     state = load_checkpoint(policy) if "trained" in names else None
     config = from_dict(SearchConfig, state["config"]) if state else SearchConfig()
     config = replace(config, {"env.mode": "eval", **parse_overrides(args.overrides)})
-    env = make_search_env(config.env, seed=0)
+
+    def make_env():
+        return make_search_env(config.env, seed=0)
+
     searchers = []
     for name in names:
         if name == "trained":
+            env = make_env()  # for the actor's specs
             searchers.append(QSearcher(trained_actor(env, state), args.epsilon))
+            env.robot.close()
         else:
             searchers.append(known[name]())
     start = time.time()
-    results = evaluate(env, searchers, args.steps)
+    results = evaluate(make_env, searchers, args.steps)
     wall = time.time() - start
     summaries = {name: result.summary() for name, result in results.items()}
     args.out.mkdir(parents=True, exist_ok=True)
