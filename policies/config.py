@@ -41,6 +41,7 @@ class TrainConfig:
     collector: Literal["local", "ray"] = "local"  # ray: one Ray actor per worker (the `distributed` extra)
     ray_address: str = ""  # "" starts a Ray instance on this machine; "auto" or an address joins a cluster
     checkpoint_every: int = 10_000  # environment steps
+    journal_replay: bool = True  # keep the replay's batches beside checkpoints, for --resume
     seed: int = 0
     logger: Literal["csv", "tensorboard"] = "csv"  # tensorboard needs the `tensorboard` extra
     threads: int = 0  # torch threads for learning; 0 keeps torch's default (1 holds up better under load)

@@ -1,5 +1,6 @@
 """DQN training of the visual-search policy with TorchRL collectors, atomic checkpoints and
-resume. A run folder holds `checkpoint.pt` (latest), `policy.pt` (weights only), the CSV log."""
+resume. A run folder holds `checkpoint.pt` (latest), `policy.pt` (weights only), the CSV log
+and `replay/`, the replay's journal that a resume refills the buffer from."""
 
 from __future__ import annotations
 
@@ -25,6 +26,7 @@ from .collectors import collects_elsewhere, make_collector
 from .config import SearchConfig
 from .qnet import as_network_input
 from .replay import COLLECTOR_TRAJ, FrameStackReplay
+from .replay_journal import ReplayJournal
 from .report import training_hours
 
 
@@ -102,8 +104,11 @@ class SearchTrainer:
         )
         self.optimizer = torch.optim.Adam(self.loss.parameters(), lr=t.lr)
         m = config.env.mental_map
+        keys = tuple(vector_keys(self.env))
         self.replay = FrameStackReplay(t.replay_size, m.history, m.channels_per_frame, t.gamma, t.n_steps,
-                                       tuple(vector_keys(self.env)))
+                                       keys)
+        self.journal = (ReplayJournal(self.run_dir / "replay", t.replay_size, keys)
+                        if t.journal_replay else None)
         self.steps = 0
         self.updates = 0
         self.history: list[dict[str, float]] = []
@@ -115,6 +120,8 @@ class SearchTrainer:
         return self.run_dir / "checkpoint.pt"
 
     def save(self) -> None:
+        if self.journal:
+            self.journal.flush(self.steps)
         state = {
             "actor": self.actor.state_dict(),
             "loss": self.loss.state_dict(),
@@ -140,6 +147,8 @@ class SearchTrainer:
         self.optimizer.load_state_dict(state["optimizer"])
         self.steps, self.updates, self.history = state["steps"], state["updates"], state["history"]
         torch.set_rng_state(state["torch_rng"])
+        if self.journal:
+            self.journal.restore(self.replay, self.steps)
 
     def _learn(self, frames: int) -> float | None:
         t = self.config.train
@@ -191,6 +200,8 @@ class SearchTrainer:
             for batch in collector:
                 frames = batch.numel()
                 self.replay.extend(batch)
+                if self.journal:
+                    self.journal.record(batch)
                 self.egreedy.step(frames)
                 self.steps += frames
                 tracker.update(batch)

@@ -10,6 +10,7 @@ from vigil.config import from_dict
 from vigil.envs.config import SearchEnvConfig
 from vigil.envs.factory import make_search_env
 from vigil.policies.replay import FrameStackReplay
+from vigil.policies.replay_journal import ReplayJournal
 
 
 @pytest.fixture(scope="module")
@@ -87,3 +88,35 @@ def test_overwritten_predecessors_read_as_empty_frames(collected):
             if older < 90 - 40 and k < 4 and step - (4 - k) >= 0:
                 expected[k] = 0
         assert torch.equal(obs, expected), slot
+
+
+def _stacks_by_age(replay: FrameStackReplay) -> list[tuple[torch.Tensor, torch.Tensor, torch.Tensor]]:
+    """Every stored transition's stack, action and n-step reward, oldest transition first."""
+    stored = replay._stored
+    order = stored["uid"][: len(replay)].argsort()
+    obs = torch.cat(replay._walk(order, replay.history)[::-1], dim=-3)
+    return list(zip(obs, stored["action"][order], stored["reward"][order], strict=True))
+
+
+def test_a_journal_refills_a_fresh_replay_with_what_the_old_one_held(collected, tmp_path):
+    keys = ("target", "view_memory")
+    original = FrameStackReplay(capacity=50, history=5, channels_per_frame=1, gamma=0.9, n_steps=3,
+                                vector_keys=keys)
+    journal = ReplayJournal(tmp_path, capacity=50, vector_keys=keys)
+    for step, batch in zip((30, 60, 90), collected, strict=True):
+        original.extend(batch)
+        journal.record(batch)
+        journal.flush(step)
+    journal.record(collected[0])
+    journal.flush(120)  # as if the run were killed before its checkpoint at step 120
+    chunks = sorted(p.name for p in tmp_path.iterdir())
+    assert chunks == [f"chunk_{step:012d}.pt" for step in (60, 90, 120)]  # 30 is needed by neither
+
+    restored = FrameStackReplay(capacity=50, history=5, channels_per_frame=1, gamma=0.9, n_steps=3,
+                                vector_keys=keys)
+    assert ReplayJournal(tmp_path, capacity=50, vector_keys=keys).restore(restored, step=90) == 60
+    assert not (tmp_path / "chunk_000000000120.pt").exists()
+    assert len(restored) == len(original) == 50
+    pairs = zip(_stacks_by_age(original), _stacks_by_age(restored), strict=True)
+    for (obs_a, act_a, rew_a), (obs_b, act_b, rew_b) in pairs:
+        assert torch.equal(obs_a, obs_b) and torch.equal(act_a, act_b) and torch.equal(rew_a, rew_b)

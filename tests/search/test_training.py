@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 
 import pytest
+import torch
 
 from vigil.checkpoint import load_checkpoint
 from vigil.config import ConfigError
@@ -38,6 +39,8 @@ def test_short_run_learns_checkpoints_and_resumes(tmp_path):
     resumed = SearchTrainer(longer, tmp_path)
     resumed.resume()
     assert resumed.steps == 200 and float(resumed.egreedy.eps) == epsilon
+    assert len(resumed.replay) == len(trainer.replay) == 200  # refilled from the replay's journal
+    assert torch.equal(resumed.replay._stored["frame"][:200], trainer.replay._stored["frame"][:200])
     resumed.train(progress=False)
     assert resumed.steps == 300 and resumed.updates > trainer.updates
     assert (tmp_path / "policy.pt").is_file()
