@@ -6,12 +6,14 @@
 # the targets it finds least more often (evaluation always draws uniformly). Two collector
 # workers; the learner on two threads (here 47 ms an update against 68 ms on one, measured
 # alone, and 42 ms on two since the maps are converted once). Training ends at 200k steps or
-# after an hour, whichever comes first: the shipped policy's run reached 128.9k steps in the
-# hour on a slow day and was resumed to 200k with --set train.time_budget_s=0 (88.7 min in all).
-# 200k steps at 0.2 updates a step beat 160k at 0.25 (the same 40k updates over more data).
+# after an hour, whichever comes first: the shipped policy's run took 31 min (the same recipe
+# took 88.7 min on a slow day, 36 steps a second against 108). 200k steps at 0.2 updates a
+# step beat 160k at 0.25 (the same 40k updates over more data). A target-sampling floor of
+# 0.05 (0.2 before) and a success bonus of 0.5 each gave the same success as without them
+# (92.0% and 91.9% against 92.4%, within a point); the floor is kept, for its SPL and steps.
 env:
   episode_steps: 50
-  target_sampling: {mode: adaptive, smoothing: 0.05, floor: 0.2}
+  target_sampling: {mode: adaptive, smoothing: 0.05, floor: 0.05}
   mental_map: {history: 15, size: 64}
   view_memory: {enabled: true, heading_bins: 12}
   # the paper's reward scaled by 1/50 (penalty -0.002): DQN learns far better with rewards of
