@@ -11,6 +11,7 @@
 # step beat 160k at 0.25 (the same 40k updates over more data). A target-sampling floor of
 # 0.05 (0.2 before) and a success bonus of 0.5 each gave the same success as without them
 # (92.0% and 91.9% against 92.4%, within a point); the floor is kept, for its SPL and steps.
+# gamma 0.99 instead of 0.97 fell to 86.0%.
 env:
   episode_steps: 50
   target_sampling: {mode: adaptive, smoothing: 0.05, floor: 0.05}
