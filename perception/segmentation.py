@@ -39,7 +39,7 @@ class SegmentationConfig:
     neighbours: int = 7
     neighbour_seeds: int = 400  # confident pixels the neighbours are drawn from
     spatial_weight: float = 0.5  # weight of image position (per box size) in the neighbour distance
-    depth_quantiles: tuple[float, float] = (0.1, 0.9)  # the object's depth range, from its mask
+    depth_quantiles: tuple[float, float] = (0.1, 0.9)  # the object's depth range, from its mask's main depths
     depth_margin: float = 0.08  # m beyond that range still kept, at least
     depth_margin_factor: float = 0.5  # ... or this fraction of the box's width in metres at the object
     largest_part: bool = True  # keep only the largest parts, parts split where depth jumps
@@ -209,10 +209,10 @@ class BoxSegmenter:
         valid[rows[low], cols[low]] = False
         if not valid.any():
             return valid
-        near, far = np.quantile(depth[valid], c.depth_quantiles)
         x0, _, x1, _ = box
         margin = max(c.depth_margin, c.depth_margin_factor * (x1 - x0) * float(np.median(depth[valid]))
                      / frame.intrinsics.fx)
+        near, far = np.quantile(_dominant_run(depth[valid], margin), c.depth_quantiles)
         gated = valid & (depth >= near - margin) & (depth <= far + margin)
         if not c.largest_part:
             return gated
@@ -225,6 +225,15 @@ class BoxSegmenter:
         kept = np.isin(parts, 1 + np.flatnonzero(areas >= c.part_fraction * areas.max()))
         grown = cv2.dilate(kept.astype(np.uint8), np.ones((3, 3), np.uint8)).astype(bool)
         return kept | (edges & grown)  # with the rims of the kept parts
+
+
+def _dominant_run(depths: np.ndarray, gap: float) -> np.ndarray:
+    """The depths of the largest run of the sorted depths with no step above `gap`: the object,
+    not the background seen past its rim (a few far pixels would otherwise set the far quantile)."""
+    ordered = np.sort(depths)
+    cuts = np.flatnonzero(np.diff(ordered) > gap) + 1
+    runs = np.split(ordered, cuts)
+    return max(runs, key=len)
 
 
 def _heights(frame: Frame, rows: np.ndarray, cols: np.ndarray) -> np.ndarray:

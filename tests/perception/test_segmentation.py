@@ -97,3 +97,16 @@ def test_the_robots_own_pixels_belong_to_no_object():
     assert not (box & arm).any() and box[32:88, 52:100].all()
     ignored = BoxSegmenter(SegmentationConfig(exclude_body=False), ColorFeatures()).segment(frame, [wide])[0]
     assert (ignored & arm).sum() > 100  # without the self filter the arm joins the block
+
+
+def test_a_rim_of_far_background_does_not_stretch_the_objects_depth_range():
+    """A band in the block's colour 0.5 m further, inside the box (a table seen past a held
+    cup's rim): more than the far quantile's share of the box and a large part, yet cut off."""
+    frame = square_frame(top=0.3)
+    rgb, depth = frame.rgb.copy(), frame.depth.copy()
+    rgb[24:40, 52:108], depth[24:40, 52:108] = (200, 30, 30), 0.8
+    frame = dataclasses.replace(frame, rgb=rgb, depth=depth)
+    tall = Detection("cup", 0.9, (52, 24, 108, 88))
+    mask = BoxSegmenter(SegmentationConfig(), ColorFeatures()).segment(frame, [tall])[0]
+    assert iou(mask, frame.segmentation == 2) > 0.9
+    assert frame.depth[mask].max() < 0.35
