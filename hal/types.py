@@ -61,6 +61,10 @@ class Frame:
     names: dict[int, str] = field(default_factory=dict)
     body: np.ndarray | None = None
 
+    def scene_pixels(self) -> np.ndarray:
+        """Pixels that are not the robot's own body (all of them where no self filter runs)."""
+        return np.ones(self.depth.shape, dtype=bool) if self.body is None else ~self.body
+
     def project(self, points_world: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Pixels (..., 2) of world points and their depth along the optical axis."""
         camera_points = self.pose.inverse().apply(points_world)

@@ -60,5 +60,5 @@ def _median_depth(frame: Frame, box: tuple[int, int, int, int]) -> float | None:
     """Median depth in the box, without the robot's own pixels."""
     x0, y0, x1, y1 = box
     depth = frame.depth[y0:y1, x0:x1]
-    valid = depth[(depth > 0) & (True if frame.body is None else ~frame.body[y0:y1, x0:x1])]
+    valid = depth[(depth > 0) & frame.scene_pixels()[y0:y1, x0:x1]]
     return float(np.median(valid)) if valid.size else None

@@ -99,7 +99,7 @@ class BoxSegmenter:
         frame: the boxes of much smaller ones inside a box are left to their own objects."""
         mode = self.config.mode
         shape = frame.depth.shape
-        kept = ~frame.body if self.config.exclude_body and frame.body is not None else np.ones(shape, bool)
+        kept = frame.scene_pixels() if self.config.exclude_body else np.ones(shape, bool)
         if mode == "bb":
             return [box_mask(d.box, shape) & kept for d in detections]
         if mode == "gt_masks":

@@ -3,13 +3,15 @@ and the pixels it marks as the robot, on constructed geometry."""
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
 from vigil.hal.body_model import BodyModel, BodyShape, BodyState
 from vigil.hal.config import BodyFilterConfig
 from vigil.hal.geometry import Pose
-from vigil.hal.types import Intrinsics
+from vigil.hal.types import Frame, Intrinsics
 
 URDF = """<robot name="probe">
   <link name="base_link"/>
@@ -76,6 +78,9 @@ def test_the_mask_keeps_what_lies_in_front_of_the_robot_out(paddle):
     assert body[CENTRE[0] + 5, CENTRE[1] + 5] and body[54, 74]
     assert not body[58:62, 78:82].any()
     assert not body[0, 0]  # the floor around
+    frame = Frame(np.zeros((*measured.shape, 3), np.uint8), measured, INTRINSICS, 0.0, ABOVE, body=body)
+    assert np.array_equal(frame.scene_pixels(), ~body)
+    assert dataclasses.replace(frame, body=None).scene_pixels().all()  # no self filter: every pixel
 
 
 def test_unknown_links_and_missing_joint_values_are_clear_errors(paddle, tmp_path):
