@@ -1,10 +1,12 @@
-"""Results name the commit they were measured on, and say when the code had changes beside it."""
+"""Results name the commit they were measured on, say when the code had changes beside it, and
+record the machine with its speed at the time."""
 
 from __future__ import annotations
 
+import json
 import subprocess
 
-from vigil.bench import git_commit
+from vigil.bench import git_commit, write_result
 
 
 def _git(root, *args):
@@ -30,3 +32,9 @@ def test_commit_is_marked_when_tracked_code_changed_but_not_for_rewritten_result
 
 def test_outside_a_repository_the_commit_is_unknown(tmp_path):
     assert git_commit(tmp_path) == "unknown"
+
+
+def test_results_record_the_machine_and_its_speed_at_the_time(tmp_path):
+    written = json.loads(write_result("r", {"value": 1}, tmp_path).read_text())
+    assert written["value"] == 1 and written["machine"]["cores"] >= 1
+    assert 0.1 < written["machine"]["matmul_gflops"] < 100_000

@@ -21,7 +21,25 @@ def machine_info() -> dict[str, Any]:
         model = next((line.split(":", 1)[1].strip() for line in cpuinfo.read_text().splitlines()
                       if line.startswith("model name")), "")
     return {"cpu": model or platform.processor(), "cores": os.cpu_count(),
-            "python": platform.python_version(), "system": platform.platform()}
+            "python": platform.python_version(), "system": platform.platform(),
+            "matmul_gflops": matmul_gflops()}
+
+
+def matmul_gflops(size: int = 1024, repeats: int = 5) -> float:
+    """The machine's speed at the time of the run (best of `repeats` float32 matrix products):
+    the same machine type has run at a third of its usual speed on some days, so timings in
+    results are read against it."""
+    import time
+
+    import numpy as np
+
+    a = np.random.default_rng(0).standard_normal((size, size), dtype=np.float32)
+    best = float("inf")
+    for _ in range(repeats):
+        start = time.perf_counter()
+        a @ a
+        best = min(best, time.perf_counter() - start)
+    return round(2 * size**3 / best / 1e9, 1)
 
 
 def git_commit(root: Path = PROJECT_ROOT) -> str:
