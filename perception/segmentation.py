@@ -198,7 +198,8 @@ class BoxSegmenter:
 
     def _depth_gate(self, frame: Frame, mask: np.ndarray, box: tuple[int, int, int, int]) -> np.ndarray:
         """Drop pixels on the floor plane, keep those with depth within the object's depth range
-        (quantiles of its mask, widened by a margin), then, if configured, its largest part."""
+        (quantiles of its mask's main run of depths, widened by a margin), then, if configured,
+        its largest part."""
         import cv2
 
         c = self.config
@@ -209,10 +210,11 @@ class BoxSegmenter:
         valid[rows[low], cols[low]] = False
         if not valid.any():
             return valid
+        depths = depth[valid]
         x0, _, x1, _ = box
-        margin = max(c.depth_margin, c.depth_margin_factor * (x1 - x0) * float(np.median(depth[valid]))
+        margin = max(c.depth_margin, c.depth_margin_factor * (x1 - x0) * float(np.median(depths))
                      / frame.intrinsics.fx)
-        near, far = np.quantile(_dominant_run(depth[valid], margin), c.depth_quantiles)
+        near, far = np.quantile(_dominant_run(depths, margin), c.depth_quantiles)
         gated = valid & (depth >= near - margin) & (depth <= far + margin)
         if not c.largest_part:
             return gated

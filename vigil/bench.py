@@ -26,9 +26,9 @@ def machine_info() -> dict[str, Any]:
 
 
 def matmul_gflops(size: int = 1024, repeats: int = 5) -> float:
-    """The machine's speed at the time of the run (best of `repeats` float32 matrix products):
-    the same machine type has run at a third of its usual speed on some days, so timings in
-    results are read against it."""
+    """The machine's speed when a result is written, right after its run (best of `repeats`
+    float32 matrix products): the same machine type has run at a third of its usual speed on
+    some days, so timings in results are read against it."""
     import time
 
     import numpy as np
