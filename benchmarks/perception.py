@@ -36,14 +36,20 @@ from vigil.perception.relations import (
     Viewpoint,
 )
 from vigil.perception.segmentation import SEGMENTATION_MODES
-from vigil.perception.sim_views import ViewConfig, hold_in_view, place_view, put_inside, set_random_lid
+from vigil.perception.sim_views import (
+    ViewConfig,
+    hold_in_view,
+    place_view,
+    put_inside,
+    set_random_lid,
+    tools_outside,
+)
 
 PAPER = json.loads((Path(__file__).with_name("paper_predicate_accuracy.json")).read_text())
 COLUMNS = SEGMENTATION_MODES  # full, bb, gt_masks, no_depth
 LABELS = {"full": "Full", "bb": "BB", "gt_masks": "GT masks", "no_depth": "no depth"}
 VIEW_TARGETS = ("table_0", "shelf_0", "toolbox_0", "table_0", "shelf_0", "toolbox_0", "chair_0", "person_0",
                 "toolbox_0")
-TOOLS = ("hammer", "screwdriver", "spanner", "brush")
 TARGETS = {"full": (0.90, 0.80), "gt_masks": (0.97, None)}  # issue 3: average, lowest predicate
 
 
@@ -190,7 +196,7 @@ def stage_scene(robot, seed: int, config: BenchConfig, rng: np.random.Generator)
         hold_in_view(world, layout.movables[int(rng.integers(len(layout.movables)))].name)
         return True
     target = VIEW_TARGETS[seed % len(VIEW_TARGETS)]
-    tools = [p.name for p in layout.movables if p.label in TOOLS and p.support != target]
+    tools = tools_outside(layout, target)
     if target == "toolbox_0" and tools and rng.random() < config.filled_fraction:
         put_inside(world, tools[int(rng.integers(len(tools)))], target, rng)
     return place_view(world, target, rng, config.view)

@@ -16,7 +16,16 @@ from vigil.hal.types import Frame
 from vigil.io import write_bytes_atomic
 
 from .sim_detector import object_masks
-from .sim_views import TARGETS, ViewConfig, hold_in_view, place_view, set_random_lid
+from .sim_views import (
+    TARGETS,
+    TOOLBOX,
+    ViewConfig,
+    hold_in_view,
+    place_view,
+    put_inside,
+    set_random_lid,
+    tools_outside,
+)
 
 REFERENCE_PIXELS = 320 * 240
 
@@ -44,6 +53,7 @@ class RenderConfig:
     layouts: int = 200
     views_per_layout: int = 8
     held_fraction: float = 0.1  # views with an object held up in front of the camera
+    filled_fraction: float = 0.0  # layouts with one more tool moved into the toolbox first
     min_pixels: int = 30  # smaller instances (at 320x240) are not labelled
     randomise: bool = True
     randomisation: RandomisationConfig = field(default_factory=RandomisationConfig)
@@ -51,7 +61,9 @@ class RenderConfig:
 
     def __post_init__(self) -> None:
         check(self.layouts >= 1 and self.views_per_layout >= 1, "need layouts >= 1 and views_per_layout >= 1")
-        check(0.0 <= self.held_fraction <= 1.0, f"held_fraction: {self.held_fraction} is outside [0, 1]")
+        for name in ("held_fraction", "filled_fraction"):
+            value = getattr(self, name)
+            check(0.0 <= value <= 1.0, f"{name}: {value} is outside [0, 1]")
 
 
 @dataclass
@@ -154,6 +166,14 @@ def _paint(image: np.ndarray, rng: np.random.Generator, width: int, height: int)
     return shape
 
 
+def fill_toolbox(world, layout, rng: np.random.Generator, fraction: float) -> None:
+    """With probability `fraction`, move one of the tools outside the toolbox into it. Draws
+    nothing from `rng` at fraction 0, so the renders of recipes without it stay the same."""
+    tools = tools_outside(layout, TOOLBOX)
+    if fraction > 0.0 and tools and rng.random() < fraction:
+        put_inside(world, tools[int(rng.integers(len(tools)))], TOOLBOX, rng)
+
+
 def render_set(robot, classes: tuple[str, ...], config: RenderConfig, seed_offset: int = 0,
                progress: bool = True) -> RenderSet:
     """Render `config.layouts` layouts from `config.first_seed + seed_offset` on, several views each."""
@@ -165,6 +185,7 @@ def render_set(robot, classes: tuple[str, ...], config: RenderConfig, seed_offse
         rng = np.random.default_rng(seed)
         layout = world.reset(seed)
         set_random_lid(world, rng, config.view)
+        fill_toolbox(world, layout, rng, config.filled_fraction)
         for _ in range(config.views_per_layout):
             if rng.random() < config.held_fraction and layout.movables:
                 hold_in_view(world, layout.movables[int(rng.integers(len(layout.movables)))].name)

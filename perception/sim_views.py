@@ -11,6 +11,7 @@ import numpy as np
 from vigil.config import check
 from vigil.hal.geometry import Pose
 from vigil.hal.kinematics import ARM_JOINTS
+from vigil.hal.sim.layout import TOOL_CLASSES, Layout
 from vigil.hal.sim.objects import TOOLBOX_LID_OPEN
 from vigil.hal.sim.robot_model import HEAD_JOINTS
 from vigil.hal.sim.staging import look_at
@@ -19,7 +20,8 @@ from vigil.hal.sim.world import SimWorld
 ROBOT_RADIUS = 0.35  # m kept clear of every furniture footprint
 SHOW_ARM = (0.0, 0.5, 0.6, 0.0, 0.6, 0.0)  # arm joints that hold the gripper in the camera's view
 SHOW_TILT = -0.4  # rad; head tilt that sees the gripper in that pose
-TARGETS = ("table_0", "shelf_0", "toolbox_0", "chair_0", "person_0", "tv_monitor_0", "door_0")
+TOOLBOX = "toolbox_0"  # the lab has one toolbox
+TARGETS = ("table_0", "shelf_0", TOOLBOX, "chair_0", "person_0", "tv_monitor_0", "door_0")
 
 
 @dataclass(frozen=True)
@@ -118,6 +120,11 @@ def put_inside(world: SimWorld, name: str, container: str, rng: np.random.Genera
     local = Pose.from_xyz_rpy((*xy, region.bottom + 0.002 - low[2]), (0.0, 0.0, yaw))
     world.objects[name].set_pose(box.pose @ local)
     world.step(int(0.25 / world.dt))
+
+
+def tools_outside(layout: Layout, container: str) -> list[str]:
+    """Names of the layout's tools that do not rest in `container`."""
+    return [p.name for p in layout.movables if p.label in TOOL_CLASSES and p.support != container]
 
 
 def set_random_lid(world: SimWorld, rng: np.random.Generator, config: ViewConfig) -> None:
