@@ -37,12 +37,12 @@ from vigil.perception.relations import (
 )
 from vigil.perception.segmentation import SEGMENTATION_MODES
 from vigil.perception.sim_views import (
+    TOOLBOX,
     ViewConfig,
+    fill_toolbox,
     hold_in_view,
     place_view,
-    put_inside,
     set_random_lid,
-    tools_outside,
 )
 
 PAPER = json.loads((Path(__file__).with_name("paper_predicate_accuracy.json")).read_text())
@@ -196,9 +196,8 @@ def stage_scene(robot, seed: int, config: BenchConfig, rng: np.random.Generator)
         hold_in_view(world, layout.movables[int(rng.integers(len(layout.movables)))].name)
         return True
     target = VIEW_TARGETS[seed % len(VIEW_TARGETS)]
-    tools = tools_outside(layout, target)
-    if target == "toolbox_0" and tools and rng.random() < config.filled_fraction:
-        put_inside(world, tools[int(rng.integers(len(tools)))], target, rng)
+    if target == TOOLBOX:
+        fill_toolbox(world, layout, rng, config.filled_fraction)
     return place_view(world, target, rng, config.view)
 
 

@@ -16,16 +16,7 @@ from vigil.hal.types import Frame
 from vigil.io import write_bytes_atomic
 
 from .sim_detector import object_masks
-from .sim_views import (
-    TARGETS,
-    TOOLBOX,
-    ViewConfig,
-    hold_in_view,
-    place_view,
-    put_inside,
-    set_random_lid,
-    tools_outside,
-)
+from .sim_views import TARGETS, ViewConfig, fill_toolbox, hold_in_view, place_view, set_random_lid
 
 REFERENCE_PIXELS = 320 * 240
 
@@ -164,14 +155,6 @@ def _paint(image: np.ndarray, rng: np.random.Generator, width: int, height: int)
     shape = mask.astype(bool)
     image[shape] = rng.integers(0, 256, 3)
     return shape
-
-
-def fill_toolbox(world, layout, rng: np.random.Generator, fraction: float) -> None:
-    """With probability `fraction`, move one of the tools outside the toolbox into it. Draws
-    nothing from `rng` at fraction 0, so the renders of recipes without it stay the same."""
-    tools = tools_outside(layout, TOOLBOX)
-    if fraction > 0.0 and tools and rng.random() < fraction:
-        put_inside(world, tools[int(rng.integers(len(tools)))], TOOLBOX, rng)
 
 
 def render_set(robot, classes: tuple[str, ...], config: RenderConfig, seed_offset: int = 0,

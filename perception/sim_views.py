@@ -127,6 +127,14 @@ def tools_outside(layout: Layout, container: str) -> list[str]:
     return [p.name for p in layout.movables if p.label in TOOL_CLASSES and p.support != container]
 
 
+def fill_toolbox(world: SimWorld, layout: Layout, rng: np.random.Generator, fraction: float) -> None:
+    """With probability `fraction`, move one of the tools outside the toolbox into it. Draws
+    nothing from `rng` at fraction 0, so the renders of recipes without it stay the same."""
+    tools = tools_outside(layout, TOOLBOX)
+    if fraction > 0.0 and tools and rng.random() < fraction:
+        put_inside(world, tools[int(rng.integers(len(tools)))], TOOLBOX, rng)
+
+
 def set_random_lid(world: SimWorld, rng: np.random.Generator, config: ViewConfig) -> None:
     world.set_lid(TOOLBOX_LID_OPEN if rng.random() < config.lid_open else 0.0)
     world.step(1)

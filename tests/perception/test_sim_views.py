@@ -1,4 +1,5 @@
-"""Detector training renders: the toolbox filled with a tool before a layout's views."""
+"""Staged scenes for detector renders and the grounding benchmark: the toolbox filled with a
+tool before the views."""
 
 from __future__ import annotations
 
@@ -7,8 +8,7 @@ import pytest
 
 from vigil.hal import load_robot_config, make_robot
 from vigil.hal.sim.ground_truth import ground_truth
-from vigil.perception.detector_data import fill_toolbox
-from vigil.perception.sim_views import TOOLBOX, tools_outside
+from vigil.perception.sim_views import TOOLBOX, fill_toolbox, tools_outside
 
 
 @pytest.fixture(scope="module")
