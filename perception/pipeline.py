@@ -16,6 +16,7 @@ from .detection import Detection, Detector
 from .detector_config import DetectorConfig
 from .features import ColorFeatures, FeatureSource, FeatureStack
 from .localisation import LocalisationConfig, ObjectGeometry, localise, require_depth
+from .occlusion import OcclusionConfig, occluders
 from .relations import RelationConfig, Relations, RelationScene, SceneObject, Viewpoint
 from .segmentation import BoxSegmenter, SegmentationConfig
 from .state import PerceivedState, perceived_state
@@ -32,6 +33,7 @@ class PerceptionConfig:
     temporal: TemporalConfig = field(default_factory=TemporalConfig)
     localisation: LocalisationConfig = field(default_factory=LocalisationConfig)
     relations: RelationConfig = field(default_factory=RelationConfig)
+    occlusion: OcclusionConfig = field(default_factory=OcclusionConfig)
     color_blur: int = 3  # pixels; blur of the colour features
     backbone_weight: float = 0.5  # weight of a learned detector's backbone features beside colour
 
@@ -127,9 +129,11 @@ class Perception:
         """Relations between located objects, seen from `camera`'s pose."""
         aliases = same_objects(objects, camera, self.config.relations.movables, self.config.aliases)
         view = Viewpoint.from_camera(camera.pose)
+        hidden_by = occluders({o.name: o.mask for o in objects}, camera.depth, self.config.occlusion, aliases)
         named = {o.name: SceneObject(o.name, o.label, o.geometry, o.confidence,
                                      aliases.get(o.name, frozenset()),
-                                     box_lateral(o, camera, view)) for o in objects}
+                                     box_lateral(o, camera, view), hidden_by.get(o.name, frozenset()))
+                 for o in objects}
         scene = RelationScene(named, view, gripper)
         return PerceivedScene(objects, scene, perceived_state(scene, self.relations))
 

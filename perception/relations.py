@@ -78,6 +78,8 @@ class SceneObject:
     # the object covers across the view, the parts hidden behind a nearer object included
     # (None: from the geometry alone)
     box_lateral: tuple[float, float] | None = None
+    # nearer objects whose masks this one's borders in the image: it goes on behind them
+    occluded_by: frozenset[str] = frozenset()
 
 
 @dataclass(frozen=True)
@@ -229,10 +231,13 @@ class Relations:
                 and c.floor_height < gx.low[2] <= gy.high[2] + c.on_tolerance)
 
     def _in_front(self, x: SceneObject, y: SceneObject, view: Viewpoint) -> bool:
-        """x lies wholly nearer than y (up to a margin) and the two overlap across the view."""
+        """x lies wholly nearer than y (up to a margin) and the two overlap across the view, or y
+        goes on behind x (an occlusion boundary between them in the image)."""
         c = self.config
         if view.depth_interval(x.geometry)[1] > view.depth_interval(y.geometry)[0] + c.front_margin:
             return False
+        if x.name in y.occluded_by:  # y goes on behind x
+            return True
         (xl, xh), (yl, yh) = _across(x, view), _across(y, view)
         overlap = min(xh, yh) - max(xl, yl)
         return overlap >= c.overlap_fraction * max(1e-3, min(xh - xl, yh - yl))

@@ -152,6 +152,15 @@ def test_in_front_counts_what_a_nearer_object_hides_of_the_one_behind_by_its_box
     assert not relations.holds("InFront", ("brush_0", "table_0"), scene(aside, HELD))
 
 
+def test_in_front_holds_for_an_object_that_goes_on_behind_the_nearer_one():
+    seen_part = box("table_0", "table", (1.7, 0.1, 0.0), (2.3, 0.6, 0.75))  # beside the brush only
+    hidden = dataclasses.replace(seen_part, occluded_by=frozenset({"brush_0"}))
+    relations = Relations()
+    assert relations.holds("InFront", ("brush_0", "table_0"), scene(hidden, HELD))
+    assert relations.holds("Behind", ("table_0", "brush_0"), scene(hidden, HELD))
+    assert not relations.holds("InFront", ("table_0", "brush_0"), scene(hidden, HELD))  # depth first
+
+
 def test_a_neighbour_too_weak_to_be_found_does_not_block_free_when_configured():
     weak_bottle = dataclasses.replace(BOTTLE_BY_CUP, confidence=0.1)
     where = scene(TABLE, CUP, weak_bottle)
