@@ -41,16 +41,16 @@ def occluders(masks: Mapping[str, np.ndarray], depth: np.ndarray, config: Occlus
     windows = {n: _window(m, b) for n, m in masks.items() if m.any()}
     found: dict[str, set[str]] = {}
     for near, window in windows.items():
-        mask = masks[near][window]
+        mask, local = masks[near][window], depth[window]
         seen = mask & valid[window]
         if not seen.any():
             continue
-        near_depth = float(np.median(depth[window][seen]))
+        near_depth = float(np.median(local[seen]))
         ring = cv2.dilate(mask.astype(np.uint8), kernel).astype(bool) & ~mask & valid[window]
         for far, reach in windows.items():
             if far == near or far in same.get(near, frozenset()) or not _meet(window, reach):
                 continue
-            contact = depth[window][ring & masks[far][window]]
+            contact = local[ring & masks[far][window]]
             if contact.size >= config.min_pixels and np.median(contact) - near_depth >= config.depth_step:
                 found.setdefault(far, set()).add(near)
     return {name: frozenset(names) for name, names in found.items()}
