@@ -38,7 +38,10 @@ def make_collector(train: TrainConfig, env_config: SearchEnvConfig, env: EnvBase
     factory = functools.partial(env_from_dict, to_dict(env_config))
     makers = [functools.partial(factory, first_seed + k) for k in range(train.workers)]
     if train.collector == "local":
-        return MultiSyncCollector(makers, policy, frames_per_batch=train.frames_per_batch, total_frames=total)
+        # torchrl sets this process to (its threads - workers) unless told: the learner's
+        # `train.threads` would fall to one without a word
+        return MultiSyncCollector(makers, policy, frames_per_batch=train.frames_per_batch, total_frames=total,
+                                  num_threads=train.threads or None)
     return RayCollection(makers, policy, train, total)
 
 

@@ -73,11 +73,19 @@ def test_view_memory_reaches_the_q_network_in_training(tmp_path):
     assert trainer.updates > 0
 
 
-def test_two_worker_processes_collect_for_training(tmp_path):
+def test_two_worker_processes_collect_for_training(tmp_path, monkeypatch):
     config = load_search_config("search/fast", {**SHORT, "train.workers": 2, "train.total_steps": 100})
     trainer = SearchTrainer(config, tmp_path)
+    learn, threads = trainer._learn, []
+
+    def counting_learn(frames):
+        threads.append(torch.get_num_threads())
+        return learn(frames)
+
+    monkeypatch.setattr(trainer, "_learn", counting_learn)
     trainer.train(progress=False)
     assert trainer.steps == 100 and len(trainer.replay) == 100 and trainer.updates > 0
+    assert set(threads) == {config.train.threads}  # the collector leaves the learner its threads
 
 
 def test_ray_actors_collect_for_training_on_a_local_instance(tmp_path):
