@@ -91,27 +91,33 @@ class FrameStackReplay:
         """The storage's tensordict, for gathering single keys without copying whole records."""
         return self.buffer.storage._storage
 
-    def _walk(self, index: torch.Tensor, count: int) -> list[torch.Tensor]:
-        """`count` frames going back from transitions `index` (inclusive), newest first."""
+    def _stack(self, index: torch.Tensor, count: int) -> torch.Tensor:
+        """The `count` frames ending at transitions `index` (inclusive), oldest first, joined
+        along channels in one gather: (len(index), count * channels, size, size)."""
         stored = self._stored
+        if count == 0:  # the next stack of a one-frame history is the next frame alone
+            return stored["frame"][index][:, :0]
         prev_index, prev_uid, uid = stored["prev_index"], stored["prev_uid"], stored["uid"]
-        chain, valid = [index], [torch.ones(index.shape, dtype=torch.bool)]
-        for _ in range(count - 1):
-            current = chain[-1]
+        chain = torch.empty(count, index.shape[0], dtype=torch.int64)
+        valid = torch.ones(count, index.shape[0], dtype=torch.bool)
+        chain[0] = index
+        for k in range(1, count):
+            current = chain[k - 1]
             prev = prev_index[current]
             intact = uid[prev.clamp(min=0)] == prev_uid[current]
-            valid.append(valid[-1] & (prev >= 0) & intact)
-            chain.append(torch.where(valid[-1], prev, current))
-        frames = stored["frame"][torch.cat(chain)]
-        frames = frames * torch.cat(valid).view(-1, 1, 1, 1).to(frames.dtype)
-        return list(frames.split(index.shape[0]))
+            valid[k] = valid[k - 1] & (prev >= 0) & intact
+            chain[k] = torch.where(valid[k], prev, current)
+        # index_select: a tenth of the time of advanced indexing for these uint8 frames
+        frames = stored["frame"].index_select(0, chain.flip(0).T.reshape(-1))
+        frames.mul_(valid.flip(0).T.reshape(-1, 1, 1, 1).to(frames.dtype))
+        return frames.reshape(index.shape[0], -1, *frames.shape[-2:])
 
     def sample(self, batch_size: int) -> TensorDict:
         """A batch in the layout DQNLoss reads, with both stacks rebuilt."""
         data = self.buffer.sample(batch_size)
-        obs = torch.cat(self._walk(data["index"], self.history)[::-1], dim=-3)
+        obs = self._stack(data["index"], self.history)
         boot = data["boot"]
-        next_frames = self._walk(boot, self.history - 1)[::-1] + [self._stored["next_frame"][boot]]
+        next_frames = [self._stack(boot, self.history - 1), self._stored["next_frame"].index_select(0, boot)]
         return TensorDict(
             {
                 "mental_map": obs,

@@ -13,9 +13,9 @@ from vigil.policies.replay import FrameStackReplay
 from vigil.policies.replay_journal import ReplayJournal
 
 
-@pytest.fixture(scope="module")
-def collected():
-    config = from_dict(SearchEnvConfig, {"episode_steps": 12, "mental_map": {"history": 5, "size": 32},
+def collect(depth: bool = False) -> list:
+    config = from_dict(SearchEnvConfig, {"episode_steps": 12,
+                                         "mental_map": {"history": 5, "size": 32, "depth": depth},
                                          "view_memory": {"enabled": True}})
     env = make_search_env(config, seed=3)
     collector = Collector(env, None, frames_per_batch=30, total_frames=90)
@@ -24,14 +24,30 @@ def collected():
     return batches
 
 
+@pytest.fixture(scope="module")
+def collected():
+    return collect()
+
+
 def test_stacks_rebuilt_from_single_frames_match_the_environment(collected):
     replay = FrameStackReplay(capacity=1000, history=5, channels_per_frame=1, gamma=0.9, n_steps=1)
     for batch in collected:
         replay.extend(batch)
     flat = torch.cat([b.reshape(-1) for b in collected])
     for index in range(len(flat)):
-        obs = torch.cat(replay._walk(torch.tensor([index]), 5)[::-1], dim=-3)[0]
+        obs = replay._stack(torch.tensor([index]), 5)[0]
         assert torch.equal(obs, flat[index]["mental_map"]), index
+
+
+def test_stacks_of_frames_with_a_depth_channel_keep_each_frame_s_channels_together():
+    batches = collect(depth=True)
+    replay = FrameStackReplay(capacity=1000, history=5, channels_per_frame=2, gamma=0.9)
+    for batch in batches:
+        replay.extend(batch)
+    flat = torch.cat([b.reshape(-1) for b in batches])
+    assert flat["mental_map"].shape[1:] == (10, 32, 32)
+    for index in range(len(flat)):
+        assert torch.equal(replay._stack(torch.tensor([index]), 5)[0], flat[index]["mental_map"]), index
 
 
 def test_sampled_next_stacks_match_and_n_step_rewards_add_up(collected):
@@ -80,7 +96,7 @@ def test_overwritten_predecessors_read_as_empty_frames(collected):
     flat = torch.cat([b.reshape(-1) for b in collected])
     for slot in range(40):
         uid = int(replay._stored["uid"][slot])
-        obs = torch.cat(replay._walk(torch.tensor([slot]), 5)[::-1], dim=-3)[0]
+        obs = replay._stack(torch.tensor([slot]), 5)[0]
         expected = flat[uid]["mental_map"].clone()
         step = int(flat[uid]["step_count"])
         for k in range(5):
@@ -94,7 +110,7 @@ def _stacks_by_age(replay: FrameStackReplay) -> list[tuple[torch.Tensor, torch.T
     """Every stored transition's stack, action and n-step reward, oldest transition first."""
     stored = replay._stored
     order = stored["uid"][: len(replay)].argsort()
-    obs = torch.cat(replay._walk(order, replay.history)[::-1], dim=-3)
+    obs = replay._stack(order, replay.history)
     return list(zip(obs, stored["action"][order], stored["reward"][order], strict=True))
 
 
