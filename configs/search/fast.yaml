@@ -5,13 +5,14 @@
 # the view memory tells the policy where it has looked and glimpsed the target. Training draws
 # the targets it finds least more often (evaluation always draws uniformly). Two collector
 # workers; the learner on two threads (here 47 ms an update against 68 ms on one, measured
-# alone, and 42 ms on two since the maps are converted once). Training ends at 200k steps or
-# after an hour, whichever comes first: the shipped policy's run took 31 min (the same recipe
-# took 88.7 min on a slow day, 36 steps a second against 108). 200k steps at 0.2 updates a
-# step beat 160k at 0.25 (the same 40k updates over more data). A target-sampling floor of
-# 0.05 (0.2 before) and a success bonus of 0.5 each gave the same success as without them
-# (92.0% and 91.9% against 92.4%, within a point); the floor is kept, for its SPL and steps.
-# gamma 0.99 instead of 0.97 fell to 86.0%.
+# alone, and 42 ms on two since the maps are converted once; the shipped policy was trained
+# on one, as torchrl's collector set it then). Training ends at 200k steps or after an hour,
+# whichever comes first: the shipped policy's run took 31 min (the same recipe took 88.7 min
+# on a slow day, 36 steps a second against 108). 200k steps at 0.2 updates a step beat 160k
+# at 0.25 (the same 40k updates over more data); 0.3 (60k updates, 1.6 h on a slow day) fell
+# to 89.6%. A target-sampling floor of 0.05 (0.2 before) and a success bonus of 0.5 each gave
+# the same success as without them (92.0% and 91.9% against 92.4%, within a point); the
+# floor is kept, for its SPL and steps. gamma 0.99 instead of 0.97 fell to 86.0%.
 env:
   episode_steps: 50
   target_sampling: {mode: adaptive, smoothing: 0.05, floor: 0.05}
