@@ -96,7 +96,7 @@ class FrameStackReplay:
         along channels in one gather: (len(index), count * channels, size, size)."""
         stored = self._stored
         if count == 0:  # the next stack of a one-frame history is the next frame alone
-            return stored["frame"][index][:, :0]
+            return stored["frame"].new_zeros((index.shape[0], 0, *stored["frame"].shape[-2:]))
         prev_index, prev_uid, uid = stored["prev_index"], stored["prev_uid"], stored["uid"]
         chain = torch.empty(count, index.shape[0], dtype=torch.int64)
         valid = torch.ones(count, index.shape[0], dtype=torch.bool)

@@ -50,6 +50,14 @@ def test_stacks_of_frames_with_a_depth_channel_keep_each_frame_s_channels_togeth
         assert torch.equal(replay._stack(torch.tensor([index]), 5)[0], flat[index]["mental_map"]), index
 
 
+def test_a_one_frame_history_samples_one_frame_each_way(collected):
+    replay = FrameStackReplay(capacity=1000, history=1, channels_per_frame=1, gamma=0.9)
+    for batch in collected:
+        replay.extend(batch)
+    sample = replay.sample(16)
+    assert sample["mental_map"].shape == sample["next", "mental_map"].shape == (16, 1, 32, 32)
+
+
 def test_sampled_next_stacks_match_and_n_step_rewards_add_up(collected):
     gamma = 0.9
     replay = FrameStackReplay(capacity=1000, history=5, channels_per_frame=1, gamma=gamma, n_steps=3)
