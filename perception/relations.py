@@ -113,10 +113,12 @@ class Viewpoint:
         return self._interval(geometry, self.forward)
 
     def _interval(self, geometry: ObjectGeometry, axis: np.ndarray) -> tuple[float, float]:
-        corners = np.array([[x, y] for x in (geometry.low[0], geometry.high[0])
-                            for y in (geometry.low[1], geometry.high[1])])
-        along = (corners - self.origin[:2]) @ axis[:2]
-        return float(along.min()), float(along.max())
+        """The extent of the footprint's corners along `axis`: per floor axis, the nearer and the
+        farther side add up (plain floats: this runs for every pair of objects)."""
+        (ox, oy), (ax, ay) = self.origin[:2].tolist(), axis[:2].tolist()
+        xs = sorted(((float(geometry.low[0]) - ox) * ax, (float(geometry.high[0]) - ox) * ax))
+        ys = sorted(((float(geometry.low[1]) - oy) * ay, (float(geometry.high[1]) - oy) * ay))
+        return xs[0] + ys[0], xs[1] + ys[1]
 
 
 @dataclass(frozen=True)

@@ -137,10 +137,10 @@ class BoxSegmenter:
         if (inside | ~free).all() or not (inside & free).any():  # no ring left, or nothing to segment
             whole = box_mask(box, (height, width)) & ~claimed & kept
             return self._depth_gate(frame, whole, box) if c.mode == "full" else whole
-        flat = self.source.sample(frame, grid_v[free], grid_u[free]).astype(np.float32)
+        flat = self.source.sample(frame, grid_v[free], grid_u[free]).astype(np.float32, copy=False)
         probability = self._cluster_probability(flat, inside[free])
-        scale = np.array([1.0 / max(1, x1 - x0), 1.0 / max(1, y1 - y0)]) * c.spatial_weight
-        position = np.stack([grid_u[free], grid_v[free]], axis=-1) * scale
+        scale = np.array([1.0 / max(1, x1 - x0), 1.0 / max(1, y1 - y0)], np.float32) * c.spatial_weight
+        position = np.stack([grid_u[free], grid_v[free]], axis=-1).astype(np.float32) * scale
         refined = np.zeros(inside.shape)
         refined[free] = self._nearest_neighbours(np.concatenate([flat, position], axis=-1), probability)
         coarse = (refined >= 0.5) & inside
@@ -171,11 +171,10 @@ class BoxSegmenter:
         sample = flat[self._rng.choice(len(flat), size=count, replace=False)]
         centres = sample[self._rng.choice(count, size=min(c.clusters, count), replace=False)]
         for _ in range(c.kmeans_iterations):
-            nearest = _nearest(sample, centres)
-            for k in range(len(centres)):
-                members = sample[nearest == k]
-                if len(members):
-                    centres[k] = members.mean(axis=0)
+            members = _nearest(sample, centres)[:, None] == np.arange(len(centres))
+            counts = members.sum(axis=0)
+            filled = counts > 0  # an empty cluster keeps its centre
+            centres[filled] = (members.T.astype(sample.dtype) @ sample)[filled] / counts[filled, None]
         return _nearest(flat, centres)
 
     def _nearest_neighbours(self, points: np.ndarray, probability: np.ndarray) -> np.ndarray:
@@ -189,7 +188,7 @@ class BoxSegmenter:
         seeds = confident[self._rng.choice(len(confident), size=min(c.neighbour_seeds, len(confident)),
                                            replace=False)]
         votes = (probability[seeds] >= high).astype(np.float32)
-        distances = _squared_distances(points[unsure], points[seeds])
+        distances = _relative_distances(points[unsure], points[seeds])
         k = min(c.neighbours, len(seeds))
         nearest = np.argpartition(distances, k - 1, axis=1)[:, :k]
         refined = probability.copy()
@@ -200,31 +199,41 @@ class BoxSegmenter:
         """Drop pixels on the floor plane, keep those with depth within the object's depth range
         (quantiles of its mask's main run of depths, widened by a margin), then, if configured,
         its largest part."""
+        y0, y1, x0, x1 = _window(box, mask.shape)
+        gated = np.zeros(mask.shape, dtype=bool)  # `mask` lies in the box: work on its window only
+        gated[y0:y1, x0:x1] = self._gate_window(frame, mask[y0:y1, x0:x1], (y0, x0), box[2] - box[0])
+        return gated
+
+    def _gate_window(self, frame: Frame, mask: np.ndarray, corner: tuple[int, int],
+                     box_width: int) -> np.ndarray:
+        """`_depth_gate` on the box's window of the frame, whose top left pixel is `corner`."""
         import cv2
 
         c = self.config
-        depth = frame.depth
+        (y0, x0), (height, width) = corner, mask.shape
+        depth = frame.depth[y0:y0 + height, x0:x0 + width]
         valid = mask & (depth > 0)
         rows, cols = np.nonzero(valid)
-        low = _heights(frame, rows, cols) < c.floor_height
+        low = _heights(frame, rows + y0, cols + x0) < c.floor_height
         valid[rows[low], cols[low]] = False
         if not valid.any():
             return valid
         depths = depth[valid]
-        x0, _, x1, _ = box
-        margin = max(c.depth_margin, c.depth_margin_factor * (x1 - x0) * float(np.median(depths))
+        margin = max(c.depth_margin, c.depth_margin_factor * box_width * float(np.median(depths))
                      / frame.intrinsics.fx)
         near, far = np.quantile(_dominant_run(depths, margin), c.depth_quantiles)
         gated = valid & (depth >= near - margin) & (depth <= far + margin)
         if not c.largest_part:
             return gated
-        edges = gated & _depth_edges(depth, *c.depth_jump)
+        edges = gated & _depth_edges_in(frame.depth, (y0, y0 + height, x0, x0 + width), *c.depth_jump)
         inner = (gated & ~edges).astype(np.uint8)
         count, parts, stats, _ = cv2.connectedComponentsWithStats(inner, connectivity=4)
         if count <= 1:
             return gated
         areas = stats[1:, cv2.CC_STAT_AREA]
-        kept = np.isin(parts, 1 + np.flatnonzero(areas >= c.part_fraction * areas.max()))
+        large = np.zeros(count, dtype=bool)
+        large[1:] = areas >= c.part_fraction * areas.max()
+        kept = large[parts]
         grown = cv2.dilate(kept.astype(np.uint8), np.ones((3, 3), np.uint8)).astype(bool)
         return kept | (edges & grown)  # with the rims of the kept parts
 
@@ -244,6 +253,22 @@ def _heights(frame: Frame, rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
     return points[..., 2]
 
 
+def _window(box: tuple[int, int, int, int], shape: tuple[int, int]) -> tuple[int, int, int, int]:
+    """(y0, y1, x0, x1) of the box within an image of `shape`."""
+    x0, y0, x1, y1 = box
+    return max(0, y0), min(shape[0], max(0, y1)), max(0, x0), min(shape[1], max(0, x1))
+
+
+def _depth_edges_in(depth: np.ndarray, window: tuple[int, int, int, int], absolute: float,
+                    relative: float) -> np.ndarray:
+    """`_depth_edges` of the pixels of `window` (y0, y1, x0, x1), their neighbours outside it
+    included."""
+    y0, y1, x0, x1 = window
+    top, left = max(0, y0 - 1), max(0, x0 - 1)
+    edges = _depth_edges(depth[top:y1 + 1, left:x1 + 1], absolute, relative)
+    return edges[y0 - top:y0 - top + (y1 - y0), x0 - left:x0 - left + (x1 - x0)]
+
+
 def _depth_edges(depth: np.ndarray, absolute: float, relative: float) -> np.ndarray:
     """Pixels whose depth jumps from a 4-neighbour's by more than absolute + relative * depth."""
     edges = np.zeros(depth.shape, dtype=bool)
@@ -257,9 +282,11 @@ def _depth_edges(depth: np.ndarray, absolute: float, relative: float) -> np.ndar
     return edges
 
 
-def _squared_distances(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    return (a * a).sum(1)[:, None] - 2.0 * a @ b.T + (b * b).sum(1)[None, :]
+def _relative_distances(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Squared distances from each row of `a` to each row of `b`, less each row's own |a|^2
+    (the same for every b: it changes no row's order)."""
+    return (b * b).sum(1)[None, :] - a @ (2.0 * b).T  # b, the smaller, scaled
 
 
 def _nearest(points: np.ndarray, centres: np.ndarray) -> np.ndarray:
-    return np.argmin(_squared_distances(points, centres), axis=1)
+    return np.argmin(_relative_distances(points, centres), axis=1)

@@ -110,3 +110,25 @@ def test_a_rim_of_far_background_does_not_stretch_the_objects_depth_range():
     mask = BoxSegmenter(SegmentationConfig(), ColorFeatures()).segment(frame, [tall])[0]
     assert iou(mask, frame.segmentation == 2) > 0.9
     assert frame.depth[mask].max() < 0.35
+
+
+@pytest.mark.parametrize("window", [(0, 240, 0, 320), (0, 40, 0, 50), (100, 240, 270, 320),
+                                    (60, 61, 10, 200)])
+def test_depth_edges_of_a_window_are_those_of_the_whole_frame(window):
+    """The depth gate works on the box's window: its edges must not change at the window's rim."""
+    from vigil.perception.segmentation import _depth_edges, _depth_edges_in
+
+    depth = np.random.default_rng(0).choice([1.0, 1.01, 2.0], size=(240, 320)).astype(np.float32)
+    y0, y1, x0, x1 = window
+    whole = _depth_edges(depth, 0.03, 0.03)[y0:y1, x0:x1]
+    assert whole.any() and not whole.all()
+    assert np.array_equal(_depth_edges_in(depth, window, 0.03, 0.03), whole)
+
+
+def test_a_box_reaching_past_the_frame_is_segmented_within_it():
+    frame = square_frame()
+    height, width = frame.depth.shape
+    past = Detection("cup", 0.9, (width - 20, height - 20, width + 30, height + 30))
+    mask = BoxSegmenter(SegmentationConfig(), ColorFeatures()).segment(frame, [LOOSE, past])[1]
+    assert mask.shape == (height, width)
+    assert not mask[: height - 20].any() and not mask[:, : width - 20].any()
