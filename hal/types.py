@@ -70,13 +70,17 @@ class Frame:
         camera_points = self.pose.inverse().apply(points_world)
         return self.intrinsics.project(camera_points), camera_points[..., 2]
 
-    def points_world(self, mask: np.ndarray | None = None) -> np.ndarray:
-        """World points (N, 3) of the pixels in `mask` (all pixels with valid depth if None)."""
-        valid = np.isfinite(self.depth) & (self.depth > 0)
-        if mask is not None:
-            valid &= mask
-        v, u = np.nonzero(valid)
-        return self.pose.apply(self.intrinsics.unproject(u + 0.5, v + 0.5, self.depth[v, u]))
+    def points_world(self, mask: np.ndarray | None = None, max_points: int | None = None) -> np.ndarray:
+        """World points (N, 3) of the pixels in `mask` (all pixels with valid depth if None); past
+        `max_points` such pixels, every k-th of them, k the least stride that keeps no more."""
+        v, u = np.nonzero(np.ones(self.depth.shape, dtype=bool) if mask is None else mask)
+        depth = self.depth[v, u]
+        valid = np.isfinite(depth) & (depth > 0)  # tested on the masked pixels only
+        v, u, depth = v[valid], u[valid], depth[valid]
+        if max_points is not None and len(v) > max_points:
+            step = int(np.ceil(len(v) / max_points))
+            v, u, depth = v[::step], u[::step], depth[::step]
+        return self.pose.apply(self.intrinsics.unproject(u + 0.5, v + 0.5, depth))
 
 
 @dataclass(frozen=True)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -37,12 +38,12 @@ class ObjectGeometry:
     high: np.ndarray
     axis: np.ndarray | None = None  # unit horizontal direction the points spread most along
 
-    @property
+    @cached_property  # relations read it for every pair of objects
     def middle(self) -> np.ndarray:
         """Midpoint of the extent."""
         return (self.low + self.high) / 2
 
-    @property
+    @cached_property
     def size(self) -> np.ndarray:
         return self.high - self.low
 
@@ -111,11 +112,9 @@ def require_depth(frame: Frame) -> None:
 def localise(frame: Frame, mask: np.ndarray, config: LocalisationConfig) -> ObjectGeometry | None:
     """Centre and extent of the world points under `mask`, without the outliers beyond the `trim`
     quantiles of each axis; None when too few pixels have depth."""
-    points = frame.points_world(mask)
+    points = frame.points_world(mask, config.max_points)  # evenly subsampled before unprojecting
     if len(points) < config.min_points:
         return None
-    if len(points) > config.max_points:
-        points = points[:: int(np.ceil(len(points) / config.max_points))]
     if config.trim > 0:
         low, high = np.quantile(points, [config.trim, 1.0 - config.trim], axis=0)
         slack = config.outlier_fraction * (high - low) + config.outlier_distance

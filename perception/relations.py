@@ -10,6 +10,7 @@ Found takes a class label; Clear, Empty and Free one object; the rest two object
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -142,10 +143,12 @@ def _across(x: SceneObject, view: Viewpoint) -> tuple[float, float]:
     return min(low, x.box_lateral[0]), max(high, x.box_lateral[1])
 
 
+# (plain floats below: these run for every pair of objects, where numpy's call overhead on
+# 3-vectors cost more than the arithmetic)
 def gap(a: ObjectGeometry, b: ObjectGeometry) -> float:
     """Euclidean distance between two axis-aligned extents (0 when they touch or overlap)."""
-    separation = np.maximum(0.0, np.maximum(a.low - b.high, b.low - a.high))
-    return float(np.linalg.norm(separation))
+    pairs = zip(a.low.tolist(), a.high.tolist(), b.low.tolist(), b.high.tolist(), strict=True)
+    return math.hypot(*(max(0.0, al - bh, bl - ah) for al, ah, bl, bh in pairs))
 
 
 def _grasp_region(g: ObjectGeometry, radius: float) -> ObjectGeometry:
@@ -157,14 +160,17 @@ def _grasp_region(g: ObjectGeometry, radius: float) -> ObjectGeometry:
 
 def _footprint_overlap(a: ObjectGeometry, b: ObjectGeometry) -> float:
     """Overlap of the floor-plane footprints as a fraction of the smaller one."""
-    overlap = np.maximum(0.0, np.minimum(a.high[:2], b.high[:2]) - np.maximum(a.low[:2], b.low[:2]))
-    smaller = min(np.prod(np.maximum(a.size[:2], 1e-3)), np.prod(np.maximum(b.size[:2], 1e-3)))
-    return float(np.prod(overlap) / smaller)
+    (ax0, ay0), (ax1, ay1) = a.low[:2].tolist(), a.high[:2].tolist()
+    (bx0, by0), (bx1, by1) = b.low[:2].tolist(), b.high[:2].tolist()
+    overlap = max(0.0, min(ax1, bx1) - max(ax0, bx0)) * max(0.0, min(ay1, by1) - max(ay0, by0))
+    smaller = min(max(ax1 - ax0, 1e-3) * max(ay1 - ay0, 1e-3), max(bx1 - bx0, 1e-3) * max(by1 - by0, 1e-3))
+    return overlap / smaller
 
 
 def _over(x: ObjectGeometry, y: ObjectGeometry, margin: float) -> bool:
     """x's centre lies within y's footprint, grown by `margin`."""
-    return bool(np.all(x.centre[:2] >= y.low[:2] - margin) and np.all(x.centre[:2] <= y.high[:2] + margin))
+    (cx, cy), (lx, ly), (hx, hy) = x.centre[:2].tolist(), y.low[:2].tolist(), y.high[:2].tolist()
+    return lx - margin <= cx <= hx + margin and ly - margin <= cy <= hy + margin
 
 
 # -- the predicates ---------------------------------------------------------------------------------

@@ -142,7 +142,7 @@ class BoxSegmenter:
         scale = np.array([1.0 / max(1, x1 - x0), 1.0 / max(1, y1 - y0)], np.float32) * c.spatial_weight
         position = np.stack([grid_u[free], grid_v[free]], axis=-1).astype(np.float32) * scale
         refined = np.zeros(inside.shape)
-        refined[free] = self._nearest_neighbours(np.concatenate([flat, position], axis=-1), probability)
+        refined[free] = self._nearest_neighbours(flat, position, probability)
         coarse = (refined >= 0.5) & inside
         mask = np.zeros((height, width), dtype=bool)
         # each sampled pixel stands for the stride x stride block it starts
@@ -170,15 +170,22 @@ class BoxSegmenter:
         count = min(c.kmeans_samples, len(flat))
         sample = flat[self._rng.choice(len(flat), size=count, replace=False)]
         centres = sample[self._rng.choice(count, size=min(c.clusters, count), replace=False)]
+        previous = None
         for _ in range(c.kmeans_iterations):
-            members = _nearest(sample, centres)[:, None] == np.arange(len(centres))
+            nearest = _nearest(sample, centres)
+            if previous is not None and np.array_equal(nearest, previous):
+                break  # converged: the same members would give the same centres again
+            previous = nearest
+            members = nearest[:, None] == np.arange(len(centres))
             counts = members.sum(axis=0)
             filled = counts > 0  # an empty cluster keeps its centre
             centres[filled] = (members.T.astype(sample.dtype) @ sample)[filled] / counts[filled, None]
         return _nearest(flat, centres)
 
-    def _nearest_neighbours(self, points: np.ndarray, probability: np.ndarray) -> np.ndarray:
-        """Uncertain pixels take the mean label of their nearest confident neighbours."""
+    def _nearest_neighbours(self, features: np.ndarray, position: np.ndarray,
+                            probability: np.ndarray) -> np.ndarray:
+        """Uncertain pixels take the mean label of their nearest confident neighbours, in
+        feature and (scaled) image space."""
         c = self.config
         low, high = c.uncertain
         unsure = (probability > low) & (probability < high)
@@ -188,7 +195,8 @@ class BoxSegmenter:
         seeds = confident[self._rng.choice(len(confident), size=min(c.neighbour_seeds, len(confident)),
                                            replace=False)]
         votes = (probability[seeds] >= high).astype(np.float32)
-        distances = _relative_distances(points[unsure], points[seeds])
+        distances = (_relative_distances(features[unsure], features[seeds])
+                     + _relative_distances(position[unsure], position[seeds]))
         k = min(c.neighbours, len(seeds))
         nearest = np.argpartition(distances, k - 1, axis=1)[:, :k]
         refined = probability.copy()

@@ -59,3 +59,16 @@ def test_a_frame_without_depth_is_a_clear_error():
         require_depth(frame)
     with pytest.raises(ValueError, match="depth image of the RGB image's size"):
         require_depth(dataclasses.replace(frame, depth=np.ones((10, 10), np.float32)))
+
+
+def test_a_large_cloud_is_subsampled_evenly_over_the_valid_pixels():
+    frame = square_frame()
+    depth = frame.depth.copy()
+    depth[::3] = 0.0  # every third row has no depth: the stride runs over the valid pixels only
+    frame = dataclasses.replace(frame, depth=depth)
+    every = frame.points_world()
+    sampled = frame.points_world(max_points=1000)
+    step = int(np.ceil(len(every) / 1000))
+    assert len(sampled) <= 1000 < len(every)
+    assert np.array_equal(sampled, every[::step])
+    assert np.array_equal(frame.points_world(max_points=len(every)), every)
