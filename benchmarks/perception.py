@@ -63,6 +63,7 @@ class BenchConfig:
     depth_noise: float = 0.003  # standard deviation of depth noise per metre of depth
     visible_pixels: int = 60  # an instance this visible (at 320x240) is in view; 1..this is ambiguous
     latency_frames: int = 20
+    latency_batches: int = 2  # whole batches (`frames` each) timed as the pipeline runs them
     seed: int = 0
     view: ViewConfig = field(default_factory=lambda: ViewConfig(lid_open=0.7))
 
@@ -243,6 +244,7 @@ def run(detectors: dict[str, Detector], scored: str, perception_config: Percepti
     relations = pipelines["full"].relations
     records: list[tuple[str, bool, dict[str, bool]]] = []
     latency_frames: list[Frame] = []
+    latency_batches: list[list[Frame]] = []
     scenes = 0
     try:
         for seed in tqdm(range(config.first_seed, config.first_seed + config.scenes), desc="scenes",
@@ -252,6 +254,8 @@ def run(detectors: dict[str, Detector], scored: str, perception_config: Percepti
             frames = [sensor_frame(robot.camera.read(), rng, config.depth_noise, robot.camera.body)
                       for _ in range(config.frames)]
             latency_frames.append(frames[0])
+            if len(latency_batches) < config.latency_batches:
+                latency_batches.append(frames)
             detector.reset(seed)
             detections = pipelines["full"].detect(frames)
             oracle = TruthOracle(robot.world, frames[0], config, relations)
@@ -269,6 +273,8 @@ def run(detectors: dict[str, Detector], scored: str, perception_config: Percepti
     accuracy, cases = balanced_accuracy(records, rng)
     latency = {name: latency_ms(Perception(d, perception_config), latency_frames[: config.latency_frames])
                for name, d in detectors.items()}
+    in_batches = {name: batch_latency_ms(Perception(d, perception_config), latency_batches)
+                  for name, d in detectors.items()}
     result = {
         "accuracy": accuracy,
         "cases_per_predicate": cases,
@@ -282,6 +288,9 @@ def run(detectors: dict[str, Detector], scored: str, perception_config: Percepti
         "latency_ms_by_detector": latency,
         # the learned detector's pipeline when there is one: that is what runs on a robot
         "latency_ms_320x240": latency.get("learned", latency[scored]),
+        # a batch of `frames` perceived at once (the paper's unit), per frame: every frame is
+        # detected, each object segmented and localised once
+        "batch_latency_ms_per_frame": in_batches,
         "scenes": scenes,
         "seeds": [config.first_seed, config.first_seed + config.scenes - 1],
         "settings": settings or {},
@@ -304,6 +313,17 @@ def latency_ms(perception: Perception, frames: list[Frame]) -> float | None:
     return round(1000.0 * (time.perf_counter() - start) / len(frames), 2)
 
 
+def batch_latency_ms(perception: Perception, batches: list[list[Frame]]) -> float | None:
+    """Mean time per frame of perceiving whole batches."""
+    if not batches:
+        return None
+    perception.perceive(batches[0][:1])  # warm-up
+    start = time.perf_counter()
+    for frames in batches:
+        perception.perceive(frames)
+    return round(1000.0 * (time.perf_counter() - start) / sum(len(f) for f in batches), 2)
+
+
 def _percent(value: float | None) -> str:
     return "  -  " if value is None else f"{100 * value:4.0f}%"
 
@@ -322,7 +342,8 @@ def table(result: dict) -> str:
     map50 = result["detector_map50"]
     lines.append(f"scenes {result['scenes']}, detector {result['detector']}, detector mAP@0.5 "
                  f"{'missing (no trained weights)' if map50 is None else f'{map50:.3f}'}, "
-                 f"latency per 320x240 frame (ms): {result['latency_ms_by_detector']}")
+                 f"latency per 320x240 frame (ms): {result['latency_ms_by_detector']}, per frame in "
+                 f"batches: {result['batch_latency_ms_per_frame']}")
     return "\n".join(lines)
 
 
@@ -342,7 +363,9 @@ def markdown(result: dict) -> str:
     map50 = result["detector_map50"]
     lines += ["", f"Detector mAP@0.5 on held-out renders: {'missing' if map50 is None else f'{map50:.3f}'}.",
               "Latency per 320x240 frame (detect + segment + localise + relations), by detector: "
-              + ", ".join(f"{k} {v} ms" for k, v in result["latency_ms_by_detector"].items()) + ".", ""]
+              + ", ".join(f"{k} {v} ms" for k, v in result["latency_ms_by_detector"].items())
+              + "; per frame in whole batches: "
+              + ", ".join(f"{k} {v} ms" for k, v in result["batch_latency_ms_per_frame"].items()) + ".", ""]
     if result["detector_ap50"]:
         lines += ["| class | AP@0.5 (held-out renders) |", "|---|---:|"]
         lines += [f"| {k} | {'-' if v is None else f'{v:.3f}'} |" for k, v in result["detector_ap50"].items()]

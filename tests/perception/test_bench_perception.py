@@ -17,7 +17,7 @@ def test_tiny_benchmark_writes_json_markdown_and_chart(tmp_path, capsys):
         assert set(column) == {*PREDICATES, "average"}
         assert all(v is None or 0.0 <= v <= 1.0 for v in column.values())
     assert result["scenes"] <= 3 and result["detector"] == "sim"
-    assert result["latency_ms_320x240"] > 0
+    assert result["latency_ms_320x240"] > 0 and result["batch_latency_ms_per_frame"]["sim"] > 0
     assert {"detector_map50", "commit", "machine"} <= set(result)
     assert out.with_suffix(".md").read_text().startswith("# Predicate grounding")
     assert out.with_suffix(".png").read_bytes()[:4] == b"\x89PNG"
