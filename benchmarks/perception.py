@@ -271,10 +271,10 @@ def run(detectors: dict[str, Detector], scored: str, perception_config: Percepti
     finally:
         robot.close()
     accuracy, cases = balanced_accuracy(records, rng)
-    latency = {name: latency_ms(Perception(d, perception_config), latency_frames[: config.latency_frames])
-               for name, d in detectors.items()}
-    in_batches = {name: batch_latency_ms(Perception(d, perception_config), latency_batches)
-                  for name, d in detectors.items()}
+    timed = {name: Perception(d, perception_config) for name, d in detectors.items()}
+    latency = {name: latency_ms(p, [[f] for f in latency_frames[: config.latency_frames]])
+               for name, p in timed.items()}
+    in_batches = {name: latency_ms(p, latency_batches) for name, p in timed.items()}
     result = {
         "accuracy": accuracy,
         "cases_per_predicate": cases,
@@ -302,19 +302,9 @@ def run(detectors: dict[str, Detector], scored: str, perception_config: Percepti
     return result
 
 
-def latency_ms(perception: Perception, frames: list[Frame]) -> float | None:
-    """Mean time of detect + segment + localise + relations on one 320x240 frame."""
-    if not frames:
-        return None
-    perception.perceive(frames[:1])  # warm-up
-    start = time.perf_counter()
-    for frame in frames:
-        perception.perceive([frame])
-    return round(1000.0 * (time.perf_counter() - start) / len(frames), 2)
-
-
-def batch_latency_ms(perception: Perception, batches: list[list[Frame]]) -> float | None:
-    """Mean time per frame of perceiving whole batches."""
+def latency_ms(perception: Perception, batches: list[list[Frame]]) -> float | None:
+    """Mean time per frame of detect + segment + localise + relations, each batch perceived
+    whole (batches of one frame: a frame alone)."""
     if not batches:
         return None
     perception.perceive(batches[0][:1])  # warm-up

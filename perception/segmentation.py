@@ -68,8 +68,8 @@ class SegmentationConfig:
 
 def box_mask(box: tuple[int, int, int, int], shape: tuple[int, int]) -> np.ndarray:
     mask = np.zeros(shape, dtype=bool)
-    x0, y0, x1, y1 = box
-    mask[max(0, y0):y1, max(0, x0):x1] = True
+    y0, y1, x0, x1 = _window(box, shape)
+    mask[y0:y1, x0:x1] = True
     return mask
 
 
@@ -207,19 +207,20 @@ class BoxSegmenter:
         """Drop pixels on the floor plane, keep those with depth within the object's depth range
         (quantiles of its mask's main run of depths, widened by a margin), then, if configured,
         its largest part."""
-        y0, y1, x0, x1 = _window(box, mask.shape)
+        window = _window(box, mask.shape)
+        y0, y1, x0, x1 = window
         gated = np.zeros(mask.shape, dtype=bool)  # `mask` lies in the box: work on its window only
-        gated[y0:y1, x0:x1] = self._gate_window(frame, mask[y0:y1, x0:x1], (y0, x0), box[2] - box[0])
+        gated[y0:y1, x0:x1] = self._gate_window(frame, mask[y0:y1, x0:x1], window, box[2] - box[0])
         return gated
 
-    def _gate_window(self, frame: Frame, mask: np.ndarray, corner: tuple[int, int],
+    def _gate_window(self, frame: Frame, mask: np.ndarray, window: tuple[int, int, int, int],
                      box_width: int) -> np.ndarray:
-        """`_depth_gate` on the box's window of the frame, whose top left pixel is `corner`."""
+        """`_depth_gate` of `mask`, the frame's `window` (y0, y1, x0, x1) of the box."""
         import cv2
 
         c = self.config
-        (y0, x0), (height, width) = corner, mask.shape
-        depth = frame.depth[y0:y0 + height, x0:x0 + width]
+        y0, y1, x0, x1 = window
+        depth = frame.depth[y0:y1, x0:x1]
         valid = mask & (depth > 0)
         rows, cols = np.nonzero(valid)
         low = _heights(frame, rows + y0, cols + x0) < c.floor_height
@@ -233,7 +234,7 @@ class BoxSegmenter:
         gated = valid & (depth >= near - margin) & (depth <= far + margin)
         if not c.largest_part:
             return gated
-        edges = gated & _depth_edges_in(frame.depth, (y0, y0 + height, x0, x0 + width), *c.depth_jump)
+        edges = gated & _depth_edges_in(frame.depth, window, *c.depth_jump)
         inner = (gated & ~edges).astype(np.uint8)
         count, parts, stats, _ = cv2.connectedComponentsWithStats(inner, connectivity=4)
         if count <= 1:
