@@ -7,7 +7,7 @@
 # workers; the learner on two threads (here 47 ms an update against 68 ms on one, measured
 # alone, and 42 ms on two since the maps are converted once; the shipped policy was trained
 # on one, as torchrl's collector set it then). Training ends at 200k steps or after an hour,
-# whichever comes first: the shipped policy's run took 31 min (the same recipe took 88.7 min
+# whichever comes first: the shipped policy's run took 31.6 min (the same recipe took 88.7 min
 # on a slow day, 36 steps a second against 108). 200k steps at 0.2 updates a step beat 160k
 # at 0.25 (the same 40k updates over more data); 0.3 (60k updates, 1.6 h on a slow day) fell
 # to 89.6%. A target-sampling floor of 0.05 (0.2 before) and a success bonus of 0.5 each gave
@@ -21,8 +21,12 @@ env:
   # the paper's reward scaled by 1/50 (penalty -0.002): DQN learns far better with rewards of
   # order one (Mnih et al. clipped theirs to [-1, 1]). score**2 instead of the paper's score**5:
   # a small tool seen at 0.35 is worth 0.005 a step with the fifth power, too little to learn
-  # to approach it beside furniture at 0.9 (0.59); the square gives 0.12 against 0.81
-  reward: {scale: 1.0, power: 2.0, penalty: -0.002}
+  # to approach it beside furniture at 0.9 (0.59); the square gives 0.12 against 0.81. Paid
+  # from a score of 0.1 (the SimDetector's floor) instead of the paper's 0.3: a small tool 3 m
+  # away shows a few pixels at 0.1-0.3, and paying for those glimpses teaches the policy to
+  # close in on them (92.0% -> 94.3% on the same held-out steps; the score itself, power 1,
+  # with the same threshold: 92.5%)
+  reward: {scale: 1.0, power: 2.0, penalty: -0.002, threshold: 0.1}
 qnet:
   conv: paper
   dueling: true
