@@ -25,7 +25,7 @@ env:
   # from a score of 0.1 (the SimDetector's floor) instead of the paper's 0.3: a small tool 3 m
   # away shows a few pixels at 0.1-0.3, and paying for those glimpses teaches the policy to
   # close in on them (92.0% -> 94.3% on the same held-out steps; the score itself, power 1,
-  # with the same threshold: 92.5%)
+  # with the same threshold: 92.5%; adding a success bonus of 0.5: 92.9%)
   reward: {scale: 1.0, power: 2.0, penalty: -0.002, threshold: 0.1}
 qnet:
   conv: paper
