@@ -9,6 +9,7 @@ from vigil.config import check
 from vigil.perception.mental_map import MentalMapConfig
 from vigil.perception.sim_detector import DETECTABLE_CLASSES, SimDetectorConfig
 
+from .last_action import LastActionConfig
 from .target_sampling import TargetSamplingConfig
 from .view_memory import ViewMemoryConfig
 
@@ -52,6 +53,7 @@ class SearchEnvConfig:
     reward: RewardConfig = field(default_factory=RewardConfig)
     mental_map: MentalMapConfig = field(default_factory=MentalMapConfig)
     view_memory: ViewMemoryConfig = field(default_factory=ViewMemoryConfig)
+    last_action: LastActionConfig = field(default_factory=LastActionConfig)
     detector: SimDetectorConfig = field(default_factory=SimDetectorConfig)
     robot_config: str = "search/robot"  # built-in name or path of the robot config
 

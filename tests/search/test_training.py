@@ -62,14 +62,16 @@ def test_time_budget_ends_the_run_and_counts_over_resumes(tmp_path):
     assert more.steps == 200 and more.wall_s > trainer.wall_s
 
 
-def test_view_memory_reaches_the_q_network_in_training(tmp_path):
+def test_view_memory_and_last_action_reach_the_q_network_in_training(tmp_path):
     config = load_search_config("search/fast", {**SHORT, "env.view_memory.enabled": True,
-                                                "train.total_steps": 100})
+                                                "env.last_action.enabled": True, "train.total_steps": 100})
     trainer = SearchTrainer(config, tmp_path)
-    assert "view_memory" in trainer.actor.in_keys
+    assert trainer.actor.in_keys[-2:] == ["view_memory", "last_action"]
     trainer.train(progress=False)
     sample = trainer.replay.sample(8)
     assert sample["next", "view_memory"].shape == (8, config.env.view_memory.size)
+    assert sample["next", "last_action"].shape == (8, 9)
+    assert (sample["next", "last_action"][:, :8].sum(-1) == 1).all()  # every successor follows an action
     assert trainer.updates > 0
 
 
