@@ -33,6 +33,11 @@ class TrainConfig:
     target_update: Literal["hard", "soft"] = "hard"
     target_update_interval: int = 1000  # gradient updates between hard target updates
     target_tau: float = 0.005  # soft target updates
+    # the weights policy.pt holds: the online network's; with soft target updates the target
+    # network's, an exponential average of the online weights over about 1 / target_tau updates;
+    # or an exponential average kept for export alone, over about 1 / average_tau updates
+    export: Literal["online", "target", "average"] = "online"
+    average_tau: float = 0.001
     eps_start: float = 1.0
     eps_end: float = 0.1
     eps_fraction: float = 0.5  # of total_steps over which epsilon anneals linearly
@@ -60,6 +65,11 @@ class TrainConfig:
               "Ray workers")
         check(self.updates_per_step > 0, "updates_per_step must be > 0")
         check(self.time_budget_s >= 0, "time_budget_s must be >= 0 (0: no limit)")
+        check(self.export in ("online", "target", "average"),
+              f"export: {self.export!r} is not 'online', 'target' or 'average'")
+        check(0.0 < self.average_tau <= 1.0, f"average_tau: {self.average_tau} is outside (0, 1]")
+        check(self.export == "online" or self.target_update == "soft",
+              "export: 'target' needs target_update 'soft' (a hard target is a stale copy, not an average)")
 
 
 @dataclass(frozen=True)

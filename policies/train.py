@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 import torch
 from tensordict.nn import TensorDictSequential
+from torch.optim.swa_utils import AveragedModel, get_ema_multi_avg_fn
 from torchrl.modules import EGreedyModule
 from torchrl.objectives import DQNLoss, HardUpdate, SoftUpdate
 from torchrl.record.loggers.csv import CSVLogger
@@ -103,6 +104,8 @@ class SearchTrainer:
             else SoftUpdate(self.loss, tau=t.target_tau)
         )
         self.optimizer = torch.optim.Adam(self.loss.parameters(), lr=t.lr)
+        self.average = (AveragedModel(self.actor, multi_avg_fn=get_ema_multi_avg_fn(1.0 - t.average_tau))
+                        if t.export == "average" else None)
         m = config.env.mental_map
         keys = tuple(vector_keys(self.env))
         self.replay = FrameStackReplay(t.replay_size, m.history, m.channels_per_frame, t.gamma, t.n_steps,
@@ -132,12 +135,23 @@ class SearchTrainer:
             "history": self.history,
             "config": to_dict(self.config),
             "torch_rng": torch.get_rng_state(),
+            **({"average": self.average.state_dict()} if self.average else {}),
         }
         save_checkpoint(self.checkpoint_path, state)
         save_checkpoint(
             self.run_dir / "policy.pt",
-            {"actor": self.actor.state_dict(), "config": to_dict(self.config), "steps": self.steps},
+            {"actor": self.exported_weights(), "config": to_dict(self.config), "steps": self.steps},
         )
+
+    def exported_weights(self) -> dict[str, torch.Tensor]:
+        """The actor's weights that policy.pt holds (`train.export`), keyed as `actor.state_dict()`."""
+        export = self.config.train.export
+        if export == "online":
+            return self.actor.state_dict()
+        if export == "average":
+            return self.average.module.state_dict()
+        target = self.loss.target_value_network_params.flatten_keys(".")
+        return {key: target[key].detach().clone() for key in self.actor.state_dict()}
 
     def resume(self) -> None:
         state = load_checkpoint(self.checkpoint_path)
@@ -147,6 +161,11 @@ class SearchTrainer:
         self.optimizer.load_state_dict(state["optimizer"])
         self.steps, self.updates, self.history = state["steps"], state["updates"], state["history"]
         torch.set_rng_state(state["torch_rng"])
+        if self.average:
+            if "average" not in state:
+                raise ConfigError(f"{self.checkpoint_path} holds no averaged weights: it was trained without "
+                                  "train.export 'average'; resume it with the export it was trained with")
+            self.average.load_state_dict(state["average"])
         if self.journal:
             self.journal.restore(self.replay, self.steps)
 
@@ -170,6 +189,8 @@ class SearchTrainer:
             torch.nn.utils.clip_grad_norm_(self.loss.parameters(), t.grad_clip)
             self.optimizer.step()
             self.target_updater.step()
+            if self.average:
+                self.average.update_parameters(self.actor)
             self.updates += 1
             losses.append(loss.item())
         return float(np.mean(losses)) if losses else None
@@ -187,7 +208,8 @@ class SearchTrainer:
     def train(self, progress: bool = True) -> Path:
         t = self.config.train
         remaining = t.total_steps - self.steps
-        if remaining <= 0 or self._out_of_time():
+        if remaining <= 0 or self._out_of_time():  # a finished run: export its policy again
+            self.save()
             return self.run_dir / "policy.pt"
         collector = make_collector(t, self.config.env, self.env, self.policy, remaining,
                                    first_seed=t.seed * 1000 + self.steps)

@@ -50,4 +50,10 @@ train:
   eps_end: 0.05
   random_shift: 4
   checkpoint_every: 8000
+  # policy.pt holds the target network: with soft updates at tau 0.01 an exponential average of
+  # the online weights over about 100 updates, a steadier greedy policy. On the same 10000
+  # held-out steps it beat the online network in all four runs of the recipe and its variants:
+  # 94.3% -> 95.1%, 92.5% -> 94.0% (last action observed), 92.5% -> 93.9% (power 1),
+  # 92.9% -> 94.2% (success bonus 0.5)
+  export: target
   threads: 2

@@ -109,3 +109,40 @@ def test_ray_workers_must_split_the_batch_evenly():
     with pytest.raises(ConfigError, match="split evenly"):
         load_search_config("search/fast", {"train.workers": 3, "train.collector": "ray",
                                            "train.frames_per_batch": 100})
+
+
+def test_policy_holds_the_online_or_the_averaged_target_weights(tmp_path):
+    config = load_search_config("search/fast", {**SHORT, "train.export": "online"})
+    trainer = SearchTrainer(config, tmp_path)
+    trainer.train(progress=False)
+    online = trainer.actor.state_dict()
+    target = trainer.loss.target_value_network_params.flatten_keys(".")
+    exported = load_checkpoint(tmp_path / "policy.pt")["actor"]
+    assert exported.keys() == online.keys() and all(torch.equal(exported[k], online[k]) for k in exported)
+    assert any(not torch.equal(target[k], online[k]) for k in exported)  # it trained past the copy
+
+    finished = SearchTrainer(load_search_config("search/fast", {**SHORT, "train.export": "target"}), tmp_path)
+    finished.resume()
+    finished.train(progress=False)  # nothing left to train: the policy is exported again
+    exported = load_checkpoint(tmp_path / "policy.pt")["actor"]
+    assert exported.keys() == online.keys() and all(torch.equal(exported[k], target[k]) for k in exported)
+
+
+def test_exporting_a_hard_target_is_refused():
+    with pytest.raises(ConfigError, match="export: 'target' needs target_update 'soft'"):
+        load_search_config("search/paper", {"train.export": "target"})
+
+
+def test_averaged_weights_are_kept_over_resumes_and_exported(tmp_path):
+    config = load_search_config("search/fast", {**SHORT, "train.export": "average", "train.average_tau": 0.1})
+    trainer = SearchTrainer(config, tmp_path)
+    trainer.train(progress=False)
+    average = {k: v.clone() for k, v in trainer.average.module.state_dict().items()}
+    exported = load_checkpoint(tmp_path / "policy.pt")["actor"]
+    assert all(torch.equal(exported[k], average[k]) for k in exported)
+    assert any(not torch.equal(average[k], trainer.actor.state_dict()[k]) for k in exported)
+
+    resumed = SearchTrainer(config, tmp_path)
+    resumed.resume()
+    assert all(torch.equal(resumed.average.module.state_dict()[k], average[k]) for k in average)
+    assert int(resumed.average.n_averaged) == trainer.updates
