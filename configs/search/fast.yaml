@@ -7,8 +7,9 @@
 # workers; the learner on two threads (here 47 ms an update against 68 ms on one, measured
 # alone, and 42 ms on two since the maps are converted once; the shipped policy was trained
 # on one, as torchrl's collector set it then). Training ends at 200k steps or after an hour,
-# whichever comes first: the shipped policy's run took 31.6 min (the same recipe took 88.7 min
-# on a slow day, 36 steps a second against 108). 200k steps at 0.2 updates a step beat 160k
+# whichever comes first: the shipped policy's run took 40.9 min, its first minutes sharing the
+# cores with an evaluation (31.6 min the run before; 88.7 min on a slow day, 36 steps a second
+# against 108). 200k steps at 0.2 updates a step beat 160k
 # at 0.25 (the same 40k updates over more data); 0.3 (60k updates, 1.6 h on a slow day) fell
 # to 89.6%. A target-sampling floor of 0.05 (0.2 before) and a success bonus of 0.5 each gave
 # the same success as without them (92.0% and 91.9% against 92.4%, within a point); the
@@ -50,10 +51,11 @@ train:
   eps_end: 0.05
   random_shift: 4
   checkpoint_every: 8000
-  # policy.pt holds the target network: with soft updates at tau 0.01 an exponential average of
-  # the online weights over about 100 updates, a steadier greedy policy. On the same 10000
-  # held-out steps it beat the online network in all four runs of the recipe and its variants:
-  # 94.3% -> 95.1%, 92.5% -> 94.0% (last action observed), 92.5% -> 93.9% (power 1),
-  # 92.9% -> 94.2% (success bonus 0.5)
-  export: target
+  # policy.pt holds an exponential average of the online weights over about 1000 updates
+  # (5000 steps), a steadier greedy policy than the last weights. On the same 10000 held-out
+  # steps, in the shipped run: 93.7% online, 94.7% target network (tau 0.01, about 100
+  # updates), 96.3% average; the target network beat the online one in all four earlier runs
+  # too (94.3 -> 95.1, 92.5 -> 94.0, 92.5 -> 93.9, 92.9 -> 94.2%)
+  export: average
+  average_tau: 0.001
   threads: 2
