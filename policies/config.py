@@ -68,7 +68,7 @@ class TrainConfig:
         check(self.export in ("online", "target", "average"),
               f"export: {self.export!r} is not 'online', 'target' or 'average'")
         check(0.0 < self.average_tau <= 1.0, f"average_tau: {self.average_tau} is outside (0, 1]")
-        check(self.export == "online" or self.target_update == "soft",
+        check(self.export != "target" or self.target_update == "soft",
               "export: 'target' needs target_update 'soft' (a hard target is a stale copy, not an average)")
 
 

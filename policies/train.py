@@ -1,6 +1,6 @@
 """DQN training of the visual-search policy with TorchRL collectors, atomic checkpoints and
-resume. A run folder holds `checkpoint.pt` (latest), `policy.pt` (weights only), the CSV log
-and `replay/`, the replay's journal that a resume refills the buffer from."""
+resume. A run folder holds `checkpoint.pt` (latest), `policy.pt` (the weights `train.export`
+picks), the CSV log and `replay/`, the replay's journal that a resume refills the buffer from."""
 
 from __future__ import annotations
 

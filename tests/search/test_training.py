@@ -128,9 +128,10 @@ def test_policy_holds_the_online_or_the_averaged_target_weights(tmp_path):
     assert exported.keys() == online.keys() and all(torch.equal(exported[k], target[k]) for k in exported)
 
 
-def test_exporting_a_hard_target_is_refused():
+def test_exporting_a_hard_target_is_refused_and_an_average_is_not():
     with pytest.raises(ConfigError, match="export: 'target' needs target_update 'soft'"):
         load_search_config("search/paper", {"train.export": "target"})
+    assert load_search_config("search/paper", {"train.export": "average"}).train.target_update == "hard"
 
 
 def test_averaged_weights_are_kept_over_resumes_and_exported(tmp_path):
