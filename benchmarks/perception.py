@@ -2,7 +2,9 @@
 
 Each scene is a layout from a seed not used in detector training, seen from a randomised
 viewpoint (in front of a piece of furniture, or with an object held up to the camera) in a
-batch of 10 frames with depth noise. Ground truth: On, Inside and Holding from the simulator's
+batch of 10 frames with a camera's noise: depth noise growing with depth, and pixel noise, so
+that each frame of a batch differs as a real camera's do and the batch-of-10 vote has something
+to vote over. Ground truth: On, Inside and Holding from the simulator's
 relations; Clear, Empty and Free from them and the true object geometry; the spatial relations
 from the true geometry; Found from the visible instances. Per predicate a balanced set of true
 and false cases is scored for every segmentation mode (Full, BB, GT masks, no depth).
@@ -61,6 +63,9 @@ class BenchConfig:
     held_fraction: float = 0.15  # scenes with an object held up to the camera
     filled_fraction: float = 0.5  # toolbox views with a tool moved into the toolbox first
     depth_noise: float = 0.003  # standard deviation of depth noise per metre of depth
+    # standard deviation of pixel noise, in grey levels (0-255), of a camera indoors; drawn from
+    # its own generator, so that every level sees the same scenes and viewpoints
+    rgb_noise: float = 3.0
     visible_pixels: int = 60  # an instance this visible (at 320x240) is in view; 1..this is ambiguous
     latency_frames: int = 20
     latency_batches: int = 2  # whole batches (`frames` each) timed as the pipeline runs them
@@ -98,13 +103,27 @@ def _pixels_by_name(frame: Frame, segmentation: np.ndarray, scale: float = 1.0) 
     return pixels
 
 
-def sensor_frame(frame: Frame, rng: np.random.Generator, noise: float, body: BodyModel | None) -> Frame:
-    """The frame with depth noise, its robot pixels found again on the noisy depth by the robot's
-    self filter (`body`, the camera's), as a robot's camera would give it."""
+@dataclass
+class SensorNoise:
+    """A camera's noise: relative depth noise from `depth_rng`, pixel noise from `rgb_rng`."""
+
+    depth: float
+    rgb: float
+    depth_rng: np.random.Generator
+    rgb_rng: np.random.Generator
+
+
+def sensor_frame(frame: Frame, noise: SensorNoise, body: BodyModel | None) -> Frame:
+    """The frame with the camera's noise, its robot pixels found again on the noisy depth by the
+    robot's self filter (`body`, the camera's), as a robot's camera would give it."""
     import dataclasses
 
-    depth = (frame.depth * (1.0 + rng.normal(0.0, noise, frame.depth.shape))).astype(np.float32)
-    return dataclasses.replace(frame, depth=depth, body=None if body is None
+    relative = noise.depth_rng.normal(0.0, noise.depth, frame.depth.shape)
+    depth = (frame.depth * (1.0 + relative)).astype(np.float32)
+    rgb = frame.rgb
+    if noise.rgb > 0:
+        rgb = np.clip(rgb + noise.rgb_rng.normal(0.0, noise.rgb, rgb.shape), 0, 255).astype(np.uint8)
+    return dataclasses.replace(frame, rgb=rgb, depth=depth, body=None if body is None
                                else body.mask(frame.pose, frame.intrinsics, depth))
 
 
@@ -238,6 +257,7 @@ def run(detectors: dict[str, Detector], scored: str, perception_config: Percepti
     detector = detectors[scored]
     robot = make_robot(load_robot_config("backend/sim", {"sim.seed": config.first_seed})).connect()
     rng = np.random.default_rng(config.seed)
+    noise = SensorNoise(config.depth_noise, config.rgb_noise, rng, np.random.default_rng([config.seed, 1]))
     pipelines = {mode: Perception(detector, dataclasses.replace(
         perception_config, segmentation=dataclasses.replace(perception_config.segmentation, mode=mode)))
         for mode in COLUMNS}
@@ -251,7 +271,7 @@ def run(detectors: dict[str, Detector], scored: str, perception_config: Percepti
                          disable=not progress):
             if not stage_scene(robot, seed, config, rng):
                 continue
-            frames = [sensor_frame(robot.camera.read(), rng, config.depth_noise, robot.camera.body)
+            frames = [sensor_frame(robot.camera.read(), noise, robot.camera.body)
                       for _ in range(config.frames)]
             latency_frames.append(frames[0])
             if len(latency_batches) < config.latency_batches:
@@ -293,6 +313,7 @@ def run(detectors: dict[str, Detector], scored: str, perception_config: Percepti
         "batch_latency_ms_per_frame": in_batches,
         "scenes": scenes,
         "seeds": [config.first_seed, config.first_seed + config.scenes - 1],
+        "sensor_noise": {"depth_per_m": config.depth_noise, "rgb_grey_levels": config.rgb_noise},
         "settings": settings or {},
     }
     write_result(out.stem, result, out.parent)
@@ -341,7 +362,9 @@ def markdown(result: dict) -> str:
     lines = ["# Predicate grounding (vigil bench perception)", "",
              f"{result['scenes']} scenes, detector `{result['detector']}`, commit `{result['commit']}`, "
              f"{result['machine']['cpu']}, {result['machine']['cores']} cores, settings "
-             f"{result['settings'] or 'default'}.", "",
+             f"{result['settings'] or 'default'}; camera noise: depth "
+             f"{result['sensor_noise']['depth_per_m']} per metre, pixels "
+             f"{result['sensor_noise']['rgb_grey_levels']} grey levels.", "",
              "| Predicate | " + " | ".join(f"{LABELS[c]} (ours) | {LABELS[c]} (paper)" for c in COLUMNS)
              + " | cases |",
              "|---|" + "---:|" * (2 * len(COLUMNS) + 1)]

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import json
 
+import numpy as np
+
 from vigil.cli import main
 from vigil.perception.relations import PREDICATES
 
@@ -27,3 +29,36 @@ def test_tiny_benchmark_writes_json_markdown_and_chart(tmp_path, capsys):
 def test_scene_count_must_be_positive(capsys):
     assert main(["bench", "perception", "--scenes", "0"]) == 2
     assert "--scenes: 0 must be >= 1" in capsys.readouterr().err
+
+
+def test_sensor_noise_makes_each_frame_of_a_batch_differ():
+    from vigil.benchmarks.perception import SensorNoise, sensor_frame
+
+    from .conftest import square_frame
+
+    frame = square_frame()
+    noise = SensorNoise(0.003, 3.0, np.random.default_rng(0), np.random.default_rng(1))
+    first, second = (sensor_frame(frame, noise, None) for _ in range(2))
+    assert first.rgb.dtype == np.uint8 and not np.array_equal(first.rgb, second.rgb)
+    assert 2.0 < np.std(first.rgb.astype(float) - frame.rgb) < 4.0  # 3 grey levels, a few clipped
+    assert not np.array_equal(first.depth, second.depth)
+    assert abs(float(np.median(first.depth / frame.depth)) - 1.0) < 1e-3
+
+
+def test_without_pixel_noise_the_image_is_untouched_and_depth_noise_is_unchanged():
+    from vigil.benchmarks.perception import SensorNoise, sensor_frame
+
+    from .conftest import square_frame
+
+    def noise(rgb: float) -> SensorNoise:
+        return SensorNoise(0.003, rgb, np.random.default_rng(0), np.random.default_rng(1))
+
+    frame = square_frame()
+    quiet, noisy = sensor_frame(frame, noise(0.0), None), sensor_frame(frame, noise(3.0), None)
+    assert np.array_equal(quiet.rgb, frame.rgb)
+    assert np.array_equal(quiet.depth, noisy.depth)  # pixel noise draws from its own generator
+
+
+def test_pixel_noise_must_be_in_range(capsys):
+    assert main(["bench", "perception", "--scenes", "1", "--rgb-noise", "-1"]) == 2
+    assert "--rgb-noise: -1.0 grey levels is outside [0, 64]" in capsys.readouterr().err

@@ -21,6 +21,9 @@ def register(subparsers) -> None:
     parser.add_argument("--config", default="perception/default",
                         help="perception config or YAML path; perception/learned runs the learned "
                              "detector at its operating point")
+    parser.add_argument("--rgb-noise", type=float, default=None,
+                        help="standard deviation of the camera's pixel noise, in grey levels (default 3; "
+                             "0: none, and the ten frames of a batch show one image)")
     parser.add_argument("--out", type=Path, default=None,
                         help="JSON path (default benchmarks/results/perception.json)")
     parser.set_defaults(func=run)
@@ -36,6 +39,11 @@ def run(args: argparse.Namespace) -> int:
 
     if args.scenes < 1:
         raise ConfigError(f"--scenes: {args.scenes} must be >= 1")
+    bench = perception.BenchConfig(scenes=args.scenes)
+    if args.rgb_noise is not None:
+        if not 0.0 <= args.rgb_noise <= 64.0:
+            raise ConfigError(f"--rgb-noise: {args.rgb_noise} grey levels is outside [0, 64]")
+        bench = replace(bench, rgb_noise=args.rgb_noise)
     config = load_perception_config(args.config)
     scored = args.detector or config.detector.backend
     learned_config = replace(config.detector, backend="learned",
@@ -47,7 +55,7 @@ def run(args: argparse.Namespace) -> int:
     settings = {"config": args.config, "detector": scored,
                 "score_threshold": learned.config.score_threshold if scored == "learned" else None}
     kwargs = {"out": args.out} if args.out else {}
-    result = perception.run(detectors, scored, config, perception.BenchConfig(scenes=args.scenes),
+    result = perception.run(detectors, scored, config, bench,
                             learned.metrics if learned else None, settings=settings, **kwargs)
     print(perception.table(result))
     return 0
