@@ -91,7 +91,6 @@ class BoxSegmenter:
     def __init__(self, config: SegmentationConfig, features: FeatureSource) -> None:
         self.config = config
         self.source = features
-        self._rng = np.random.default_rng(config.seed)
 
     def segment(self, frame: Frame, detections: list[Detection],
                 context: list[Detection] | None = None) -> list[np.ndarray]:
@@ -138,11 +137,13 @@ class BoxSegmenter:
             whole = box_mask(box, (height, width)) & ~claimed & kept
             return self._depth_gate(frame, whole, box) if c.mode == "full" else whole
         flat = self.source.sample(frame, grid_v[free], grid_u[free]).astype(np.float32, copy=False)
-        probability = self._cluster_probability(flat, inside[free])
+        # drawn afresh for each box: a mask depends on its frame and box, not on what came before
+        rng = np.random.default_rng([c.seed, ex0, ey0, ex1, ey1])
+        probability = self._cluster_probability(flat, inside[free], rng)
         scale = np.array([1.0 / max(1, x1 - x0), 1.0 / max(1, y1 - y0)], np.float32) * c.spatial_weight
         position = np.stack([grid_u[free], grid_v[free]], axis=-1).astype(np.float32) * scale
         refined = np.zeros(inside.shape)
-        refined[free] = self._nearest_neighbours(flat, position, probability)
+        refined[free] = self._nearest_neighbours(flat, position, probability, rng)
         coarse = (refined >= 0.5) & inside
         mask = np.zeros((height, width), dtype=bool)
         # each sampled pixel stands for the stride x stride block it starts
@@ -151,12 +152,13 @@ class BoxSegmenter:
         mask &= box_mask(box, (height, width)) & ~claimed & kept
         return self._depth_gate(frame, mask, box) if c.mode == "full" else mask
 
-    def _cluster_probability(self, flat: np.ndarray, inside: np.ndarray) -> np.ndarray:
+    def _cluster_probability(self, flat: np.ndarray, inside: np.ndarray,
+                             rng: np.random.Generator) -> np.ndarray:
         """P(foreground) per pixel from how much more often its cluster occurs in the box than
         in the ring: p_box = pi f + (1 - pi) p_ring, so P(fg | k) = 1 - (1 - pi) p_ring / p_box,
         with 1 - pi estimated by the overlap of the two histograms."""
         c = self.config
-        labels = self._kmeans(flat)
+        labels = self._kmeans(flat, rng)
         in_box = np.bincount(labels[inside], minlength=c.clusters) / max(1, inside.sum())
         in_ring = np.bincount(labels[~inside], minlength=c.clusters) / max(1, (~inside).sum())
         share = float(np.minimum(in_box, in_ring).sum())  # box mass the ring's features explain
@@ -165,11 +167,11 @@ class BoxSegmenter:
         probability[~inside] = 0.0
         return probability
 
-    def _kmeans(self, flat: np.ndarray) -> np.ndarray:
+    def _kmeans(self, flat: np.ndarray, rng: np.random.Generator) -> np.ndarray:
         c = self.config
         count = min(c.kmeans_samples, len(flat))
-        sample = flat[self._rng.choice(len(flat), size=count, replace=False)]
-        centres = sample[self._rng.choice(count, size=min(c.clusters, count), replace=False)]
+        sample = flat[rng.choice(len(flat), size=count, replace=False)]
+        centres = sample[rng.choice(count, size=min(c.clusters, count), replace=False)]
         previous = None
         for _ in range(c.kmeans_iterations):
             nearest = _nearest(sample, centres)
@@ -182,8 +184,8 @@ class BoxSegmenter:
             centres[filled] = (members.T.astype(sample.dtype) @ sample)[filled] / counts[filled, None]
         return _nearest(flat, centres)
 
-    def _nearest_neighbours(self, features: np.ndarray, position: np.ndarray,
-                            probability: np.ndarray) -> np.ndarray:
+    def _nearest_neighbours(self, features: np.ndarray, position: np.ndarray, probability: np.ndarray,
+                            rng: np.random.Generator) -> np.ndarray:
         """Uncertain pixels take the mean label of their nearest confident neighbours, in
         feature and (scaled) image space."""
         c = self.config
@@ -192,7 +194,7 @@ class BoxSegmenter:
         confident = np.flatnonzero(~unsure)
         if not unsure.any() or len(confident) < c.neighbours:
             return probability
-        seeds = confident[self._rng.choice(len(confident), size=min(c.neighbour_seeds, len(confident)),
+        seeds = confident[rng.choice(len(confident), size=min(c.neighbour_seeds, len(confident)),
                                            replace=False)]
         votes = (probability[seeds] >= high).astype(np.float32)
         distances = (_relative_distances(features[unsure], features[seeds])

@@ -132,3 +132,16 @@ def test_a_box_reaching_past_the_frame_is_segmented_within_it():
     mask = BoxSegmenter(SegmentationConfig(), ColorFeatures()).segment(frame, [LOOSE, past])[1]
     assert mask.shape == (height, width)
     assert not mask[: height - 20].any() and not mask[:, : width - 20].any()
+
+
+def test_a_mask_depends_on_its_frame_and_box_not_on_the_boxes_segmented_before():
+    frame = square_frame(color=(150, 110, 110))  # faint against the floor: the draws matter
+    noise = np.random.default_rng(3).normal(0, 40, frame.rgb.shape)
+    noisy = dataclasses.replace(frame, rgb=np.clip(frame.rgb + noise, 0, 255).astype(np.uint8))
+    segmenter = BoxSegmenter(SegmentationConfig(), ColorFeatures())
+    first = segmenter.segment(noisy, [LOOSE])[0]
+    for _ in range(3):
+        segmenter.segment(noisy, [Detection("cup", 0.8, (20, 10, 70, 60))])
+        assert np.array_equal(segmenter.segment(noisy, [LOOSE])[0], first)
+    fresh = BoxSegmenter(SegmentationConfig(), ColorFeatures())
+    assert np.array_equal(fresh.segment(noisy, [LOOSE])[0], first)
