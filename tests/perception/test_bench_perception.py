@@ -12,13 +12,15 @@ from vigil.perception.relations import PREDICATES
 
 def test_tiny_benchmark_writes_json_markdown_and_chart(tmp_path, capsys):
     out = tmp_path / "perception.json"
-    assert main(["bench", "perception", "--scenes", "3", "--detector", "sim", "--out", str(out)]) == 0
+    assert main(["bench", "perception", "--scenes", "3", "--detector", "sim", "--out", str(out),
+                 "--set", "segmentation.seed=1"]) == 0
     result = json.loads(out.read_text())
     assert set(result["accuracy"]) == {"full", "bb", "gt_masks", "no_depth"}
     for column in result["accuracy"].values():
         assert set(column) == {*PREDICATES, "average"}
         assert all(v is None or 0.0 <= v <= 1.0 for v in column.values())
     assert result["scenes"] <= 3 and result["detector"] == "sim"
+    assert result["settings"]["overrides"] == {"segmentation.seed": 1}
     assert result["latency_ms_320x240"] > 0 and result["batch_latency_ms_per_frame"]["sim"] > 0
     assert {"detector_map50", "commit", "machine"} <= set(result)
     assert out.with_suffix(".md").read_text().startswith("# Predicate grounding")
@@ -62,3 +64,8 @@ def test_without_pixel_noise_the_image_is_untouched_and_depth_noise_is_unchanged
 def test_pixel_noise_must_be_in_range(capsys):
     assert main(["bench", "perception", "--scenes", "1", "--rgb-noise", "-1"]) == 2
     assert "--rgb-noise: -1.0 grey levels is outside [0, 64]" in capsys.readouterr().err
+
+
+def test_an_unknown_override_is_a_clear_error(capsys):
+    assert main(["bench", "perception", "--scenes", "1", "--set", "segmentation.sead=1"]) == 2
+    assert "unknown key(s) 'sead'" in capsys.readouterr().err

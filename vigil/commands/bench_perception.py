@@ -8,6 +8,7 @@ import argparse
 from pathlib import Path
 
 from .bench import bench_subparsers
+from .overrides import add_set_argument, parse_overrides
 
 
 def register(subparsers) -> None:
@@ -26,6 +27,7 @@ def register(subparsers) -> None:
                              "0: none, and the ten frames of a batch show one image)")
     parser.add_argument("--out", type=Path, default=None,
                         help="JSON path (default benchmarks/results/perception.json)")
+    add_set_argument(parser)  # perception config values, e.g. --set segmentation.seed=1
     parser.set_defaults(func=run)
 
 
@@ -34,6 +36,7 @@ def run(args: argparse.Namespace) -> int:
 
     from vigil.benchmarks import perception
     from vigil.config import ConfigError
+    from vigil.config import replace as override
     from vigil.perception.detector_config import learned_weights, make_detector
     from vigil.perception.pipeline import load_perception_config
 
@@ -44,7 +47,8 @@ def run(args: argparse.Namespace) -> int:
         if not 0.0 <= args.rgb_noise <= 64.0:
             raise ConfigError(f"--rgb-noise: {args.rgb_noise} grey levels is outside [0, 64]")
         bench = replace(bench, rgb_noise=args.rgb_noise)
-    config = load_perception_config(args.config)
+    overrides = parse_overrides(args.overrides)
+    config = override(load_perception_config(args.config), overrides)
     scored = args.detector or config.detector.backend
     learned_config = replace(config.detector, backend="learned",
                              weights=str(args.weights) if args.weights else config.detector.weights)
@@ -52,7 +56,7 @@ def run(args: argparse.Namespace) -> int:
     if scored == "learned" or learned_weights(learned_config).is_file():
         detectors["learned"] = make_detector(learned_config)
     learned = detectors.get("learned")
-    settings = {"config": args.config, "detector": scored,
+    settings = {"config": args.config, "overrides": overrides, "detector": scored,
                 "score_threshold": learned.config.score_threshold if scored == "learned" else None}
     kwargs = {"out": args.out} if args.out else {}
     result = perception.run(detectors, scored, config, bench,
