@@ -195,7 +195,7 @@ class BoxSegmenter:
         if not unsure.any() or len(confident) < c.neighbours:
             return probability
         seeds = confident[rng.choice(len(confident), size=min(c.neighbour_seeds, len(confident)),
-                                           replace=False)]
+                                     replace=False)]
         votes = (probability[seeds] >= high).astype(np.float32)
         distances = (_relative_distances(features[unsure], features[seeds])
                      + _relative_distances(position[unsure], position[seeds]))
