@@ -52,17 +52,16 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from vigil.checkpoint import load_checkpoint
-    from vigil.config import from_dict, replace
+    from vigil.config import replace
     from vigil.envs.factory import make_search_env
     from vigil.hal import load_robot_config
     from vigil.policies.actor import trained_actor
     from vigil.policies.baselines import QSearcher
-    from vigil.policies.config import DEFAULT_POLICY, SearchConfig
+    from vigil.policies.config import load_policy
     from vigil.policies.evaluate import evaluate
 
-    state = load_checkpoint(DEFAULT_POLICY)
-    config = replace(from_dict(SearchConfig, state["config"]).env, {"mode": "eval"})
+    state, trained = load_policy()
+    config = replace(trained.env, {"mode": "eval"})
     rate = load_robot_config(config.robot_config).sim.physics_hz
     rows = {}
     for hz in dict.fromkeys((BASELINE_HZ, rate)):

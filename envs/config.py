@@ -6,8 +6,9 @@ from dataclasses import dataclass, field
 from typing import Literal
 
 from vigil.config import check
+from vigil.perception.detector_config import DetectorConfig
 from vigil.perception.mental_map import MentalMapConfig
-from vigil.perception.sim_detector import DETECTABLE_CLASSES, SimDetectorConfig
+from vigil.perception.sim_detector import DETECTABLE_CLASSES
 
 from .last_action import LastActionConfig
 from .target_sampling import TargetSamplingConfig
@@ -54,7 +55,9 @@ class SearchEnvConfig:
     mental_map: MentalMapConfig = field(default_factory=MentalMapConfig)
     view_memory: ViewMemoryConfig = field(default_factory=ViewMemoryConfig)
     last_action: LastActionConfig = field(default_factory=LastActionConfig)
-    detector: SimDetectorConfig = field(default_factory=SimDetectorConfig)
+    # sim: the simulator's noisy detector (reads ground-truth segmentation: training and oracle
+    # ablations); learned: the Faster R-CNN on the camera's pixels, as on a real robot
+    detector: DetectorConfig = field(default_factory=DetectorConfig)
     robot_config: str = "search/robot"  # built-in name or path of the robot config
 
     def __post_init__(self) -> None:

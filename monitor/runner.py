@@ -9,7 +9,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from vigil.checkpoint import load_checkpoint
 from vigil.config import ConfigError, from_dict, load_yaml, replace, resolve_config_path
 from vigil.envs.config import SearchEnvConfig
 from vigil.envs.scene import StaticScene
@@ -19,7 +18,7 @@ from vigil.perception.pipeline import Perception, PerceptionConfig, load_percept
 from vigil.perception.sim_detector import SimDetector, SimDetectorConfig
 from vigil.policies.actor import trained_actor
 from vigil.policies.baselines import QSearcher, SweepSearcher
-from vigil.policies.config import DEFAULT_POLICY, SearchConfig
+from vigil.policies.config import load_policy
 from vigil.policies.searcher import SearchService
 
 from .events import EventLog
@@ -73,11 +72,10 @@ def search_service(robot: Robot, config: RunConfig,
     """The visual search the policy was trained for, over this robot; with `search_fallback`,
     a pan-tilt sweep takes over when the policy spends its budget; with `skills`, base moves
     into what they perceive are refused."""
-    state = load_checkpoint(Path(config.policy) if config.policy else DEFAULT_POLICY)
-    trained = from_dict(SearchConfig, state["config"])
+    state, trained = load_policy(config.policy or None)
     env_config: SearchEnvConfig = replace(trained.env, {"mode": "eval"})
     scene = StaticScene(env_config.targets)  # the monitor's searches leave the world as it is
-    env = VisualSearchEnv(robot, SimDetector(env_config.detector), scene, env_config)
+    env = VisualSearchEnv(robot, SimDetector(env_config.detector.sim), scene, env_config)
     guard = SearchGuard(skills.navigator, skills.obstacles, env_config.steps,
                         config.search_clearance) if skills else None
     sweep = [SweepSearcher(config.sweep_tilts_deg)] if config.search_fallback else []

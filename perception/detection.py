@@ -41,6 +41,8 @@ def box_intersection(a: tuple[int, int, int, int], b: tuple[int, int, int, int])
 
 class Detector(Protocol):
     classes: tuple[str, ...]
+    frame_size: tuple[int, int] | None  # (width, height) it works best at; None: any
+    needs_segmentation: bool  # it reads the simulator's ground-truth segmentation (an oracle)
 
     def detect(self, frame: Frame) -> list[Detection]: ...
 

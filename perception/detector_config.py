@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Literal
 
-from vigil.config import ConfigError, check
+from vigil.config import check
 
 from .detection import Detector
 from .sim_detector import SimDetector, SimDetectorConfig
@@ -38,8 +38,4 @@ def make_detector(config: DetectorConfig) -> Detector:
         return SimDetector(config.sim)
     from .learned_detector import LearnedDetector
 
-    path = learned_weights(config)
-    if not path.is_file():
-        raise ConfigError(f"detector: no learned detector weights at {path}; "
-                          "run `vigil train-detector` first")
-    return LearnedDetector(path, score_threshold=config.score_threshold)
+    return LearnedDetector(learned_weights(config), score_threshold=config.score_threshold)

@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
+from vigil.checkpoint import CheckpointError, load_checkpoint
 from vigil.config import check
 from vigil.hal.sim.language import LANGUAGE_OBJECTS
 from vigil.hal.types import Frame
@@ -108,24 +109,29 @@ def to_tensor(rgb: np.ndarray) -> torch.Tensor:
 class LearnedDetector:
     """Detections from a trained checkpoint (see `vigil train-detector`)."""
 
+    needs_segmentation = False
+
     def __init__(self, weights: str | Path = DEFAULT_WEIGHTS, feature_frames: int = 10,
                  score_threshold: float | None = None) -> None:
         """`feature_frames`: how many of the last frames keep their backbone features for
         segmentation (a perception batch: 10 in the paper). `score_threshold`: report detections
         from this score on instead of the threshold stored with the weights."""
         path = Path(weights)
-        if not path.is_file():
-            raise FileNotFoundError(f"no detector weights at {path}: run `vigil train-detector` first")
-        saved = torch.load(path, map_location="cpu", weights_only=False)
+        hint = "run `vigil train-detector` first, or name other weights (detector.weights)"
+        saved = load_checkpoint(path, "detector weights", required=("model", "model_config"), hint=hint)
         self.config: DetectorModelConfig = saved["model_config"]
         if score_threshold is not None:
             self.config = replace(self.config, score_threshold=score_threshold)
         self.classes = self.config.classes
+        self.frame_size = (self.config.max_size, self.config.min_size)  # the renders it was trained on
         self.metrics: dict = saved.get("metrics", {})
         torch.set_num_threads(self.config.threads)
         torch.set_flush_denormal(True)  # denormal activations made CPU inference 50x slower
         self.model = build_model(self.config)
-        self.model.load_state_dict({k: v.float() for k, v in saved["model"].items()})
+        try:
+            self.model.load_state_dict({k: v.float() for k, v in saved["model"].items()})
+        except RuntimeError as exc:
+            raise CheckpointError(f"detector weights {path} do not fit the model they name: {exc}") from exc
         self.model.eval()
         self.feature_frames = feature_frames
         self._features: OrderedDict[int, tuple[Frame, np.ndarray, np.ndarray]] = OrderedDict()

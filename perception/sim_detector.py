@@ -58,6 +58,9 @@ class SimDetectorConfig:
 
 
 class SimDetector:
+    frame_size = None  # any resolution: scores are scaled to REFERENCE_PIXELS
+    needs_segmentation = True
+
     def __init__(self, config: SimDetectorConfig | None = None) -> None:
         self.config = config or SimDetectorConfig()
         self.classes = self.config.classes

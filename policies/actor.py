@@ -4,10 +4,9 @@ from __future__ import annotations
 
 from torchrl.modules import QValueActor
 
-from vigil.config import from_dict
 from vigil.envs.visual_search import VisualSearchEnv
 
-from .config import SearchConfig
+from .config import search_config_of
 from .qnet import MentalMapQNet, QNetConfig
 
 
@@ -28,6 +27,6 @@ def build_actor(env: VisualSearchEnv, config: QNetConfig) -> QValueActor:
 
 def trained_actor(env: VisualSearchEnv, state: dict) -> QValueActor:
     """The actor of a `vigil train-search` checkpoint (`state` as loaded), for `env`, in eval mode."""
-    actor = build_actor(env, from_dict(SearchConfig, state["config"]).qnet)
+    actor = build_actor(env, search_config_of(state).qnet)
     actor.load_state_dict(state["actor"])
     return actor.eval()

@@ -79,6 +79,26 @@ class SearchConfig:
     train: TrainConfig = field(default_factory=TrainConfig)
 
 
+def load_policy(path: str | Path | None = None) -> tuple[dict, SearchConfig]:
+    """A `vigil train-search` policy file (None: the shipped policy) and the config it was
+    trained with; a missing or corrupt file is refused with its name."""
+    from vigil.checkpoint import load_checkpoint
+
+    state = load_checkpoint(path or DEFAULT_POLICY, "search policy", required=("actor", "config"),
+                            hint="pass a policy.pt written by `vigil train-search`")
+    return state, search_config_of(state)
+
+
+def search_config_of(state: dict) -> SearchConfig:
+    """The config a checkpoint was trained with. Files written before the detector seam hold
+    the simulated detector's settings directly under env.detector; they are read as such."""
+    data = state["config"]
+    detector = data.get("env", {}).get("detector")
+    if isinstance(detector, dict) and "backend" not in detector:
+        data = {**data, "env": {**data["env"], "detector": {"backend": "sim", "sim": detector}}}
+    return from_dict(SearchConfig, data)
+
+
 def load_search_config(
     name_or_path: str | Path = "search/fast", overrides: dict | None = None
 ) -> SearchConfig:

@@ -8,6 +8,7 @@ import dataclasses
 import numpy as np
 import pytest
 
+from vigil.checkpoint import CheckpointError
 from vigil.config import ConfigError
 from vigil.hal.geometry import Pose
 from vigil.hal.types import Frame, Intrinsics
@@ -105,15 +106,25 @@ def test_the_learned_config_names_the_learned_detector_at_its_operating_point(tm
     config = load_perception_config("perception/learned").detector
     assert (config.backend, config.score_threshold) == ("learned", 0.05)
     assert isinstance(make_detector(load_perception_config().detector), SimDetector)
-    with pytest.raises(ConfigError, match="no learned detector weights at .*none.pt"):
+    with pytest.raises(ConfigError, match="no detector weights at .*none.pt"):
         make_detector(dataclasses.replace(config, weights=str(tmp_path / "none.pt")))
     with pytest.raises(ConfigError, match="score_threshold"):
         DetectorConfig(score_threshold=-0.1)
 
 
-def test_missing_weights_and_unknown_classes_are_clear_errors(tmp_path):
-    with pytest.raises(FileNotFoundError, match="run `vigil train-detector` first"):
+def test_missing_corrupt_or_foreign_weights_and_unknown_classes_are_clear_errors(tmp_path):
+    import torch
+
+    with pytest.raises(CheckpointError, match="no detector weights at .*none.pt.*vigil train-detector"):
         LearnedDetector(tmp_path / "none.pt")
+    corrupt = tmp_path / "corrupt.pt"
+    corrupt.write_bytes(b"not a checkpoint")
+    with pytest.raises(CheckpointError, match="detector weights .*corrupt.pt cannot be read"):
+        LearnedDetector(corrupt)
+    foreign = tmp_path / "foreign.pt"
+    torch.save({"actor": {}}, foreign)
+    with pytest.raises(CheckpointError, match="foreign.pt is not a vigil detector weights: it lacks model"):
+        LearnedDetector(foreign)
     with pytest.raises(ConfigError, match="unknown class\\(es\\) unicorn; the objects of L"):
         DetectorModelConfig(classes=("cup", "unicorn"))
 

@@ -48,11 +48,11 @@ def run(args: argparse.Namespace) -> int:
 
     from vigil.bench import write_result
     from vigil.checkpoint import load_checkpoint
-    from vigil.config import from_dict, replace
+    from vigil.config import replace
     from vigil.envs.factory import make_search_env
     from vigil.policies.actor import trained_actor
     from vigil.policies.baselines import OracleSearcher, QSearcher, RandomSearcher, SweepSearcher
-    from vigil.policies.config import SearchConfig
+    from vigil.policies.config import SearchConfig, load_policy
     from vigil.policies.evaluate import evaluate
     from vigil.policies.report import (
         plot_learning_curve,
@@ -67,11 +67,7 @@ def run(args: argparse.Namespace) -> int:
     unknown = sorted(set(names) - set(known))
     if unknown:
         raise SystemExit(f"eval-search: unknown searcher(s) {', '.join(unknown)}; valid: {', '.join(known)}")
-    from vigil.policies.config import DEFAULT_POLICY
-
-    policy = args.policy or DEFAULT_POLICY
-    state = load_checkpoint(policy) if "trained" in names else None
-    config = from_dict(SearchConfig, state["config"]) if state else SearchConfig()
+    state, config = load_policy(args.policy) if "trained" in names else (None, SearchConfig())
     config = replace(config, {"env.mode": "eval", **parse_overrides(args.overrides)})
 
     def make_env():
