@@ -48,6 +48,7 @@ class TrainConfig:
     checkpoint_every: int = 10_000  # environment steps
     journal_replay: bool = True  # keep the replay's batches beside checkpoints, for --resume
     seed: int = 0
+    init: str = ""  # a policy.pt to start from (fine-tuning, e.g. on another detector); "": random weights
     logger: Literal["csv", "tensorboard"] = "csv"  # tensorboard needs the `tensorboard` extra
     threads: int = 0  # torch threads for learning; 0 keeps torch's default (1 holds up better under load)
 

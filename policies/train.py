@@ -4,6 +4,7 @@ picks), the CSV log and `replay/`, the replay's journal that a resume refills th
 
 from __future__ import annotations
 
+import functools
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -24,7 +25,7 @@ from vigil.envs.factory import make_search_env
 from .actor import build_actor, vector_keys
 from .augment import random_shift
 from .collectors import collects_elsewhere, make_collector
-from .config import SearchConfig
+from .config import SearchConfig, load_policy
 from .qnet import as_network_input
 from .replay import COLLECTOR_TRAJ, FrameStackReplay
 from .replay_journal import ReplayJournal
@@ -73,6 +74,18 @@ class EpisodeTracker:
         return {"episode_return": float(np.mean(returns)), "episode_success": float(np.mean(found))}
 
 
+def start_from(actor: torch.nn.Module, path: str, config: SearchConfig) -> None:
+    """Load the weights of the policy at `path` into `actor`, refusing one whose network or
+    observations differ from `config`'s."""
+    state, trained = load_policy(path)
+    for part in ("qnet", "env.mental_map", "env.view_memory", "env.last_action", "env.targets"):
+        mine, theirs = (functools.reduce(getattr, part.split("."), c) for c in (config, trained))
+        if mine != theirs:
+            raise ConfigError(f"train.init: {path} was trained with another {part} ({theirs}, here {mine}); "
+                              "fine-tune it with the network and observations it was trained with")
+    actor.load_state_dict(state["actor"])
+
+
 class SearchTrainer:
     def __init__(self, config: SearchConfig, run_dir: Path) -> None:
         self.config, self.run_dir = config, Path(run_dir)
@@ -83,6 +96,8 @@ class SearchTrainer:
         torch.set_flush_denormal(True)  # denormal floats slow CPU convolutions many times over
         self.env = make_search_env(config.env, seed=t.seed)
         self.actor = build_actor(self.env, config.qnet)
+        if t.init:
+            start_from(self.actor, t.init, config)
         self.egreedy = EGreedyModule(
             self.env.action_spec,
             t.eps_start,

@@ -147,3 +147,15 @@ def test_averaged_weights_are_kept_over_resumes_and_exported(tmp_path):
     resumed.resume()
     assert all(torch.equal(resumed.average.module.state_dict()[k], average[k]) for k in average)
     assert int(resumed.average.n_averaged) == trainer.updates
+
+
+def test_init_starts_a_run_from_a_policy_and_refuses_one_of_another_network(tmp_path):
+    SearchTrainer(load_search_config("search/fast", SHORT), tmp_path / "first").train(progress=False)
+    policy = tmp_path / "first" / "policy.pt"
+    tuned = SearchTrainer(load_search_config("search/fast", {**SHORT, "train.init": str(policy)}),
+                          tmp_path / "tuned")
+    exported = load_checkpoint(policy)["actor"]
+    assert all(torch.equal(value, exported[key]) for key, value in tuned.actor.state_dict().items())
+    other = {**SHORT, "env.mental_map.history": 3, "train.init": str(policy)}
+    with pytest.raises(ConfigError, match="train.init: .*policy.pt was trained with another env.mental_map"):
+        SearchTrainer(load_search_config("search/fast", other), tmp_path / "other")
