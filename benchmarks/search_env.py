@@ -1,4 +1,5 @@
-"""Visual-search environment throughput with SimDetector at 84x84.
+"""Visual-search environment throughput with SimDetector at 84x84, and with the learned
+detector on 320x240 frames (the size it was trained on), the mental maps drawn from them.
 
 Measured side by side in one run: the environment on the search robot as it was (physics at
 60 Hz, SAPIEN's default shader: the baseline) and with one of the two changed, the bare HAL
@@ -17,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from vigil.bench import RESULTS_DIR, write_result
-from vigil.config import to_dict
+from vigil.config import replace, to_dict
 
 BASELINE_HZ = 60.0  # the search robot's physics rate before it ran at 30 Hz
 
@@ -93,6 +94,9 @@ def run(args: argparse.Namespace) -> int:
     single = env_rate(env, args.steps)
     env.robot.close()
     multi = collector_rate(config, args.workers, args.steps)
+    env = make_search_env(replace(config, {"detector.backend": "learned"}), seed=0)
+    learned = env_rate(env, max(1, args.steps // 4))  # a detection costs ten times a SimDetector step
+    env.robot.close()
     result = {
         "hal_loop_steps_per_s": round(hal, 1),
         "hal_loop_60hz_steps_per_s": round(rates["hal_60hz"], 1),
@@ -103,6 +107,8 @@ def run(args: argparse.Namespace) -> int:
         "physics_hz": robot.physics_hz,
         "shader": robot.shader,
         f"collector_{args.workers}_workers_steps_per_s": round(multi, 1),
+        "learned_env_steps_per_s": round(learned, 1),
+        "learned_frame_size": list(env.detector.frame_size),
         "env_over_baseline": round(single / rates["baseline"], 3),
         "env_over_hal": round(single / hal, 3),
         "config": config.robot_config,

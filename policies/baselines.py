@@ -108,11 +108,9 @@ class QSearcher(Searcher):
     random one (DQN papers evaluate at 0.05, after Mnih et al. 2015), seeded by each episode's
     seed."""
 
-    name = "trained"
-
-    def __init__(self, actor, epsilon: float = 0.0) -> None:
+    def __init__(self, actor, epsilon: float = 0.0, name: str = "trained") -> None:
         check(0.0 <= epsilon <= 1.0, f"epsilon: {epsilon} is outside [0, 1] (0 acts greedily)")
-        self.actor, self.epsilon = actor, epsilon
+        self.actor, self.epsilon, self.name = actor, epsilon, name
         self._rng = np.random.default_rng(0)
 
     def reset(self, env, seed) -> None:

@@ -64,3 +64,18 @@ def test_policies_saved_before_the_seam_read_as_the_simulated_detector():
     assert search_config_of(legacy).env.detector.sim == SimDetectorConfig(miss_rate=0.2)
     assert DEFAULT_WEIGHTS.is_file() and isinstance(SimDetector(config.env.detector.sim), SimDetector)
     assert "actor" in state
+
+
+def test_eval_search_on_the_learned_detector_writes_its_own_result_with_the_transfer_gap(tmp_path):
+    import json
+
+    from vigil.policies.config import DEFAULT_POLICY
+
+    args = ["eval-search", "--steps", "3", "--searchers", "trained", "--compare", str(DEFAULT_POLICY),
+            "--set", "env.detector.backend=learned", "--out", str(tmp_path)]
+    assert main(args) == 0
+    result = json.loads((tmp_path / "visual_search_learned.json").read_text())
+    assert result["detector"] == "learned" and set(result["policies"]) == {"trained", "compare"}
+    gap = result["transfer_gap"]
+    assert gap["gain"] == gap["trained_success_rate"] - gap["compared_success_rate"]
+    assert not (tmp_path / "visual_search.json").exists()

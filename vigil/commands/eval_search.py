@@ -39,6 +39,13 @@ def register(subparsers) -> None:
         default=0.0,
         help="the trained policy's chance of a random action (0: greedy; DQN papers evaluate at 0.05)",
     )
+    parser.add_argument(
+        "--compare",
+        type=Path,
+        default=None,
+        help="also evaluate this policy (searcher 'compare'), e.g. the one before fine-tuning on the "
+             "learned detector: the result's transfer_gap",
+    )
     add_set_argument(parser)
     parser.set_defaults(func=run)
 
@@ -73,11 +80,14 @@ def run(args: argparse.Namespace) -> int:
     def make_env():
         return make_search_env(config.env, seed=0)
 
+    compared = load_policy(args.compare)[0] if args.compare else None
     searchers = []
     for name in names:
         if name == "trained":
             env = make_env()  # for the actor's specs
             searchers.append(QSearcher(trained_actor(env, state), args.epsilon))
+            if compared:
+                searchers.append(QSearcher(trained_actor(env, compared), args.epsilon, name="compare"))
             env.robot.close()
         else:
             searchers.append(known[name]())
@@ -85,6 +95,8 @@ def run(args: argparse.Namespace) -> int:
     results = evaluate(make_env, searchers, args.steps)
     wall = time.time() - start
     summaries = {name: result.summary() for name, result in results.items()}
+    detector = config.env.detector.backend
+    stem = "visual_search" if detector == "sim" else f"visual_search_{detector}"
     args.out.mkdir(parents=True, exist_ok=True)
     markdown = "\n\n".join([
         table(summaries),
@@ -93,16 +105,18 @@ def run(args: argparse.Namespace) -> int:
         "Success per target class (episodes):",
         target_table(summaries),
     ])
-    (args.out / "visual_search.md").write_text(markdown + "\n")
-    plot_success_curves(results, args.out / "visual_search_success.png")
+    (args.out / f"{stem}.md").write_text(markdown + "\n")
+    plot_success_curves(results, args.out / f"{stem}_success.png")
     train_state = load_checkpoint(args.train_log) if args.train_log else state
     history = train_state.get("history", []) if train_state else []
     if history:
-        plot_learning_curve(history, args.out / "visual_search_learning.png")
+        plot_learning_curve(history, args.out / f"{stem}_learning.png")
     total_eval_steps = sum(s["steps"] for s in summaries.values())
     write_result(
-        "visual_search",
+        stem,
         {
+            "detector": detector,
+            **({"transfer_gap": transfer_gap(summaries, args.compare)} if compared else {}),
             "policies": summaries,
             "eval_steps": args.steps,
             "train_env_steps": state["steps"] if state else 0,
@@ -115,5 +129,12 @@ def run(args: argparse.Namespace) -> int:
         args.out,
     )
     print(markdown)
-    print(f"wrote {args.out}/visual_search.json, .md and charts")
+    print(f"wrote {args.out}/{stem}.json, .md and charts")
     return 0
+
+
+def transfer_gap(summaries: dict[str, dict], compared: Path) -> dict:
+    """The compared policy's success beside the trained one's, on the same seeds and detector."""
+    before, after = summaries["compare"]["success_rate"], summaries["trained"]["success_rate"]
+    return {"compared_policy": str(compared), "compared_success_rate": before,
+            "trained_success_rate": after, "gain": after - before}
