@@ -47,6 +47,7 @@ class SimDetectorConfig:
     false_positive_score: tuple[float, float] = (0.3, 0.55)
     min_pixels: int = 4  # at the frame's own resolution
     min_score: float = 0.1  # weaker detections are not reported
+    masks: bool = True  # report each object's mask; False: boxes alone, as a box detector gives
     seed: int = 0
 
     def __post_init__(self) -> None:
@@ -109,7 +110,7 @@ class SimDetector:
             label = str(self._rng.choice([k for k in self.classes if k != label]))
             score *= c.confusion_factor
         score = float(np.clip(score, 0.0, 1.0))
-        return Detection(label, score, box, mask) if score >= c.min_score else None
+        return Detection(label, score, box, mask if c.masks else None) if score >= c.min_score else None
 
     def _false_positives(self, frame: Frame) -> list[Detection]:
         c = self.config

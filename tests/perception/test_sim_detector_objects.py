@@ -35,3 +35,12 @@ def test_one_detection_and_one_ground_truth_mask_per_object():
     assert len(detections) == 1 and detections[0].box == (60, 40, 100, 80)
     truth = ground_truth_mask(frame, Detection("cup", 0.9, (52, 32, 108, 88)))
     assert np.array_equal(truth, (frame.segmentation == 2) | (frame.segmentation == 3))
+
+
+def test_without_masks_the_simulated_detector_reports_the_same_boxes_and_scores_alone():
+    frame = two_part_frame()
+    quiet = SimDetectorConfig(miss_rate=0.0, confusion_rate=0.0, false_positives_per_frame=0.0)
+    with_masks = SimDetector(quiet).detect(frame)
+    boxes_only = SimDetector(dataclasses.replace(quiet, masks=False)).detect(frame)
+    assert [(d.label, d.box, d.score) for d in boxes_only] == [(d.label, d.box, d.score) for d in with_masks]
+    assert all(d.mask is not None for d in with_masks) and all(d.mask is None for d in boxes_only)

@@ -77,5 +77,8 @@ def test_eval_search_on_the_learned_detector_writes_its_own_result_with_the_tran
     result = json.loads((tmp_path / "visual_search_learned.json").read_text())
     assert result["detector"] == "learned" and set(result["policies"]) == {"trained", "compare"}
     gap = result["transfer_gap"]
-    assert gap["gain"] == gap["trained_success_rate"] - gap["compared_success_rate"]
+    assert set(gap) == {"trained", "compare"}
+    for name, row in gap.items():
+        assert row["success_rate"] == result["policies"][name]["success_rate"]
+        assert row["gap"] == row["sim_detector_success_rate"] - row["success_rate"]
     assert not (tmp_path / "visual_search.json").exists()

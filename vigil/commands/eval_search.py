@@ -43,8 +43,8 @@ def register(subparsers) -> None:
         "--compare",
         type=Path,
         default=None,
-        help="also evaluate this policy (searcher 'compare'), e.g. the one before fine-tuning on the "
-             "learned detector: the result's transfer_gap",
+        help="also evaluate this policy on the same seeds (searcher 'compare'), e.g. the one before "
+             "fine-tuning",
     )
     add_set_argument(parser)
     parser.set_defaults(func=run)
@@ -96,10 +96,13 @@ def run(args: argparse.Namespace) -> int:
     wall = time.time() - start
     summaries = {name: result.summary() for name, result in results.items()}
     detector = config.env.detector.backend
+    policies = [s for s in searchers if isinstance(s, QSearcher)]
+    gap = transfer_gap(config, policies, summaries, args.steps) if detector != "sim" and policies else None
     stem = "visual_search" if detector == "sim" else f"visual_search_{detector}"
     args.out.mkdir(parents=True, exist_ok=True)
     markdown = "\n\n".join([
         table(summaries),
+        *([gap_line(gap)] if gap else []),
         (f"The trained policy takes a random action with probability {args.epsilon}." if args.epsilon
          else "The trained policy acts greedily."),
         "Success per target class (episodes):",
@@ -116,7 +119,7 @@ def run(args: argparse.Namespace) -> int:
         stem,
         {
             "detector": detector,
-            **({"transfer_gap": transfer_gap(summaries, args.compare)} if compared else {}),
+            **({"transfer_gap": gap} if gap else {}),
             "policies": summaries,
             "eval_steps": args.steps,
             "train_env_steps": state["steps"] if state else 0,
@@ -124,6 +127,7 @@ def run(args: argparse.Namespace) -> int:
             "env_steps_per_s": total_eval_steps / wall,
             "config": config.env.robot_config,
             "policy": str(args.policy or "shipped policy"),
+            **({"compared_policy": str(args.compare)} if compared else {}),
             "trained_epsilon": args.epsilon,
         },
         args.out,
@@ -133,8 +137,23 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def transfer_gap(summaries: dict[str, dict], compared: Path) -> dict:
-    """The compared policy's success beside the trained one's, on the same seeds and detector."""
-    before, after = summaries["compare"]["success_rate"], summaries["trained"]["success_rate"]
-    return {"compared_policy": str(compared), "compared_success_rate": before,
-            "trained_success_rate": after, "gain": after - before}
+def transfer_gap(config, policies: list, summaries: dict[str, dict], steps: int) -> dict:
+    """Each policy's success with the simulator's detector beside its success with this one,
+    on the same seeds and budget: what moving to detections from pixels costs it."""
+    from vigil.config import replace
+    from vigil.envs.factory import make_search_env
+    from vigil.policies.evaluate import evaluate
+
+    sim = replace(config.env, {"detector.backend": "sim"})
+    on_sim = evaluate(lambda: make_search_env(sim, seed=0), policies, steps)
+    gap = {}
+    for name, result in on_sim.items():
+        sim_rate, rate = result.summary()["success_rate"], summaries[name]["success_rate"]
+        gap[name] = {"sim_detector_success_rate": sim_rate, "success_rate": rate, "gap": sim_rate - rate}
+    return gap
+
+
+def gap_line(gap: dict) -> str:
+    return "Transfer gap (success with the simulator's detector, then with this one, same seeds): " + \
+        "; ".join(f"{name} {100 * g['sim_detector_success_rate']:.2f}% -> {100 * g['success_rate']:.2f}%"
+                  for name, g in gap.items()) + "."
