@@ -78,15 +78,17 @@ def evaluate(
     searchers: list[Searcher],
     budget_steps: int,
     progress: bool = True,
+    first_episode: int = 0,
 ) -> dict[str, SearcherResult]:
-    """Run each searcher on the same seed sequence until it has used `budget_steps` steps, each
+    """Run each searcher on the same seed sequence, from episode `first_episode` on (tuning
+    runs start past where benchmarks reach), until it has used `budget_steps` steps, each
     in a fresh environment from `make_env`: the physics engine keeps sub-millimetre traces of
     earlier episodes, so in a shared one a searcher's results would depend on those run before
     it. The oracle's shortest paths for SPL come from one more fresh environment."""
     results = {}
     for searcher in searchers:
         with _opened(make_env) as env:
-            results[searcher.name] = _run_searcher(env, searcher, budget_steps, progress)
+            results[searcher.name] = _run_searcher(env, searcher, budget_steps, progress, first_episode)
     oracle_run = results.get(OracleSearcher.name)
     shortest = {e.seed: e.steps for e in oracle_run.episodes} if oracle_run else {}
     missing = sorted({e.seed for r in results.values() for e in r.episodes} - set(shortest))
@@ -111,9 +113,9 @@ def _opened(make_env: Callable[[], VisualSearchEnv]) -> Iterator[VisualSearchEnv
 
 
 def _run_searcher(env: VisualSearchEnv, searcher: Searcher, budget_steps: int,
-                  progress: bool) -> SearcherResult:
+                  progress: bool, first_episode: int) -> SearcherResult:
     result = SearcherResult(searcher.name)
-    used, k = 0, 0
+    used, k = 0, first_episode
     with tqdm(total=budget_steps, desc=f"eval {searcher.name}", disable=not progress, unit="step") as bar:
         while used < budget_steps:
             episode = run_episode(env, searcher, eval_seed(k))

@@ -13,7 +13,7 @@ from vigil.envs.config import SearchEnvConfig
 from vigil.envs.factory import make_search_env
 from vigil.hal import DeviceState
 from vigil.policies.baselines import OracleSearcher, QSearcher, RandomSearcher, SweepSearcher
-from vigil.policies.evaluate import evaluate
+from vigil.policies.evaluate import eval_seed, evaluate
 from vigil.policies.report import target_table, training_hours
 
 
@@ -34,6 +34,14 @@ def test_evaluation_spends_its_budget_on_shared_seeds_and_breaks_success_down_by
     assert 0.0 < oracle.spl <= 1.0 and random.spl <= oracle.spl
     table = target_table({"oracle": summary, "random": random.summary()})
     assert all(f"| {target} |" in table for target in by_target)
+
+
+def test_a_tuning_run_starts_past_the_benchmark_episodes_on_seeds_of_its_own():
+    config = from_dict(SearchEnvConfig, {"mode": "eval", "mental_map": {"history": 2, "size": 32}})
+    tuned = evaluate(lambda: make_search_env(config, seed=0), [OracleSearcher()], budget_steps=20,
+                     progress=False, first_episode=1_000_000)["oracle"]
+    assert tuned.episodes[0].seed == eval_seed(1_000_000) and all(e.seed % 2 == 1 for e in tuned.episodes)
+    assert 0.0 < tuned.spl <= 1.0
 
 
 def test_each_searcher_runs_in_a_fresh_environment_that_is_closed_after_it():

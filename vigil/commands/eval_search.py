@@ -46,6 +46,13 @@ def register(subparsers) -> None:
         help="also evaluate this policy on the same seeds (searcher 'compare'), e.g. the one before "
              "fine-tuning",
     )
+    parser.add_argument(
+        "--first-episode",
+        type=int,
+        default=0,
+        help="start at this held-out episode; tuning runs use 1000000 and on, which the benchmarks' "
+             "budgets never reach",
+    )
     add_set_argument(parser)
     parser.set_defaults(func=run)
 
@@ -92,12 +99,13 @@ def run(args: argparse.Namespace) -> int:
         else:
             searchers.append(known[name]())
     start = time.time()
-    results = evaluate(make_env, searchers, args.steps)
+    results = evaluate(make_env, searchers, args.steps, first_episode=args.first_episode)
     wall = time.time() - start
     summaries = {name: result.summary() for name, result in results.items()}
     detector = config.env.detector.backend
     policies = [s for s in searchers if isinstance(s, QSearcher)]
-    gap = transfer_gap(config, policies, summaries, args.steps) if detector != "sim" and policies else None
+    gap = (transfer_gap(config, policies, summaries, args.steps, args.first_episode)
+           if detector != "sim" and policies else None)
     stem = "visual_search" if detector == "sim" else f"visual_search_{detector}"
     args.out.mkdir(parents=True, exist_ok=True)
     markdown = "\n\n".join([
@@ -122,6 +130,7 @@ def run(args: argparse.Namespace) -> int:
             **({"transfer_gap": gap} if gap else {}),
             "policies": summaries,
             "eval_steps": args.steps,
+            "first_episode": args.first_episode,
             "train_env_steps": state["steps"] if state else 0,
             "train_wall_h": training_hours(history),
             "env_steps_per_s": total_eval_steps / wall,
@@ -137,7 +146,7 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def transfer_gap(config, policies: list, summaries: dict[str, dict], steps: int) -> dict:
+def transfer_gap(config, policies: list, summaries: dict[str, dict], steps: int, first_episode: int) -> dict:
     """Each policy's success with the simulator's detector beside its success with this one,
     on the same seeds and budget: what moving to detections from pixels costs it."""
     from vigil.config import replace
@@ -145,7 +154,7 @@ def transfer_gap(config, policies: list, summaries: dict[str, dict], steps: int)
     from vigil.policies.evaluate import evaluate
 
     sim = replace(config.env, {"detector.backend": "sim"})
-    on_sim = evaluate(lambda: make_search_env(sim, seed=0), policies, steps)
+    on_sim = evaluate(lambda: make_search_env(sim, seed=0), policies, steps, first_episode=first_episode)
     gap = {}
     for name, result in on_sim.items():
         sim_rate, rate = result.summary()["success_rate"], summaries[name]["success_rate"]
