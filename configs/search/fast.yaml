@@ -28,6 +28,8 @@ env:
   # close in on them (92.0% -> 94.3% on the same held-out steps; the score itself, power 1,
   # with the same threshold: 92.5%; adding a success bonus of 0.5: 92.9%)
   reward: {scale: 1.0, power: 2.0, penalty: -0.002, threshold: 0.1}
+  # training runs the simulated detector; the learned one reports from its floor of 0.1 too
+  detector: {backend: sim, score_threshold: 0.1}
 qnet:
   conv: paper
   dueling: true

@@ -12,9 +12,9 @@ from vigil.config import ConfigError, from_dict
 from vigil.envs.config import SearchEnvConfig
 from vigil.envs.factory import make_search_env
 from vigil.envs.visual_search import SearchAction
-from vigil.perception.learned_detector import DEFAULT_WEIGHTS, LearnedDetector
-from vigil.perception.sim_detector import SimDetector, SimDetectorConfig
-from vigil.policies.config import load_policy, search_config_of
+from vigil.perception.learned_detector import LearnedDetector
+from vigil.perception.sim_detector import SimDetectorConfig
+from vigil.policies.config import load_policy, load_search_config, search_config_of
 
 SMALL = {"mental_map": {"history": 4, "size": 32}}
 
@@ -57,13 +57,12 @@ def test_a_corrupt_policy_file_is_a_clear_error_on_the_command_line(tmp_path, ca
     assert "policy.pt cannot be read" in capsys.readouterr().err
 
 
-def test_policies_saved_before_the_seam_read_as_the_simulated_detector():
-    state, config = load_policy()  # the shipped policy
-    assert config.env.detector.backend == "sim"
+def test_the_shipped_policy_names_its_detector_and_older_files_read_as_the_simulated_one():
+    state, config = load_policy()
+    assert (config.env.detector.backend, config.env.detector.score_threshold) == ("sim", 0.1)
+    assert config.env.detector == load_search_config("search/fast").env.detector and "actor" in state
     legacy = {"config": {"env": {"detector": {"miss_rate": 0.2}}}}
     assert search_config_of(legacy).env.detector.sim == SimDetectorConfig(miss_rate=0.2)
-    assert DEFAULT_WEIGHTS.is_file() and isinstance(SimDetector(config.env.detector.sim), SimDetector)
-    assert "actor" in state
 
 
 def test_eval_search_on_the_learned_detector_writes_its_own_result_with_the_transfer_gap(tmp_path):
