@@ -121,7 +121,8 @@ def run(args: argparse.Namespace) -> int:
             (f"VisualSearchEnv, {robot.physics_hz:g} Hz, default shader", rates["default_shader"]),
             (f"VisualSearchEnv, {robot.physics_hz:g} Hz, {robot.shader} shader", single),
             ("bare HAL, 60 Hz", rates["hal_60hz"]), (f"bare HAL, {robot.physics_hz:g} Hz", hal),
-            (f"MultiSyncCollector x{args.workers}", multi)]
+            (f"MultiSyncCollector x{args.workers}", multi),
+            ("VisualSearchEnv, learned detector at {}x{}".format(*env.detector.frame_size), learned)]
     width = max(len(name) for name, _ in rows)
     print(f"{'loop':>{width}} {'steps/s':>9}")
     for name, rate in rows:

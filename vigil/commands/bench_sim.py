@@ -1,5 +1,5 @@
-"""`vigil bench hal-sim`, `vigil bench search-env`, `vigil bench search-physics` and `vigil
-bench planning`: throughput, timing and physics-rate benchmarks."""
+"""`vigil bench hal-sim`, `search-env`, `search-physics`, `planning` and `detector-scores`:
+throughput, timing and physics-rate benchmarks, and the detectors' scores side by side."""
 
 from __future__ import annotations
 
@@ -14,6 +14,8 @@ BENCHMARKS = {
     "search-physics": ("search_physics", "the search actions and the shipped policy at 60 Hz and the search "
                                          "robot's physics rate"),
     "planning": ("planning", "planning time per sub-goal, Fast Downward direct and through UP"),
+    "detector-scores": ("detector_scores", "the learned detector's scores beside the simulated one's, "
+                                           "per class and distance, on search frames"),
 }
 
 
