@@ -1,9 +1,11 @@
 """The learned detector's scores beside the simulated detector's, on the search's own frames
 (320x240, random search actions in seeded layouts): per class and distance band, how often each
-reports an object in view at a glimpse's score (>= 0.1) and at the decision threshold (>= 0.5).
-The simulated detector is scored without its random misses, confusions and noise, so its row is
-its score model. This is the measurement to calibrate that model to the learned detector with.
-Run alone: `vigil bench detector-scores`.
+reports an object in view (4 pixels or more) at a glimpse's score (>= 0.1) and at the decision
+threshold (>= 0.5). The simulated detector is scored without its random misses, confusions,
+noise and reporting floor, so its columns are its score model; a learned detection counts for an
+object when its class is the object's and its box overlaps the object's visible box at IoU >= 0.3
+(a learned box may reach over the hidden part). This is the measurement to calibrate that model
+to the learned detector with. Run alone: `vigil bench detector-scores`.
 """
 
 from __future__ import annotations
@@ -36,8 +38,8 @@ def iou(a: tuple[int, int, int, int], b: tuple[int, int, int, int]) -> float:
 
 
 def matched_score(seen, detections) -> float:
-    """The best score of a detection of `seen`'s class whose box overlaps its box at IoU >= 0.5."""
-    return max((d.score for d in detections if d.label == seen.label and iou(d.box, seen.box) >= 0.5),
+    """The best score of a detection of `seen`'s class whose box overlaps its box at IoU >= 0.3."""
+    return max((d.score for d in detections if d.label == seen.label and iou(d.box, seen.box) >= 0.3),
                default=0.0)
 
 
@@ -51,7 +53,8 @@ def measure(layouts: int, views: int) -> list[tuple[str, float, float, float]]:
 
     config = replace(SearchEnvConfig(), {"detector.backend": "learned", "detector.score_threshold": GLIMPSE})
     env = make_search_env(config, seed=0)
-    quiet = {"miss_rate": 0.0, "confusion_rate": 0.0, "score_noise": 0.0, "false_positives_per_frame": 0.0}
+    quiet = {"miss_rate": 0.0, "confusion_rate": 0.0, "score_noise": 0.0, "false_positives_per_frame": 0.0,
+             "min_score": 0.0}
     model = SimDetector(replace(config.detector.sim, quiet))
     rng = np.random.default_rng(0)
     rows = []
