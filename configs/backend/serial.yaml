@@ -1,6 +1,7 @@
 # Real robot over serial / MAVLink 2 links. Same devices and limits as backend/sim.yaml.
 # Each port is a serial device path, or udpin:HOST:PORT / udpout:HOST:PORT for a MAVLink
-# router or a companion computer. For the emulators (`vigil emulate`), use backend/serial_emulated.
+# router or a companion computer. For the emulators, use the robot.yaml that `vigil emulate`
+# writes beside its links (outputs/emulate/robot.yaml by default).
 backend: serial
 serial:
   signing_key_file: null  # 32 raw bytes or 64 hex digits; when set, command frames must be signed
