@@ -30,16 +30,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--views", type=int, default=10, help="frames per layout, one random action apart")
 
 
-def iou(a: tuple[int, int, int, int], b: tuple[int, int, int, int]) -> float:
-    from vigil.perception.detection import box_area, box_intersection
-
-    shared = box_intersection(a, b)
-    return shared / max(1, box_area(a) + box_area(b) - shared)
-
-
 def matched_score(seen, detections) -> float:
     """The best score of a detection of `seen`'s class whose box overlaps its box at IoU >= 0.3."""
-    return max((d.score for d in detections if d.label == seen.label and iou(d.box, seen.box) >= 0.3),
+    from vigil.perception.temporal import box_iou
+
+    return max((d.score for d in detections if d.label == seen.label and box_iou(d.box, seen.box) >= 0.3),
                default=0.0)
 
 
@@ -49,7 +44,7 @@ def measure(layouts: int, views: int) -> list[tuple[str, float, float, float]]:
     from vigil.envs.actions import SearchAction
     from vigil.envs.config import SearchEnvConfig
     from vigil.envs.factory import make_search_env
-    from vigil.perception.sim_detector import SimDetector
+    from vigil.perception.sim_detector import SimDetector, mask_distance
 
     config = replace(SearchEnvConfig(), {"detector.backend": "learned", "detector.score_threshold": GLIMPSE})
     env = make_search_env(config, seed=0)
@@ -66,9 +61,8 @@ def measure(layouts: int, views: int) -> list[tuple[str, float, float, float]]:
                 frame = env.robot.camera.read()
                 learned = env.detector.detect(frame)
                 for seen in model.detect(frame):
-                    depth = frame.depth[seen.mask]
-                    distance = float(np.median(depth[depth > 0])) if np.any(depth > 0) else np.inf
-                    rows.append((seen.label, distance, seen.score, matched_score(seen, learned)))
+                    rows.append((seen.label, mask_distance(frame, seen.mask), seen.score,
+                                 matched_score(seen, learned)))
     finally:
         env.robot.close()
     return rows

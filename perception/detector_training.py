@@ -163,7 +163,8 @@ class DetectorTrainer:
     def start_from(self, weights: str | Path) -> None:
         """Begin from exported weights (a fresh optimiser and schedule): training on from a
         shipped detector after its run folder is gone."""
-        saved = load_checkpoint(weights)
+        saved = load_checkpoint(weights, "detector weights", required=("model", "model_config"),
+                                hint="start from weights exported by `vigil train-detector`")
         check(saved["model_config"] == self.config.model,
               f"{weights} holds a detector built with another model config; start it from scratch "
               "or use the config it was trained with")

@@ -32,6 +32,12 @@ def object_masks(frame: Frame) -> dict[str, tuple[str, np.ndarray]]:
     return {name: (frame.labels[group[0]], np.isin(frame.segmentation, group)) for name, group in ids.items()}
 
 
+def mask_distance(frame: Frame, mask: np.ndarray) -> float:
+    """Median depth (m) of the mask's pixels with a depth reading; inf where none has one."""
+    depth = frame.depth[mask]
+    return float(np.median(depth[depth > 0])) if np.any(depth > 0) else np.inf
+
+
 @dataclass(frozen=True)
 class SimDetectorConfig:
     classes: tuple[str, ...] = DETECTABLE_CLASSES
@@ -103,8 +109,7 @@ class SimDetector:
         box = (int(cols.min()), int(rows.min()), int(cols.max()) + 1, int(rows.max()) + 1)
         height, width = mask.shape
         truncated = box[0] == 0 or box[1] == 0 or box[2] == width or box[3] == height
-        depth = frame.depth[mask]
-        distance = float(np.median(depth[depth > 0])) if np.any(depth > 0) else np.inf
+        distance = mask_distance(frame, mask)
         score = self.clean_score(pixels, distance, truncated, mask.size) + self._rng.normal(0, c.score_noise)
         if self._rng.random() < c.confusion_rate and len(self.classes) > 1:
             label = str(self._rng.choice([k for k in self.classes if k != label]))
