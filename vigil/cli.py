@@ -20,6 +20,7 @@ COMMAND_MODULES = (
     "vigil.commands.train_detector",
     "vigil.commands.bench_perception",
     "vigil.commands.bench_sim",
+    "vigil.commands.results",
 )
 
 
