@@ -2,12 +2,15 @@
 
 Scores fall with the visible size and the distance of an object; detections are missed,
 confused with another class, and invented (false positives) at rates set in config. It is the
-fast detector for training the visual search and the reference for ablations.
+fast detector for training the visual search and the reference for ablations. With
+`score_model: calibrated` the scores, misses and false positives come instead from a score model
+measured on the learned detector (`perception.score_calibration`).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 
@@ -15,6 +18,7 @@ from vigil.config import check
 from vigil.hal.types import Frame
 
 from .detection import Detection
+from .score_calibration import DEFAULT_CALIBRATION, ScoreCalibration
 
 REFERENCE_PIXELS = 320 * 240  # pixel counts are scaled to this image size
 # The objects of L a detector reports (all but the floor). The order is part of trained
@@ -39,6 +43,29 @@ def mask_distance(frame: Frame, mask: np.ndarray) -> float:
 
 
 @dataclass(frozen=True)
+class ObjectView:
+    """How an object shows in a frame: its box, visible pixels, median depth and whether the
+    frame's border cuts it."""
+
+    box: tuple[int, int, int, int]
+    pixels: int
+    distance: float
+    truncated: bool
+
+    @classmethod
+    def of(cls, frame: Frame, mask: np.ndarray) -> ObjectView:
+        rows, cols = np.nonzero(mask)
+        box = (int(cols.min()), int(rows.min()), int(cols.max()) + 1, int(rows.max()) + 1)
+        height, width = mask.shape
+        truncated = box[0] == 0 or box[1] == 0 or box[2] == width or box[3] == height
+        return cls(box, int(mask.sum()), mask_distance(frame, mask), truncated)
+
+    def reference_pixels(self, image_pixels: int) -> float:
+        """Visible pixels scaled to a 320x240 image."""
+        return self.pixels * REFERENCE_PIXELS / image_pixels
+
+
+@dataclass(frozen=True)
 class SimDetectorConfig:
     classes: tuple[str, ...] = DETECTABLE_CLASSES
     pixel_scale: float = 150.0  # visible pixels (at 320x240) giving a size term of 1 - 1/e
@@ -54,6 +81,10 @@ class SimDetectorConfig:
     min_pixels: int = 4  # at the frame's own resolution
     min_score: float = 0.1  # weaker detections are not reported
     masks: bool = True  # report each object's mask; False: boxes alone, as a box detector gives
+    # parametric: the model above; calibrated: scores, misses and false positives measured on the
+    # learned detector (the rates and noise above are then unused)
+    score_model: Literal["parametric", "calibrated"] = "parametric"
+    calibration: str | None = None  # calibrated: the model file (None: the shipped learned detector's)
     seed: int = 0
 
     def __post_init__(self) -> None:
@@ -62,6 +93,8 @@ class SimDetectorConfig:
             check(0.0 <= value <= 1.0, f"{name}: {value} is outside [0, 1]")
         check(self.pixel_scale > 0 and self.distance_scale > 0, "pixel_scale and distance_scale must be > 0")
         check(len(self.classes) > 0, "classes: need at least one class")
+        check(self.score_model in ("parametric", "calibrated"),
+              f"score_model: {self.score_model!r} is neither 'parametric' nor 'calibrated'")
 
 
 class SimDetector:
@@ -72,6 +105,8 @@ class SimDetector:
         self.config = config or SimDetectorConfig()
         self.classes = self.config.classes
         self._rng = np.random.default_rng(self.config.seed)
+        self.calibration = (ScoreCalibration.load(self.config.calibration or DEFAULT_CALIBRATION)
+                            if self.config.score_model == "calibrated" else None)
 
     def reset(self, seed: int | None = None) -> None:
         self._rng = np.random.default_rng(self.config.seed if seed is None else seed)
@@ -102,30 +137,38 @@ class SimDetector:
 
     def _detect_object(self, frame: Frame, mask: np.ndarray, label: str) -> Detection | None:
         c = self.config
-        pixels = int(mask.sum())
-        if pixels < c.min_pixels or self._rng.random() < c.miss_rate:
+        if mask.sum() < c.min_pixels:
             return None
-        rows, cols = np.nonzero(mask)
-        box = (int(cols.min()), int(rows.min()), int(cols.max()) + 1, int(rows.max()) + 1)
-        height, width = mask.shape
-        truncated = box[0] == 0 or box[1] == 0 or box[2] == width or box[3] == height
-        distance = mask_distance(frame, mask)
-        score = self.clean_score(pixels, distance, truncated, mask.size) + self._rng.normal(0, c.score_noise)
-        if self._rng.random() < c.confusion_rate and len(self.classes) > 1:
-            label = str(self._rng.choice([k for k in self.classes if k != label]))
-            score *= c.confusion_factor
+        if self.calibration is None and self._rng.random() < c.miss_rate:
+            return None
+        view = ObjectView.of(frame, mask)
+        if self.calibration is not None:
+            score = self.calibration.score(label, view.reference_pixels(mask.size), view.distance,
+                                           view.truncated, self._rng)
+        else:
+            score = self.clean_score(view.pixels, view.distance, view.truncated, mask.size)
+            score += self._rng.normal(0, c.score_noise)
+            if self._rng.random() < c.confusion_rate and len(self.classes) > 1:
+                label = str(self._rng.choice([k for k in self.classes if k != label]))
+                score *= c.confusion_factor
         score = float(np.clip(score, 0.0, 1.0))
-        return Detection(label, score, box, mask if c.masks else None) if score >= c.min_score else None
+        return Detection(label, score, view.box, mask if c.masks else None) if score >= c.min_score else None
 
     def _false_positives(self, frame: Frame) -> list[Detection]:
         c = self.config
-        height, width = frame.depth.shape
+        shape = frame.depth.shape
+        if self.calibration is not None:
+            return [Detection(label, score, self._random_box(shape))
+                    for label, score in self.calibration.false_positives(self._rng) if label in self.classes]
         made = []
         for _ in range(self._rng.poisson(c.false_positives_per_frame)):
-            w, h = (int(self._rng.integers(max(2, n // 20), max(3, n // 4))) for n in (width, height))
-            x0, y0 = int(self._rng.integers(0, width - w)), int(self._rng.integers(0, height - h))
+            box = self._random_box(shape)
             label = str(self._rng.choice(self.classes))
-            made.append(
-                Detection(label, float(self._rng.uniform(*c.false_positive_score)), (x0, y0, x0 + w, y0 + h))
-            )
+            made.append(Detection(label, float(self._rng.uniform(*c.false_positive_score)), box))
         return made
+
+    def _random_box(self, shape: tuple[int, int]) -> tuple[int, int, int, int]:
+        height, width = shape
+        w, h = (int(self._rng.integers(max(2, n // 20), max(3, n // 4))) for n in (width, height))
+        x0, y0 = int(self._rng.integers(0, width - w)), int(self._rng.integers(0, height - h))
+        return (x0, y0, x0 + w, y0 + h)

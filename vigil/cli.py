@@ -18,6 +18,7 @@ COMMAND_MODULES = (
     "vigil.commands.train_search",
     "vigil.commands.eval_search",
     "vigil.commands.train_detector",
+    "vigil.commands.calibrate_detector",
     "vigil.commands.bench_perception",
     "vigil.commands.bench_sim",
     "vigil.commands.results",
