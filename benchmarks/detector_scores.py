@@ -42,8 +42,10 @@ def measure(layouts: int, views: int, calibration: Path | None) -> list[Row]:
     log = record_sightings(FIRST_SEED, layouts, views, GLIMPSE)
     calibrated = ScoreCalibration.load(calibration or DEFAULT_CALIBRATION)
     rng = np.random.default_rng(0)
-    return [(s.label, s.distance, model, calibrated.score(s.label, s.pixels, s.distance, s.truncated, rng),
-             s.score) for s, model in zip(log.sightings, log.model_scores, strict=True)]
+    sampled = [calibrated.score(s.label, s.pixels, s.distance, s.truncated, rng.normal(size=2))
+               for s in log.sightings]  # fresh latents: the model's rates, not its persistence
+    return [(s.label, s.distance, model, score, s.score)
+            for s, model, score in zip(log.sightings, log.model_scores, sampled, strict=True)]
 
 
 def summarise(rows: list[Row]) -> dict:

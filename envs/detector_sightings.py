@@ -52,19 +52,21 @@ def record_sightings(first_seed: int, layouts: int, views: int, floor: float,
     try:
         for k in tqdm(range(layouts), desc="sightings", unit="layout"):
             env.reset(env.reset_input(first_seed + 2 * k))
-            for _ in range(views):
+            for step in range(views):
                 env.apply(SearchAction(int(rng.integers(len(SearchAction)))))
-                _record_frame(env.robot.camera.read(), env.detector, model, log)
+                _record_frame(env.robot.camera.read(), env.detector, model, log, (k, step))
     finally:
         env.robot.close()
     return log
 
 
-def _record_frame(frame: Frame, detector: Detector, model: SimDetector, log: SightingLog) -> None:
+def _record_frame(frame: Frame, detector: Detector, model: SimDetector, log: SightingLog,
+                  when: tuple[int, int]) -> None:
+    """Record the frame's sightings; `when` is (walk, step)."""
     learned = detector.detect(frame)
     matched: set[int] = set()
     views = []
-    for label, mask in object_masks(frame).values():
+    for name, (label, mask) in object_masks(frame).items():
         if label not in model.classes or mask.sum() < model.config.min_pixels:
             continue
         view = ObjectView.of(frame, mask)
@@ -73,7 +75,7 @@ def _record_frame(frame: Frame, detector: Detector, model: SimDetector, log: Sig
                 if d.label == label and box_iou(d.box, view.box) >= MATCH_IOU]
         matched.update(hits)
         log.sightings.append(Sighting(label, view.reference_pixels(mask.size), view.distance, view.truncated,
-                                      max((learned[i].score for i in hits), default=0.0)))
+                                      max((learned[i].score for i in hits), default=0.0), name, *when))
         log.model_scores.append(model.clean_score(view.pixels, view.distance, view.truncated, mask.size))
     log.unmatched.extend((d.label, d.score) for i, d in enumerate(learned) if i not in matched
                          and not any(kind == d.label and box_intersection(d.box, seen.box) > 0

@@ -7,15 +7,23 @@ detector, which reads the simulator's segmentation and runs at simulation speed,
 learned detector would, so that a search policy trained on it meets the same detections on a
 camera. Each class is fitted with its coefficients drawn toward those of all classes pooled
 (ridge shrinkage), so that rare classes borrow strength from the others.
+
+The learned detector gives the same view the same score; what the model leaves unexplained
+(pose, occlusion, lighting) stays with an object from one frame to the next. So the chance draws
+are not fresh each frame: each object carries two standard normal latents, one for whether it is
+reported and one for its score, that move from frame to frame as an AR(1) process with the
+correlations measured between an object's consecutive sightings (`Persistence`).
 """
 
 from __future__ import annotations
 
 import json
+import math
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from scipy.special import ndtr
 
 from vigil.config import ConfigError
 from vigil.io import write_json_atomic
@@ -36,10 +44,26 @@ class Sighting:
     distance: float
     truncated: bool
     score: float
+    object: str = ""  # the object's name, with `walk` and `step`: where consecutive sightings lie
+    walk: int = -1
+    step: int = -1
 
 
 def features(pixels: float, distance: float, truncated: bool) -> np.ndarray:
     return np.array([1.0, np.log(max(pixels, 1.0)), min(distance, MAX_DISTANCE_M), float(truncated)])
+
+
+@dataclass(frozen=True)
+class Persistence:
+    """Frame-to-frame correlation of an object's latents: whether it is reported, its score."""
+
+    detect: float = 0.0
+    score: float = 0.0
+
+    def step(self, latent: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+        """The latents (detect, score) one frame on."""
+        rho = np.array([self.detect, self.score])
+        return rho * latent + np.sqrt(1.0 - rho**2) * rng.normal(size=2)
 
 
 def _logit(p: np.ndarray) -> np.ndarray:
@@ -87,21 +111,24 @@ class ClassScores:
 class ScoreCalibration:
     """The measured score model of one detector, by class."""
 
-    def __init__(self, classes: dict[str, ClassScores], floor: float, source: dict | None = None) -> None:
+    def __init__(self, classes: dict[str, ClassScores], floor: float, persistence: Persistence | None = None,
+                 source: dict | None = None) -> None:
         self.classes = classes
         self.floor = floor
+        self.persistence = persistence or Persistence()
         self.source = source or {}
 
     def score(self, label: str, pixels: float, distance: float, truncated: bool,
-              rng: np.random.Generator) -> float:
-        """A sampled score for an object in view; 0.0 when it is not reported."""
+              latent: np.ndarray) -> float:
+        """The score of an object in view whose latents (detect, score) are `latent`; 0.0 when it
+        is not reported."""
         model = self.classes.get(label)
         if model is None:
             return 0.0
         x = features(pixels, distance, truncated)
-        if rng.random() >= _sigmoid(x @ model.detect):
+        if _normal_cdf(latent[0]) >= _sigmoid(x @ model.detect):
             return 0.0
-        logit = x @ model.score + rng.normal(0.0, model.score_sigma)
+        logit = x @ model.score + model.score_sigma * latent[1]
         return float(np.clip(_sigmoid(logit), self.floor, 1.0))
 
     def false_positives(self, rng: np.random.Generator) -> list[tuple[str, float]]:
@@ -117,6 +144,7 @@ class ScoreCalibration:
     def save(self, path: str | Path) -> Path:
         return write_json_atomic(path, {
             "features": list(FEATURES), "floor": self.floor, "source": self.source,
+            "persistence": {"detect": self.persistence.detect, "score": self.persistence.score},
             "classes": {label: model.as_dict() for label, model in self.classes.items()}})
 
     @classmethod
@@ -130,13 +158,60 @@ class ScoreCalibration:
                                           float(m["score_sigma"]), float(m["false_positives_per_frame"]),
                                           np.array(m["false_positive_scores"]))
                        for label, m in data["classes"].items()}
-            return cls(classes, float(data["floor"]), data.get("source"))
+            return cls(classes, float(data["floor"]), Persistence(**data["persistence"]), data.get("source"))
         except FileNotFoundError:
             raise ConfigError(f"score calibration {path} does not exist: run `vigil calibrate-detector` "
                               "or set detector.sim.calibration to an existing file") from None
         except (ValueError, KeyError, TypeError) as error:
             raise ConfigError(f"score calibration {path} is not one `vigil calibrate-detector` writes "
                               f"({error}); fit it again") from None
+
+
+def _normal_cdf(z: float) -> float:
+    return 0.5 * (1.0 + math.erf(z / math.sqrt(2.0)))
+
+
+def consecutive_pairs(sightings: list[Sighting]) -> list[tuple[int, int]]:
+    """Indices of the sightings of one object in one walk, one step apart."""
+    at = {(s.walk, s.object, s.step): i for i, s in enumerate(sightings) if s.object}
+    return [(i, at[(s.walk, s.object, s.step + 1)]) for i, s in enumerate(sightings)
+            if s.object and (s.walk, s.object, s.step + 1) in at]
+
+
+def fit_persistence(sightings: list[Sighting], calibration: ScoreCalibration,
+                    draws: int = 50) -> Persistence:
+    """The latents' correlations that reproduce how often an object reported in one frame is
+    reported in the next, and how its score residuals correlate; zero without pairs."""
+    pairs = consecutive_pairs(sightings)
+    if len(pairs) < 20:
+        return Persistence()
+    floor = calibration.floor
+    reported = np.array([[sightings[i].score >= floor, sightings[j].score >= floor] for i, j in pairs])
+    p = np.array([[_detect_probability(calibration, sightings[k]) for k in pair] for pair in pairs])
+    both = np.mean(reported.all(axis=1))
+    z = np.random.default_rng(0).normal(size=(draws, len(pairs), 2))
+    first = ndtr(z[..., 0]) < p[:, 0]
+
+    def simulated_both(rho: float) -> float:
+        return float(np.mean(first & (ndtr(rho * z[..., 0] + np.sqrt(1 - rho**2) * z[..., 1]) < p[:, 1])))
+
+    grid = np.linspace(0.0, 0.95, 20)
+    detect = float(grid[np.argmin([abs(simulated_both(r) - both) for r in grid])])
+    hits = [(i, j) for (i, j), r in zip(pairs, reported, strict=True) if r.all()]
+    residuals = np.array([[_score_residual(calibration, sightings[k]) for k in pair] for pair in hits])
+    score = float(np.clip(np.corrcoef(residuals.T)[0, 1], 0.0, 0.95)) if len(hits) >= 20 else 0.0
+    return Persistence(detect, score)
+
+
+def _detect_probability(calibration: ScoreCalibration, s: Sighting) -> float:
+    model = calibration.classes[s.label]
+    return float(_sigmoid(features(s.pixels, s.distance, s.truncated) @ model.detect))
+
+
+def _score_residual(calibration: ScoreCalibration, s: Sighting) -> float:
+    model = calibration.classes[s.label]
+    logit = float(_logit(np.clip(s.score, 0.02, 0.98)))
+    return (logit - features(s.pixels, s.distance, s.truncated) @ model.score) / model.score_sigma
 
 
 def fit_calibration(sightings: list[Sighting], unmatched: list[tuple[str, float]], frames: int, floor: float,
@@ -163,4 +238,6 @@ def fit_calibration(sightings: list[Sighting], unmatched: list[tuple[str, float]
         quantiles = (np.quantile(scores, np.linspace(0, 1, SCORE_QUANTILES)) if len(scores)
                      else np.full(SCORE_QUANTILES, floor))
         classes[str(label)] = ClassScores(detect, score, sigma, len(scores) / frames, quantiles)
-    return ScoreCalibration(classes, floor, source)
+    calibration = ScoreCalibration(classes, floor, source=source)
+    calibration.persistence = fit_persistence(sightings, calibration)
+    return calibration

@@ -107,9 +107,11 @@ class SimDetector:
         self._rng = np.random.default_rng(self.config.seed)
         self.calibration = (ScoreCalibration.load(self.config.calibration or DEFAULT_CALIBRATION)
                             if self.config.score_model == "calibrated" else None)
+        self._latents: dict[str, np.ndarray] = {}  # calibrated: each object's (detect, score) latents
 
     def reset(self, seed: int | None = None) -> None:
         self._rng = np.random.default_rng(self.config.seed if seed is None else seed)
+        self._latents = {}
 
     def clean_score(self, pixels: int, distance: float, truncated: bool, image_pixels: int) -> float:
         """Noise-free score of an object showing `pixels` pixels at `distance` metres."""
@@ -127,15 +129,15 @@ class SimDetector:
         detections = [
             d
             for d in (
-                self._detect_object(frame, mask, label)
-                for label, mask in object_masks(frame).values()
+                self._detect_object(frame, mask, label, name)
+                for name, (label, mask) in object_masks(frame).items()
                 if label in self.classes
             )
             if d is not None
         ]
         return detections + self._false_positives(frame)
 
-    def _detect_object(self, frame: Frame, mask: np.ndarray, label: str) -> Detection | None:
+    def _detect_object(self, frame: Frame, mask: np.ndarray, label: str, name: str) -> Detection | None:
         c = self.config
         if mask.sum() < c.min_pixels:
             return None
@@ -144,7 +146,7 @@ class SimDetector:
         view = ObjectView.of(frame, mask)
         if self.calibration is not None:
             score = self.calibration.score(label, view.reference_pixels(mask.size), view.distance,
-                                           view.truncated, self._rng)
+                                           view.truncated, self._latent(name))
         else:
             score = self.clean_score(view.pixels, view.distance, view.truncated, mask.size)
             score += self._rng.normal(0, c.score_noise)
@@ -153,6 +155,14 @@ class SimDetector:
                 score *= c.confusion_factor
         score = float(np.clip(score, 0.0, 1.0))
         return Detection(label, score, view.box, mask if c.masks else None) if score >= c.min_score else None
+
+    def _latent(self, name: str) -> np.ndarray:
+        """`name`'s latents one frame on (fresh at its first sighting of the episode)."""
+        previous = self._latents.get(name)
+        latent = (self._rng.normal(size=2) if previous is None
+                  else self.calibration.persistence.step(previous, self._rng))
+        self._latents[name] = latent
+        return latent
 
     def _false_positives(self, frame: Frame) -> list[Detection]:
         c = self.config

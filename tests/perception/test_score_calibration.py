@@ -32,8 +32,9 @@ def synthetic_sightings(rng: np.random.Generator, n: int = 4000) -> list[Sightin
 
 
 def rate(calibration: ScoreCalibration, sightings: list[Sighting], rng: np.random.Generator) -> float:
-    return float(np.mean([calibration.score(s.label, s.pixels, s.distance, s.truncated, rng) >= FLOOR
-                          for s in sightings]))
+    scores = [calibration.score(s.label, s.pixels, s.distance, s.truncated, rng.normal(size=2))
+              for s in sightings]
+    return float(np.mean(np.array(scores) >= FLOOR))
 
 
 def test_the_fitted_model_reports_objects_at_the_rates_it_was_fitted_to():
@@ -46,7 +47,8 @@ def test_the_fitted_model_reports_objects_at_the_rates_it_was_fitted_to():
     assert rate(calibration, near, rng) == pytest.approx(0.9, abs=0.08)
     assert rate(calibration, far_cut, rng) == pytest.approx(0.09, abs=0.06)
     assert rate(calibration, doors, rng) < 0.02
-    scores = [calibration.score(s.label, s.pixels, s.distance, s.truncated, rng) for s in near]
+    scores = [calibration.score(s.label, s.pixels, s.distance, s.truncated, rng.normal(size=2))
+              for s in near]
     assert np.median([s for s in scores if s > 0]) == pytest.approx(0.6, abs=0.06)
     assert calibration.classes["cup"].false_positives_per_frame == pytest.approx(0.05)
 
@@ -80,3 +82,27 @@ def test_the_simulated_detector_reports_by_its_calibration(tmp_path):
     assert any(d.mask is not None for _ in range(20) for d in parametric.detect(frame))
     with pytest.raises(ConfigError, match="score_model"):
         SimDetectorConfig(score_model="learned")
+
+
+def test_an_object_reported_in_one_frame_is_reported_in_the_next_as_often_as_measured(tmp_path):
+    """Walks where each cup is either always or never reported: the fitted detect latent is
+    persistent, and the simulated detector then keeps reporting a cup it reported."""
+    rng = np.random.default_rng(3)
+    sightings = []
+    for walk in range(150):
+        visible = rng.random() < 0.5
+        for step in range(8):
+            score = float(rng.uniform(0.3, 0.7)) if visible else 0.0
+            sightings.append(Sighting("cup", 1000.0, 2.0, False, score, "cup_0", walk, step))
+    calibration = fit_calibration(sightings, [], frames=1200, floor=FLOOR)
+    assert calibration.persistence.detect >= 0.85
+    path = calibration.save(tmp_path / "c.json")
+    detector = SimDetector(SimDetectorConfig(score_model="calibrated", calibration=str(path)))
+    frame = square_frame()
+    repeats = []
+    for episode in range(40):
+        detector.reset(episode)
+        seen = [any(d.label == "cup" and d.mask is not None for d in detector.detect(frame))
+                for _ in range(6)]
+        repeats += [a == b for a, b in zip(seen, seen[1:], strict=False)]
+    assert np.mean(repeats) >= 0.85  # independent draws at p = 0.5 would repeat half the time

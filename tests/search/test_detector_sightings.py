@@ -21,5 +21,5 @@ def test_sightings_of_a_short_walk_fit_a_calibration_that_reports(tmp_path):
     calibration = ScoreCalibration.load(path)
     seen = log.sightings[0]
     scores = [calibration.score(seen.label, seen.pixels, seen.distance, seen.truncated,
-                                np.random.default_rng(k)) for k in range(50)]
+                                np.random.default_rng(k).normal(size=2)) for k in range(50)]
     assert all(s == 0.0 or 0.1 <= s <= 1.0 for s in scores)
