@@ -137,7 +137,9 @@ def _finished(pending: list[tuple[RunConfig, Trial, Path]], workers: int) -> Ite
 
 
 def statistics(rows: list[dict[str, Any]]) -> dict[str, Any]:
-    """Task success, failures per action and object, recovery rate per action type, timing."""
+    """Task success (by ground truth where judged) beside the monitor's belief, the runs where
+    the two disagree, failures per action and object, recovery rate per action type, who found
+    the searched objects, timing."""
     failures: dict[str, Counter] = defaultdict(Counter)
     recovered: dict[str, list[bool]] = defaultdict(list)
     for row in rows:
@@ -154,6 +156,11 @@ def statistics(rows: list[dict[str, Any]]) -> dict[str, Any]:
     return {
         "runs": len(rows),
         "task_success_rate": float(np.mean([r["success"] for r in rows])) if rows else 0.0,
+        "believed_success_rate": float(np.mean([r.get("believed_success", r["success"]) for r in rows]))
+        if rows else 0.0,
+        "judged_runs": sum(r.get("true_success") is not None for r in rows),
+        "disagreements": disagreements(rows),
+        "search_found_by_policy": found_by_policy(rows),
         "success_by_task": {t: float(np.mean(v)) for t, v in per_task.items()},
         "success_by_fault": {t: float(np.mean(v)) for t, v in per_fault.items()},
         "recovery_rate": {a: float(np.mean(v)) for a, v in sorted(recovered.items())},
@@ -164,6 +171,24 @@ def statistics(rows: list[dict[str, Any]]) -> dict[str, Any]:
         "crashed_runs": sum(bool(r.get("crashed")) for r in rows),
         "runs_by_commit": dict(Counter(r.get("commit", "unrecorded") for r in rows)),
     }
+
+
+def disagreements(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """The runs whose ground-truth outcome is not what the monitor believed, with where the item
+    really was and the monitor's reason."""
+    return [{"key": r["key"], "believed": r["believed_success"], "true": r["true_success"],
+             "item_is": r.get("item_is"), "monitor_reason": r["reason"]}
+            for r in rows if r.get("true_success") is not None and r["true_success"] != r["believed_success"]]
+
+
+def found_by_policy(rows: list[dict[str, Any]]) -> dict[str, Any]:
+    """Of the searches that found their object, the share the trained policy found within its
+    budget (the rest the fallback sweep found)."""
+    searches = [s for r in rows if isinstance(r.get("searches"), list) for s in r["searches"]]  # rows
+    found = [s for s in searches if s["found"]]  # from before this was recorded hold a count
+    by_policy = sum(s["by"] == "trained" for s in found)
+    return {"searches": len(searches), "found": len(found), "found_by_policy": by_policy,
+            "share": by_policy / len(found) if found else None}
 
 
 def plot(stats: dict[str, Any], path: Path) -> Path:

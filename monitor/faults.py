@@ -4,13 +4,14 @@ monitor: nothing here tells it what happened."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 
 from vigil.config import check
 from vigil.hal import Robot
-from vigil.perception.sim_detector import SimDetector
+from vigil.hal.types import Frame
+from vigil.perception.detection import Detection, Detector
 
 from .events import EventLog
 from .planner import Atom, Step
@@ -27,7 +28,7 @@ class FaultConfig:
     grasp_miss_offset: float = 0.07  # m the first grasp is off (a localisation error)
     displace_distance: float = 0.12  # m the object is pushed just before the first grasp
     person_distance: float = 1.2  # m the person walks while the robot fetches
-    detector_miss_rate: float = 0.5  # the detector's miss rate during the first search
+    detector_miss_rate: float = 0.5  # share of detections lost during the first search
 
     def __post_init__(self) -> None:
         unknown = sorted(set(self.inject) - set(FAULTS))
@@ -36,25 +37,41 @@ class FaultConfig:
         check(0.0 <= self.detector_miss_rate <= 1.0, "detector_miss_rate must be in [0, 1]")
 
 
+class MissableDetector:
+    """Any detector, losing each of its detections with probability `miss_rate` (0 unless a
+    `detector_miss` fault sets it); everything else is the wrapped detector's."""
+
+    def __init__(self, detector: Detector, seed: int) -> None:
+        self.detector = detector
+        self.miss_rate = 0.0
+        self._rng = np.random.default_rng(seed + 104729)
+
+    def detect(self, frame: Frame) -> list[Detection]:
+        found = self.detector.detect(frame)
+        return [d for d in found if self._rng.random() >= self.miss_rate] if self.miss_rate > 0 else found
+
+    def __getattr__(self, name: str):
+        return getattr(self.detector, name)
+
+
 class FaultInjector:
     """The monitor's skills, with faults injected around them (simulated robots only)."""
 
     def __init__(self, config: FaultConfig, robot: Robot, world: PerceivedWorld, skills: HalSkills,
-                 detectors: list[SimDetector], log: EventLog, seed: int) -> None:
+                 detectors: list[MissableDetector], log: EventLog, seed: int) -> None:
         if config.inject and not hasattr(robot, "world"):
             raise ValueError("fault injection needs a simulated robot (backend: sim)")
         self.config, self.robot, self.world, self.skills = config, robot, world, skills
         self.detectors, self.log = detectors, log
         self.rng = np.random.default_rng(seed + 7919)
         self.pending = set(config.inject)
-        self._miss_rates = [d.config.miss_rate for d in detectors]
         if self._take("detector_miss"):  # the detectors miss more until the robot first acts
-            self._set_miss_rates([config.detector_miss_rate] * len(detectors))
+            self._set_miss_rate(config.detector_miss_rate)
             self.log.emit("fault", fault="detector_miss", miss_rate=config.detector_miss_rate)
 
     # -- the Skills protocol -------------------------------------------------------------
     def execute(self, step: Step) -> None:
-        self._set_miss_rates(self._miss_rates)
+        self._set_miss_rate(0.0)
         if self.pending:
             self._inject(step)
         self.skills.execute(step)
@@ -66,11 +83,11 @@ class FaultInjector:
         self.skills.stop()
 
     def go_to(self, x: float, y: float) -> None:
-        self._set_miss_rates(self._miss_rates)
+        self._set_miss_rate(0.0)
         self.skills.go_to(x, y)
 
     def look_from_another_side(self, name: str) -> None:
-        self._set_miss_rates(self._miss_rates)
+        self._set_miss_rate(0.0)
         self.skills.look_from_another_side(name)
 
     # -- faults --------------------------------------------------------------------------
@@ -108,7 +125,6 @@ class FaultInjector:
     def _injected(self, fault: str, step: Step, **fields) -> None:
         self.log.emit("fault", fault=fault, action=list(step.action), **fields)
 
-    def _set_miss_rates(self, rates: list[float]) -> None:
-        for detector, rate in zip(self.detectors, rates, strict=True):
-            if detector.config.miss_rate != rate:
-                detector.config = replace(detector.config, miss_rate=rate)
+    def _set_miss_rate(self, rate: float) -> None:
+        for detector in self.detectors:
+            detector.miss_rate = rate

@@ -85,6 +85,11 @@ def write_report(path: Path, record, max_images: int = 60) -> Path:
     task, result = record.task, record.result
     outcome = ('<span class="ok">succeeded</span>' if result.success
                else f'<span class="bad">failed</span>: {html.escape(result.reason)}')
+    if record.truth is not None:
+        verdict = ('<span class="ok">succeeded</span>' if record.truth.success
+                   else '<span class="bad">failed</span>')
+        outcome += (f"; by the simulator's ground truth it {verdict} ({html.escape(task.item)} "
+                    f"{html.escape(record.truth.where)})")
     goals = "".join(f"<li>{_atoms(sorted(g))}</li>" for g in task.subgoals)
     failures = "".join(
         f"<tr><td>{html.escape(' '.join(f.action))}</td><td>{f.phase}</td><td>{f.item or '-'}</td>"
@@ -96,7 +101,7 @@ def write_report(path: Path, record, max_images: int = 60) -> Path:
     page = f"""<!doctype html><html><head><meta charset="utf-8"><title>{title}</title>
 <style>{STYLE}</style></head><body>
 <h1>{html.escape(task.kind.replace('_', ' '))} {html.escape(task.item)}</h1>
-<p>Seed {record.seed}; {record.duration_s:.1f} s; the task {outcome}.</p>
+<p>Seed {record.seed}; {record.duration_s:.1f} s; the monitor believes the task {outcome}.</p>
 <h2>Sub-goals</h2><ol>{goals}</ol>
 <h2>Failures and recoveries</h2>
 <table><tr><th>action</th><th>phase</th><th>object</th><th>expected</th><th>recovered</th></tr>

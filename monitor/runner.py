@@ -1,6 +1,11 @@
 """One task, start to finish: build the robot from its config, perception over the camera, the
 visual-search service with the trained policy, the planner and plan selector, the skills and
-(in simulation) the fault injector; run the execution monitor and keep everything it did."""
+(in simulation) the fault injector; run the execution monitor, keep everything it did and (in
+simulation) judge the outcome by the simulator's ground truth.
+
+The perception config names the detector (`detector.backend`): the learned one on the camera's
+pixels, or the simulated one on the simulator's segmentation (an oracle ablation). The visual
+search runs the same backend, at the reporting floor its policy was trained with."""
 
 from __future__ import annotations
 
@@ -9,20 +14,21 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from vigil.config import ConfigError, from_dict, load_yaml, replace, resolve_config_path
+from vigil.config import from_dict, load_yaml, replace, resolve_config_path
 from vigil.envs.config import SearchEnvConfig
 from vigil.envs.scene import StaticScene
 from vigil.envs.visual_search import VisualSearchEnv
 from vigil.hal import Robot, load_robot_config, make_robot
-from vigil.perception.pipeline import Perception, PerceptionConfig, load_perception_config
-from vigil.perception.sim_detector import SimDetector, SimDetectorConfig
+from vigil.perception.detector_config import DetectorConfig, make_detector
+from vigil.perception.pipeline import Perception, load_perception_config
 from vigil.policies.actor import trained_actor
 from vigil.policies.baselines import QSearcher, SweepSearcher
 from vigil.policies.config import load_policy
 from vigil.policies.searcher import SearchService
 
 from .events import EventLog
-from .faults import FaultConfig, FaultInjector
+from .faults import FaultConfig, FaultInjector, MissableDetector
+from .judge import Judgement, judge
 from .library import type_of
 from .loop import ExecutionMonitor, MonitorConfig, MonitorResult
 from .planner import Planner
@@ -37,8 +43,7 @@ from .world_model import PerceivedWorld, WorldModelConfig
 class RunConfig:
     robot_config: str = "backend/sim"  # built-in name or YAML path of the robot
     seed: int = 0  # world layout (simulation) and detector noise
-    perception: str = "perception/default"
-    detector: SimDetectorConfig = field(default_factory=SimDetectorConfig)
+    perception: str = "perception/default"  # the perception config, its detector included
     world: WorldModelConfig = field(default_factory=WorldModelConfig)
     skills: SkillConfig = field(default_factory=SkillConfig)
     monitor: MonitorConfig = field(default_factory=MonitorConfig)
@@ -65,33 +70,32 @@ class RunRecord:
     duration_s: float
     seed: int
     snapshots: list[dict] = field(default_factory=list)  # frames and mental maps for the report
+    truth: Judgement | None = None  # the outcome by the simulator's ground truth (None: no simulator)
+
+    @property
+    def success(self) -> bool:
+        """The outcome: by ground truth where there is one, else as the monitor believes."""
+        return self.truth.success if self.truth is not None else self.result.success
 
 
-def search_service(robot: Robot, config: RunConfig,
-                   skills: HalSkills | None = None) -> tuple[SearchService, VisualSearchEnv]:
-    """The visual search the policy was trained for, over this robot; with `search_fallback`,
-    a pan-tilt sweep takes over when the policy spends its budget; with `skills`, base moves
-    into what they perceive are refused."""
+def search_service(robot: Robot, config: RunConfig, skills: HalSkills | None = None,
+                   detector: DetectorConfig | None = None) -> tuple[SearchService, VisualSearchEnv]:
+    """The visual search the policy was trained for, over this robot, on `detector`'s backend
+    and weights (None: the policy's own); with `search_fallback`, a pan-tilt sweep takes over
+    when the policy spends its budget; with `skills`, base moves into what they perceive are
+    refused."""
     state, trained = load_policy(config.policy or None)
     env_config: SearchEnvConfig = replace(trained.env, {"mode": "eval"})
+    if detector is not None:
+        env_config = replace(env_config, {"detector.backend": detector.backend,
+                                          "detector.weights": detector.weights})
     scene = StaticScene(env_config.targets)  # the monitor's searches leave the world as it is
-    env = VisualSearchEnv(robot, SimDetector(env_config.detector.sim), scene, env_config)
+    env = VisualSearchEnv(robot, MissableDetector(make_detector(env_config.detector), 1), scene, env_config)
     guard = SearchGuard(skills.navigator, skills.obstacles, env_config.steps,
                         config.search_clearance) if skills else None
     sweep = [SweepSearcher(config.sweep_tilts_deg)] if config.search_fallback else []
     return SearchService(env, [QSearcher(trained_actor(env, state)), *sweep], config.search_steps,
                          retrace=config.search_retrace, guard=guard), env
-
-
-def monitor_perception_config(name: str) -> PerceptionConfig:
-    """The monitor's perception config; it runs the simulated detector (`RunConfig.detector`,
-    whose miss rate the faults set), so a config naming another is refused, not ignored."""
-    config = load_perception_config(name)
-    if config.detector.backend != "sim":
-        raise ConfigError(f"perception {name!r}: detector.backend {config.detector.backend!r}; the monitor "
-                          "runs the simulated detector (set by `detector` in the run config): use a "
-                          "perception config whose detector.backend is sim, e.g. perception/monitor")
-    return config
 
 
 def run_task(text: str, config: RunConfig, events_path: Path | None = None) -> RunRecord:
@@ -107,11 +111,12 @@ def run_task(text: str, config: RunConfig, events_path: Path | None = None) -> R
         robot_config = replace(robot_config, {"sim.seed": seed})
     robot = make_robot(robot_config).connect()
     try:
-        perception = Perception(SimDetector(replace(config.detector, {"seed": seed})),
-                                monitor_perception_config(config.perception))
+        perception_config = load_perception_config(config.perception)
+        detector = make_detector(replace(perception_config.detector, {"sim.seed": seed}))
+        perception = Perception(MissableDetector(detector, seed), perception_config)
         world = PerceivedWorld(robot, perception, config.world)
         skills = HalSkills(robot, world, config.skills)
-        searcher, env = search_service(robot, config, skills)
+        searcher, env = search_service(robot, config, skills, perception_config.detector)
         skills.focus = task.item
         log = EventLog(events_path)
         injector = FaultInjector(config.faults, robot, world, skills, [perception.detector, env.detector],
@@ -123,7 +128,10 @@ def run_task(text: str, config: RunConfig, events_path: Path | None = None) -> R
         start = time.perf_counter()
         result = monitor.run(task)
         duration = time.perf_counter() - start
-        return RunRecord(task, result, log, duration, seed, senses.snapshots)
+        truth = judge(robot, task)
+        if truth is not None:
+            log.emit("judged", success=truth.success, believed=result.success, item_is=truth.where)
+        return RunRecord(task, result, log, duration, seed, senses.snapshots, truth)
     finally:
         robot.estop()
         robot.close()
@@ -157,13 +165,17 @@ def summary(record: RunRecord) -> dict[str, Any]:
     """What a run did, for JSON: outcome, failures (action, object, phase, recovered), timing."""
     result = record.result
     plans = record.log.of("plan")
+    truth = record.truth
     return {
         "task": record.task.kind, "item": record.task.item, "seed": record.seed,
-        "success": result.success, "reason": result.reason, "duration_s": round(record.duration_s, 2),
+        "success": record.success, "believed_success": result.success,
+        "true_success": truth.success if truth else None, "item_is": truth.where if truth else None,
+        "reason": result.reason, "duration_s": round(record.duration_s, 2),
         "faults": [e["fault"] for e in record.log.of("fault")],
         "failures": [{"action": f.action[0], "object": f.item, "phase": f.phase, "recovered": f.recovered}
                      for f in result.failures],
         "plans": len(plans),
         "planning_ms": [p["planning_ms"] for p in plans],
-        "searches": len(record.log.of("search")),
+        "searches": [{"object": s["object"], "found": s["found"], "by": s["by"], "steps": s["steps"]}
+                     for s in record.snapshots if s["kind"] == "search"],
     }

@@ -6,6 +6,7 @@ seed: 0
 robot_overrides:
   sim.layout.distractors_max: 0    # one object of each class, so names are unambiguous
   sim.layout.yaw_jitter_deg: 5.0   # the navigator stands off axis-aligned extents
+  sim.camera_noise.enabled: true   # depth and pixel noise, depth lost at edges and on dark surfaces
 world:
   batch_frames: 10
 monitor:

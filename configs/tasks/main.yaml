@@ -7,5 +7,6 @@ seed: 0
 robot_overrides:
   sim.layout.distractors_max: 0
   sim.layout.yaw_jitter_deg: 5.0   # the navigator stands off axis-aligned extents
+  sim.camera_noise.enabled: true   # depth and pixel noise, depth lost at edges and on dark surfaces
 faults:
   inject: [drop]

@@ -7,15 +7,18 @@ import numpy as np
 from ..config import CameraConfig
 from ..interfaces import Clock, RGBDCamera
 from ..types import Frame, Intrinsics
+from .camera_noise import CameraNoise, CameraNoiseConfig
 from .world import SimWorld
 
 
 class SimCamera(RGBDCamera):
-    def __init__(self, world: SimWorld, clock: Clock, config: CameraConfig, segmentation: bool) -> None:
+    def __init__(self, world: SimWorld, clock: Clock, config: CameraConfig, segmentation: bool,
+                 noise: CameraNoiseConfig | None = None, seed: int = 0) -> None:
         super().__init__("camera", clock)
         self.world = world
         self.config = config
         self.segmentation = segmentation
+        self.noise = CameraNoise(noise or CameraNoiseConfig(), seed)
         camera = world.camera
         self._intrinsics = Intrinsics(
             config.width,
@@ -37,6 +40,9 @@ class SimCamera(RGBDCamera):
         """Nothing to release."""
 
     def _capture(self, timeout: float | None) -> Frame:
+        return self.noise.apply(self._render())
+
+    def _render(self) -> Frame:
         images = self.world.render()
         if not self.segmentation:
             return Frame(

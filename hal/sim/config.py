@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 
 from vigil.config import check
 
+from .camera_noise import CameraNoiseConfig
 from .language import MOVABLE_CLASSES
 
 SHADERS = ("default", "minimal")  # SAPIEN's camera shaders the world can render with
@@ -45,6 +46,7 @@ class SimConfig:
     physics_hz: float = 240.0
     layout: LayoutConfig = field(default_factory=LayoutConfig)
     segmentation: bool = True  # attach ground-truth instance segmentation to frames
+    camera_noise: CameraNoiseConfig = field(default_factory=CameraNoiseConfig)  # off unless enabled
     ambient_light: float = 0.35
     grasp_tolerance: float = 0.02  # m of slack around an object between the finger pads
     person_reach: float = 0.5  # m; the person reaches for an object released this close to the hand

@@ -22,7 +22,8 @@ class SimRobot(Robot):
         super().__init__(
             base=SimBase(world, clock, config.base, poll),
             arm=SimArm(world, clock, config.arm, config.gripper, poll),
-            camera=SimCamera(world, clock, config.camera, config.sim.segmentation),
+            camera=SimCamera(world, clock, config.camera, config.sim.segmentation, config.sim.camera_noise,
+                             config.sim.seed),
             pan_tilt=SimPanTilt(world, clock, config.pan_tilt, poll),
             clock=clock,
         )

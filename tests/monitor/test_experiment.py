@@ -99,3 +99,20 @@ def test_part_of_the_protocol_runs_only_into_its_own_results_folder():
                               overrides=[])
     with pytest.raises(ConfigError, match="give --out"):
         run(args)
+
+
+def test_ground_truth_is_the_headline_and_every_disagreement_is_listed():
+    text = "put away the hammer in the toolbox"
+    believed_wrongly = {**_row(text, False, []), "key": f"{text}#1", "believed_success": True,
+                        "true_success": False, "item_is": "on floor_0", "reason": "done",
+                        "searches": [{"object": "hammer_0", "found": True, "by": "sweep", "steps": 61}]}
+    agreed = {**_row(text, True, []), "believed_success": True, "true_success": True, "reason": "done",
+              "searches": [{"object": "hammer_0", "found": True, "by": "trained", "steps": 7},
+                           {"object": "toolbox_0", "found": True, "by": "trained", "steps": 3},
+                           {"object": "hammer_0", "found": False, "by": "sweep", "steps": 80}]}
+    stats = statistics([believed_wrongly, agreed])
+    assert stats["task_success_rate"] == 0.5 and stats["believed_success_rate"] == 1.0
+    assert stats["disagreements"] == [{"key": f"{text}#1", "believed": True, "true": False,
+                                       "item_is": "on floor_0", "monitor_reason": "done"}]
+    assert stats["search_found_by_policy"] == {"searches": 4, "found": 3, "found_by_policy": 2,
+                                               "share": 2 / 3}

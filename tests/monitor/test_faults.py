@@ -7,16 +7,19 @@ import pytest
 
 from vigil.config import ConfigError
 from vigil.monitor.events import EventLog
-from vigil.monitor.faults import FaultConfig, FaultInjector
+from vigil.monitor.faults import FaultConfig, FaultInjector, MissableDetector
 from vigil.monitor.planner import Step
 from vigil.monitor.tasks import ROBOT
+from vigil.perception.detection import Detection
 
 
 class Detector:
-    def __init__(self):
-        from vigil.perception.sim_detector import SimDetectorConfig
+    """Reports the same 100 cups on every frame."""
 
-        self.config = SimDetectorConfig()
+    classes = ("cup",)
+
+    def detect(self, frame):
+        return [Detection("cup", 0.9, (k, 0, k + 1, 1)) for k in range(100)]
 
 
 class Skills:
@@ -42,10 +45,12 @@ def test_faults_need_a_simulated_robot():
 
 
 def test_the_detector_misses_more_until_the_robot_first_acts():
-    detectors, log, skills = [Detector(), Detector()], EventLog(), Skills()
+    detectors = [MissableDetector(Detector(), 0), MissableDetector(Detector(), 1)]
+    log, skills = EventLog(), Skills()
     robot = type("SimRobot", (), {"world": None})()
     injector = FaultInjector(FaultConfig(inject=("detector_miss",), detector_miss_rate=0.6), robot, None,
                              skills, detectors, log, 0)
-    assert all(d.config.miss_rate == 0.6 for d in detectors) and log.of("fault")
+    assert log.of("fault") and detectors[0].classes == ("cup",)
+    assert all(25 <= len(d.detect(None)) <= 55 for d in detectors)  # about 40 of the 100 kept
     injector.execute(_step("open_hand"))
-    assert all(d.config.miss_rate == 0.05 for d in detectors) and skills.done == ["open_hand"]
+    assert all(len(d.detect(None)) == 100 for d in detectors) and skills.done == ["open_hand"]

@@ -14,6 +14,8 @@ def test_main_job_recovers_from_the_drop_and_writes_its_report(tmp_path, capsys)
     assert main(["run-task", "--out", str(tmp_path)]) == 0
     summary = json.loads((tmp_path / "summary.json").read_text())
     assert summary["success"] and summary["faults"] == ["drop"]
+    assert summary["true_success"] and summary["believed_success"]
+    assert summary["item_is"] == "held by person_0"
     assert summary["failures"] and all(f["recovered"] for f in summary["failures"])
     events = [json.loads(line) for line in (tmp_path / "events.jsonl").read_text().splitlines()]
     kinds = [e["event"] for e in events]
@@ -22,7 +24,7 @@ def test_main_job_recovers_from_the_drop_and_writes_its_report(tmp_path, capsys)
     failure = next(e for e in events[dropped:] if e["event"] == "failure")
     assert ["holding", "robot_0", "spray_bottle_0"] not in failure["perceived"]
     assert any(e["event"] == "search" and e["object"] == "spray_bottle_0" for e in events[dropped:])
-    assert kinds[-1] == "done"
+    assert kinds[-2:] == ["done", "judged"]
     page = (tmp_path / "report.html").read_text()
     assert "spray_bottle_0" in page and "data:image/png;base64," in page
     assert "succeeded" in capsys.readouterr().out
@@ -34,10 +36,3 @@ def test_unknown_tasks_and_objects_are_refused_clearly(tmp_path):
     with pytest.raises(SystemExit, match="valid objects: spray_bottle"):
         main(["run-task", "collect the teapot from the table and hand it to the person",
               "--out", str(tmp_path)])
-
-
-def test_a_perception_config_naming_the_learned_detector_is_refused_not_ignored(tmp_path, capsys):
-    config = tmp_path / "run.yaml"
-    config.write_text("perception: perception/learned\n")
-    assert main(["run-task", "--config", str(config), "--out", str(tmp_path)]) == 2
-    assert "the monitor runs the simulated detector" in capsys.readouterr().err

@@ -43,14 +43,21 @@ def run(args: argparse.Namespace) -> int:
     except TaskError as exc:
         raise SystemExit(f"vigil run-task: {exc}") from None
     report = write_report(args.out / "report.html", record)
-    write_json_atomic(args.out / "summary.json", summary(record))
+    row = summary(record)
+    write_json_atomic(args.out / "summary.json", row)
     result = record.result
     print(f"task: {args.task}")
-    print(f"{'succeeded' if result.success else 'failed: ' + result.reason} in {record.duration_s:.1f} s "
-          f"(layout seed {record.seed}); {len(result.failures)} failure(s), "
+    print(f"monitor: {'succeeded' if result.success else 'failed: ' + result.reason} in "
+          f"{record.duration_s:.1f} s (layout seed {record.seed}); {len(result.failures)} failure(s), "
           f"{sum(f.recovered for f in result.failures)} recovered")
+    if record.truth is not None:
+        print(f"ground truth: {'succeeded' if record.truth.success else 'failed'} "
+              f"({record.task.item} {record.truth.where})")
     for failure in result.failures:
         print(f"  {failure.phase} failure of {' '.join(failure.action)}: "
               f"{'recovered' if failure.recovered else 'not recovered'}")
+    for search in row["searches"]:
+        print(f"  search for {search['object']}: {'found' if search['found'] else 'not found'} by "
+              f"{search['by']} in {search['steps']} steps")
     print(f"report: {report}")
-    return 0 if result.success else 1
+    return 0 if record.success else 1
