@@ -95,9 +95,9 @@ def test_part_of_the_protocol_runs_only_into_its_own_results_folder():
     assert len(kept) == 6 and all(t.task.startswith("put away") for t in kept)
     with pytest.raises(ConfigError, match="matches no task of the protocol: collect the spray bottle"):
         _only(trials(2), ["juggle"])
-    args = argparse.Namespace(runs=2, workers=1, only=["put away"], out=None, config="tasks/default",
-                              overrides=[])
-    with pytest.raises(ConfigError, match="give --out"):
+    args = argparse.Namespace(runs=2, workers=1, only=["put away"], out=None, name="tasks",
+                              config="tasks/default", overrides=[])
+    with pytest.raises(ConfigError, match="give --out or --name"):
         run(args)
 
 
