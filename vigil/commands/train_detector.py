@@ -15,7 +15,7 @@ def register(subparsers) -> None:
     parser = subparsers.add_parser("train-detector", help="train the learned object detector",
                                    description=__doc__)
     parser.add_argument("--config", default="perception/detector", help="built-in config or YAML path")
-    parser.add_argument("--run-dir", type=Path, default=Path("runs/detector"),
+    parser.add_argument("--run-dir", type=Path, default=Path("outputs/runs/detector"),
                         help="renders, checkpoints and log")
     parser.add_argument("--weights", type=Path, default=None,
                         help="where to export the trained weights (default perception/weights/detector.pt)")
