@@ -6,9 +6,9 @@ from dataclasses import dataclass, field
 from typing import Literal
 
 from vigil.config import check
+from vigil.hal.language import DETECTABLE_CLASSES
 from vigil.perception.detector_config import DetectorConfig
 from vigil.perception.mental_map import MentalMapConfig
-from vigil.perception.sim_detector import DETECTABLE_CLASSES
 
 from .last_action import LastActionConfig
 from .target_sampling import TargetSamplingConfig

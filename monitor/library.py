@@ -11,30 +11,13 @@ import itertools
 from collections.abc import Iterator
 from dataclasses import dataclass
 
+from vigil.hal.language import MOVABLE_CLASSES, instance, type_of
+
 from .planner import Atom
 from .tasks import PERSON, ROBOT, TOOLBOX
 
 SURFACES = ("table_0", "shelf_0")
-MOVABLE = ("cup", "spray_bottle", "hammer", "screwdriver", "spanner", "brush")
-ITEMS = ("cup_0", "spray_bottle_0", "hammer_0", "screwdriver_0", "spanner_0", "brush_0")
-
-
-def type_of(name: str) -> str:
-    """PDDL type of an instance name: 'spray_bottle_0' -> 'spray_bottle', 'floor' -> 'floor'."""
-    head, _, tail = name.rpartition("_")
-    return head if tail.isdigit() and head else name
-
-
-def kind_of(name: str) -> str:
-    """Coarse role of an instance: robot, person, item (movable), surface, container, fixture."""
-    label = type_of(name)
-    if label in ("robot", "person"):
-        return label
-    if label == "toolbox":
-        return "container"
-    if label in ("table", "shelf", "floor", "chair"):
-        return "surface"
-    return "item" if label in MOVABLE else "fixture"
+ITEMS = tuple(instance(label) for label in MOVABLE_CLASSES)
 
 
 @dataclass(frozen=True)

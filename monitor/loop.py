@@ -11,11 +11,11 @@ from typing import Protocol
 
 from vigil.config import check
 from vigil.hal.errors import HardwareError
+from vigil.hal.language import kind_of
 from vigil.perception.relations import FLOOR
 
 from .belief import belief, source_of
 from .events import EventLog
-from .library import kind_of
 from .planner import Atom, Planner, PlanningError, Step
 from .selection import PlanSelector
 from .tasks import PERSON, ROBOT, Task

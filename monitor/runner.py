@@ -19,6 +19,7 @@ from vigil.envs.config import SearchEnvConfig
 from vigil.envs.scene import StaticScene
 from vigil.envs.visual_search import VisualSearchEnv
 from vigil.hal import Robot, load_robot_config, make_robot
+from vigil.hal.language import type_of
 from vigil.perception.detector_config import DetectorConfig, make_detector
 from vigil.perception.pipeline import Perception, load_perception_config
 from vigil.policies.actor import trained_actor
@@ -29,7 +30,6 @@ from vigil.policies.searcher import SearchService
 from .events import EventLog
 from .faults import FaultConfig, FaultInjector, MissableDetector
 from .judge import Judgement, judge
-from .library import type_of
 from .loop import ExecutionMonitor, MonitorConfig, MonitorResult
 from .planner import Planner
 from .search_guard import SearchGuard

@@ -9,7 +9,9 @@ import numpy as np
 from sklearn.feature_extraction import DictVectorizer
 from sklearn.naive_bayes import BernoulliNB
 
-from .library import TEMPLATES, PlanTemplate, example_states, kind_of
+from vigil.hal.language import kind_of
+
+from .library import TEMPLATES, PlanTemplate, example_states
 from .planner import Atom
 
 

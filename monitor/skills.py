@@ -16,10 +16,10 @@ from vigil.envs.config import ActionSteps
 from vigil.hal import HardwareError, Pose, Robot
 from vigil.hal.errors import DeviceTimeoutError, UnreachablePoseError
 from vigil.hal.geometry import slerp
+from vigil.hal.language import kind_of, type_of
 from vigil.hal.motions import look_at, pitched_grasp_pose, side_grasp_pose, top_down_grasp_pose
 from vigil.perception.localisation import ObjectGeometry, in_sight
 
-from .library import kind_of, type_of
 from .lid import LidConfig, LidGeometry, OpenedLid, shut_lid
 from .loop import SkillError
 from .navigation import NavigationConfig, Navigator

@@ -18,6 +18,7 @@ import numpy as np
 from vigil.config import check
 from vigil.hal import Robot
 from vigil.hal.errors import DeviceTimeoutError
+from vigil.hal.language import kind_of, type_of
 from vigil.hal.motions import look_at
 from vigil.hal.types import Frame
 from vigil.perception.localisation import ObjectGeometry, has_depth, in_sight
@@ -25,7 +26,6 @@ from vigil.perception.pipeline import PerceivedObject, PerceivedScene, Perceptio
 from vigil.perception.relations import FLOOR, RelationScene, SceneObject, Viewpoint, gap
 from vigil.perception.state import perceived_state
 
-from .library import kind_of, type_of
 from .planner import Atom
 from .tasks import PERSON, ROBOT, TOOLBOX
 

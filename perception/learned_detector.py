@@ -17,7 +17,7 @@ import torch
 
 from vigil.checkpoint import CheckpointError, load_checkpoint
 from vigil.config import check
-from vigil.hal.sim.language import LANGUAGE_OBJECTS
+from vigil.hal.language import DETECTABLE_CLASSES, LANGUAGE_OBJECTS
 from vigil.hal.types import Frame
 
 from .detection import Detection
@@ -27,8 +27,7 @@ DEFAULT_WEIGHTS = Path(__file__).resolve().parent / "weights" / "detector.pt"
 
 @dataclass(frozen=True)
 class DetectorModelConfig:
-    classes: tuple[str, ...] = ("brush", "chair", "cup", "hammer", "person", "spray_bottle", "screwdriver",
-                                "spanner", "shelf", "toolbox", "tv_monitor", "table", "door")
+    classes: tuple[str, ...] = DETECTABLE_CLASSES
     min_size: int = 240  # images are not rescaled at 320x240
     max_size: int = 320
     anchor_sizes: tuple[int, ...] = (16, 32, 64, 128, 256)

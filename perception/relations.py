@@ -18,7 +18,7 @@ import numpy as np
 
 from vigil.config import check
 from vigil.hal.geometry import Pose
-from vigil.hal.sim.language import LANGUAGE_OBJECTS
+from vigil.hal.language import CONTAINER_CLASSES, LANGUAGE_OBJECTS, MOVABLE_CLASSES, SURFACE_CLASSES
 
 from .localisation import ObjectGeometry
 
@@ -49,9 +49,9 @@ class RelationConfig:
     # batch confidence from which a neighbour keeps an object from being Free: weaker ones are
     # likelier a second, stray box than a second object
     blocker_confidence: float = 0.0
-    movables: tuple[str, ...] = ("cup", "spray_bottle", "hammer", "screwdriver", "spanner", "brush")
-    surfaces: tuple[str, ...] = ("table", "shelf", "chair")
-    containers: tuple[str, ...] = ("toolbox",)
+    movables: tuple[str, ...] = MOVABLE_CLASSES
+    surfaces: tuple[str, ...] = SURFACE_CLASSES
+    containers: tuple[str, ...] = CONTAINER_CLASSES
 
     def __post_init__(self) -> None:
         for name in ("close_distance", "free_clearance", "grasp_radius", "support_margin", "on_tolerance",

@@ -15,16 +15,13 @@ from typing import Literal
 import numpy as np
 
 from vigil.config import check
+from vigil.hal.language import DETECTABLE_CLASSES
 from vigil.hal.types import Frame
 
 from .detection import Detection
 from .score_calibration import DEFAULT_CALIBRATION, ScoreCalibration
 
 REFERENCE_PIXELS = 320 * 240  # pixel counts are scaled to this image size
-# The objects of L a detector reports (all but the floor). The order is part of trained
-# models: it fixes the mental maps' grey levels and the search policy's target encoding.
-DETECTABLE_CLASSES = ("brush", "chair", "cup", "hammer", "person", "spray_bottle", "screwdriver", "spanner",
-                      "shelf", "toolbox", "tv_monitor", "table", "door")
 
 
 def object_masks(frame: Frame) -> dict[str, tuple[str, np.ndarray]]:

@@ -6,8 +6,8 @@ from dataclasses import dataclass, field
 
 from vigil.config import check
 
+from ..language import MOVABLE_CLASSES
 from .camera_noise import CameraNoiseConfig
-from .language import MOVABLE_CLASSES
 
 SHADERS = ("default", "minimal")  # SAPIEN's camera shaders the world can render with
 

@@ -10,8 +10,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..geometry import Pose
+from ..language import MOVABLE_CLASSES
 from .config import LayoutConfig
-from .language import MOVABLE_CLASSES
 from .objects import SPECS, ObjectSpec, Region
 
 WALL_OFFSETS = (-1.6, 0.0, 1.6)  # slot centres along each wall, m from the wall's middle

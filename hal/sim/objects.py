@@ -14,7 +14,7 @@ import numpy as np
 import sapien
 
 from ..geometry import Pose, primitive_half_extents
-from .language import FURNITURE_CLASSES, MOVABLE_CLASSES
+from ..language import FURNITURE_CLASSES, MOVABLE_CLASSES
 from .robot_model import from_sapien, to_sapien
 
 Shape = Literal["box", "cylinder", "sphere"]

@@ -5,9 +5,9 @@ from __future__ import annotations
 
 import pytest
 
+from vigil.hal.language import kind_of
 from vigil.monitor.belief import ROBOT_STATE, source_of
 from vigil.monitor.events import EventLog
-from vigil.monitor.library import kind_of
 from vigil.monitor.loop import ExecutionMonitor, MonitorConfig, SkillError
 from vigil.monitor.planner import Planner
 from vigil.monitor.selection import trained_selector

@@ -6,8 +6,8 @@ from __future__ import annotations
 import numpy as np
 
 from vigil.envs.detector_sightings import record_sightings
+from vigil.hal.language import DETECTABLE_CLASSES
 from vigil.perception.score_calibration import ScoreCalibration, fit_calibration
-from vigil.perception.sim_detector import DETECTABLE_CLASSES
 
 
 def test_sightings_of_a_short_walk_fit_a_calibration_that_reports(tmp_path):

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from vigil.hal import load_robot_config, make_robot
+from vigil.hal.language import LANGUAGE_OBJECTS
 from vigil.hal.motions import pick_from_above
 from vigil.hal.sim.ground_truth import ground_truth
-from vigil.hal.sim.language import LANGUAGE_OBJECTS
 from vigil.hal.sim.robot_model import from_sapien
 from vigil.hal.sim.staging import approach_pose, top_down_grasp
 

@@ -14,7 +14,8 @@ def register(subparsers) -> None:
     parser.add_argument(
         "--config", default="search/fast", help="built-in config (search/fast, search/paper) or YAML"
     )
-    parser.add_argument("--run-dir", type=Path, default=Path("outputs/runs/search"), help="checkpoints and logs")
+    parser.add_argument("--run-dir", type=Path, default=Path("outputs/runs/search"),
+                        help="checkpoints and logs")
     parser.add_argument("--resume", action="store_true", help="continue from RUN_DIR/checkpoint.pt")
     add_set_argument(parser)
     parser.set_defaults(func=run)
