@@ -79,19 +79,22 @@ class SimDetectorConfig:
     min_score: float = 0.1  # weaker detections are not reported
     masks: bool = True  # report each object's mask; False: boxes alone, as a box detector gives
     # parametric: the model above; calibrated: scores, misses and false positives measured on the
-    # learned detector (the rates and noise above are then unused)
-    score_model: Literal["parametric", "calibrated"] = "parametric"
+    # learned detector (the rates and noise above are then unused); mixed: either, drawn per
+    # episode (reset), the calibrated one in `calibrated_share` of them
+    score_model: Literal["parametric", "calibrated", "mixed"] = "parametric"
     calibration: str | None = None  # calibrated: the model file (None: the shipped learned detector's)
+    calibrated_share: float = 0.5
     seed: int = 0
 
     def __post_init__(self) -> None:
-        for name in ("miss_rate", "confusion_rate", "truncated_factor", "confusion_factor", "min_score"):
+        for name in ("miss_rate", "confusion_rate", "truncated_factor", "confusion_factor", "min_score",
+                     "calibrated_share"):
             value = getattr(self, name)
             check(0.0 <= value <= 1.0, f"{name}: {value} is outside [0, 1]")
         check(self.pixel_scale > 0 and self.distance_scale > 0, "pixel_scale and distance_scale must be > 0")
         check(len(self.classes) > 0, "classes: need at least one class")
-        check(self.score_model in ("parametric", "calibrated"),
-              f"score_model: {self.score_model!r} is neither 'parametric' nor 'calibrated'")
+        check(self.score_model in ("parametric", "calibrated", "mixed"),
+              f"score_model: {self.score_model!r} is not one of parametric, calibrated, mixed")
 
 
 class SimDetector:
@@ -102,13 +105,16 @@ class SimDetector:
         self.config = config or SimDetectorConfig()
         self.classes = self.config.classes
         self._rng = np.random.default_rng(self.config.seed)
-        self.calibration = (ScoreCalibration.load(self.config.calibration or DEFAULT_CALIBRATION)
-                            if self.config.score_model == "calibrated" else None)
+        self.measured = (ScoreCalibration.load(self.config.calibration or DEFAULT_CALIBRATION)
+                         if self.config.score_model != "parametric" else None)
+        self.calibration = self.measured if self.config.score_model == "calibrated" else None  # in use
         self._latents: dict[str, np.ndarray] = {}  # calibrated: each object's (detect, score) latents
 
     def reset(self, seed: int | None = None) -> None:
         self._rng = np.random.default_rng(self.config.seed if seed is None else seed)
         self._latents = {}
+        if self.config.score_model == "mixed":
+            self.calibration = self.measured if self._rng.random() < self.config.calibrated_share else None
 
     def clean_score(self, pixels: int, distance: float, truncated: bool, image_pixels: int) -> float:
         """Noise-free score of an object showing `pixels` pixels at `distance` metres."""

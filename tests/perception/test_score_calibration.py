@@ -106,3 +106,17 @@ def test_an_object_reported_in_one_frame_is_reported_in_the_next_as_often_as_mea
                 for _ in range(6)]
         repeats += [a == b for a, b in zip(seen, seen[1:], strict=False)]
     assert np.mean(repeats) >= 0.85  # independent draws at p = 0.5 would repeat half the time
+
+
+def test_the_mixed_model_draws_the_calibrated_one_in_its_share_of_episodes(tmp_path):
+    rng = np.random.default_rng(4)
+    never_cups = [Sighting("cup", float(rng.uniform(20, 3000)), float(rng.uniform(0.5, 5)), False, 0.0)
+                  for _ in range(300)]
+    path = fit_calibration(never_cups, [], frames=1000, floor=FLOOR).save(tmp_path / "c.json")
+    detector = SimDetector(SimDetectorConfig(score_model="mixed", calibration=str(path), calibrated_share=0.3,
+                                             miss_rate=0.0))
+    frame, seen = square_frame(), []
+    for episode in range(200):
+        detector.reset(episode)
+        seen.append(any(d.label == "cup" and d.mask is not None for d in detector.detect(frame)))
+    assert np.mean(seen) == pytest.approx(0.7, abs=0.08)  # the parametric model sees the cup
