@@ -26,6 +26,7 @@ from vigil.perception.pipeline import PerceivedObject, PerceivedScene, Perceptio
 from vigil.perception.relations import FLOOR, RelationScene, SceneObject, Viewpoint, gap
 from vigil.perception.state import perceived_state
 
+from .association import AssociationConfig, associate
 from .planner import Atom
 from .tasks import PERSON, ROBOT, TOOLBOX
 
@@ -67,6 +68,7 @@ class WorldModelConfig:
     visible_margin: int = 10  # pixels from the border within which an object counts as in view
     occlusion_margin: float = 0.15  # m nearer than an object at which a surface hides it
     max_blind_views: int = 5  # batches in a row without any depth (camera blocked) before that is an error
+    association: AssociationConfig = field(default_factory=AssociationConfig)  # views -> remembered objects
 
     def __post_init__(self) -> None:
         check(self.batch_frames >= 1, f"batch_frames: {self.batch_frames} must be >= 1")
@@ -123,6 +125,9 @@ class PerceivedWorld:
             return self._blind_view(frames[-1], gripper)
         self._blind_views = 0
         scene = self.perception.perceive(sighted, gripper)
+        names = associate(scene.objects, self.memory, self.config.association)
+        scene = replace(scene, objects=[replace(o, name=names[o.name]) for o in scene.objects
+                                        if o.name in names])
         forgotten = self._update(scene, sighted[-1], gripper)
         self.last_view = View(sighted[-1], scene, forgotten)
         return self.atoms(sighted[-1], gripper)

@@ -1,0 +1,60 @@
+"""Which remembered object each perceived object is: perception names a batch's objects by
+confidence (the likeliest cup is cup_0), so across batches a second box of a cup, or a cup seen
+where none is, would take the name and the memory of the real one. Association matches by class
+and place instead, as a semantic map's tracks do."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+from vigil.config import check
+from vigil.hal.language import instance, type_of
+from vigil.perception.localisation import ObjectGeometry
+from vigil.perception.pipeline import PerceivedObject
+from vigil.perception.relations import gap
+
+
+@dataclass(frozen=True)
+class AssociationConfig:
+    # name: perception's names are the memory's (exact detections, one object per class);
+    # nearest: the nearest remembered instance of the class, as below
+    mode: Literal["name", "nearest"] = "name"
+    match_distance: float = 1.0  # m between extents within which a view is a remembered instance
+    new_confidence: float = 0.5  # batch confidence a view needs to start a new instance
+
+    def __post_init__(self) -> None:
+        check(self.mode in ("name", "nearest"),
+              f"association.mode: {self.mode!r} is neither name nor nearest")
+        check(self.match_distance >= 0, "association.match_distance must be >= 0")
+        check(0.0 <= self.new_confidence <= 1.0, "association.new_confidence must be in [0, 1]")
+
+
+def associate(seen: list[PerceivedObject], memory: dict[str, ObjectGeometry],
+              config: AssociationConfig) -> dict[str, str]:
+    """The memory's name for each perceived object kept (by perception's name). Most confident
+    first, each takes the nearest instance of its class within `match_distance`, remembered or
+    seen earlier in this batch; one already taken in this batch makes it a second view of that
+    object, dropped. Beyond that distance a view confident enough starts a new instance; a
+    weaker one (a stray box) is dropped."""
+    if config.mode == "name":
+        return {o.name: o.name for o in seen}
+    places = dict(memory)
+    names: dict[str, str] = {}
+    for obj in sorted(seen, key=lambda o: -o.confidence):
+        near = min(((gap(obj.geometry, g), n) for n, g in places.items() if type_of(n) == obj.label),
+                   default=(float("inf"), ""))
+        if near[0] <= config.match_distance:
+            if near[1] not in names.values():
+                names[obj.name] = near[1]
+        elif obj.confidence >= config.new_confidence:
+            names[obj.name] = _new_name(obj.label, set(places))
+            places[names[obj.name]] = obj.geometry
+    return names
+
+
+def _new_name(label: str, used: set[str]) -> str:
+    index = 0
+    while instance(label, index) in used:
+        index += 1
+    return instance(label, index)

@@ -1,0 +1,46 @@
+"""Views become remembered objects by class and place, not by perception's per-batch names."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from vigil.config import ConfigError
+from vigil.monitor.association import AssociationConfig, associate
+from vigil.perception.detection import Detection
+from vigil.perception.localisation import ObjectGeometry
+from vigil.perception.pipeline import PerceivedObject
+
+NEAREST = AssociationConfig(mode="nearest", match_distance=0.5, new_confidence=0.5)
+
+
+def box(x: float, y: float, size: float = 0.1) -> ObjectGeometry:
+    centre = np.array([x, y, 0.8])
+    return ObjectGeometry(centre, centre - size / 2, centre + size / 2)
+
+
+def seen(name: str, confidence: float, x: float, y: float) -> PerceivedObject:
+    label = name.rsplit("_", 1)[0]
+    return PerceivedObject(name, label, confidence, Detection(label, confidence, (0, 0, 1, 1)), 0,
+                           np.zeros((2, 2), bool), box(x, y))
+
+
+def test_a_stray_box_more_confident_than_the_cup_does_not_take_the_cups_name_or_place():
+    memory = {"cup_0": box(1.0, 1.0), "table_0": box(1.0, 1.2, 0.8)}
+    views = [seen("cup_0", 0.9, 3.0, 3.0), seen("cup_1", 0.7, 1.02, 1.0)]  # per-batch names, by score
+    assert associate(views, memory, NEAREST) == {"cup_0": "cup_1", "cup_1": "cup_0"}
+
+
+def test_a_second_view_of_one_object_and_a_weak_stray_box_are_dropped():
+    memory = {"cup_0": box(1.0, 1.0)}
+    views = [seen("cup_0", 0.9, 1.0, 1.0), seen("cup_1", 0.6, 1.05, 1.0), seen("cup_2", 0.3, 4.0, 4.0)]
+    assert associate(views, memory, NEAREST) == {"cup_0": "cup_0"}
+    first_batch = associate([seen("cup_0", 0.9, 2.0, 2.0), seen("cup_1", 0.8, 2.1, 2.0)], {}, NEAREST)
+    assert first_batch == {"cup_0": "cup_0"}
+
+
+def test_by_name_keeps_perceptions_names_and_a_bad_mode_is_named():
+    views = [seen("cup_0", 0.9, 3.0, 3.0)]
+    assert associate(views, {"cup_0": box(0.0, 0.0)}, AssociationConfig()) == {"cup_0": "cup_0"}
+    with pytest.raises(ConfigError, match="association.mode"):
+        AssociationConfig(mode="closest")
