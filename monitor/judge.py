@@ -44,4 +44,4 @@ def _where(item: str, relations: set[tuple[str, str, str]]) -> str:
     if held is not None:
         return f"held by {held}"
     placed = next((f"{p} {o}" for p, s, o in relations if s == item and p in ("on", "inside")), None)
-    return placed or "on no support (falling or fallen off)"
+    return placed or "resting on no surface, inside no container"

@@ -33,7 +33,8 @@ def _load(folder: Path, name: str) -> dict:
 def rows(folder: Path) -> list[tuple[str, str, str, str, str]]:
     """(what, ours, paper or target, result file, commit) per headline figure."""
     loaded = {name: _load(folder, name) for name in
-              ("visual_search", "visual_search_learned", "perception", "perception_learned", "tasks", "hil")}
+              ("visual_search", "visual_search_learned", "perception", "perception_learned", "tasks",
+               "tasks_sim_gt_masks", "tasks_learned", "hil")}
 
     def row(what: str, name: str, ours: str, paper: str) -> tuple[str, str, str, str, str]:
         return what, ours, paper, f"{name}.json", loaded[name]["commit"]
@@ -45,6 +46,7 @@ def rows(folder: Path) -> list[tuple[str, str, str, str, str]]:
         return _pct(loaded[name]["accuracy"]["full"]["average"])
 
     tasks, hil = loaded["tasks"], loaded["hil"]
+    oracle, pixels = loaded["tasks_sim_gt_masks"], loaded["tasks_learned"]
     stop = max(case["stop_s"] for case in hil["cases"])
     return [
         row("Visual search success, simulated detector", "visual_search", search("visual_search"),
@@ -55,8 +57,12 @@ def rows(folder: Path) -> list[tuple[str, str, str, str, str]]:
             PAPER_GROUNDING),
         row("Predicate grounding (Full, average), learned detector", "perception_learned",
             grounding("perception_learned"), PAPER_GROUNDING),
-        row(f"Task success, {tasks['runs']} runs (simulated detector, GT masks)", "tasks",
-            _pct(tasks["task_success_rate"]), "-"),
+        row(f"Task success as the monitor believed it, {tasks['runs']} runs (simulated detector, GT masks, "
+            "no camera noise)", "tasks", _pct(tasks["task_success_rate"]), "-"),
+        row(f"Task success by ground truth, {oracle['runs']} runs (simulated detector, GT masks, "
+            "camera noise)", "tasks_sim_gt_masks", _pct(oracle["task_success_rate"]), "-"),
+        row(f"Task success by ground truth, {pixels['runs']} runs from pixels (learned detector, "
+            "camera noise)", "tasks_learned", _pct(pixels["task_success_rate"]), ">= 90%"),
         row(f"Serial fault matrix, slowest stop of {len(hil['cases'])} cases", "hil", f"{stop:.2f} s",
             f"<= {hil['target_stop_s']:g} s"),
     ]
