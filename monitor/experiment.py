@@ -117,6 +117,8 @@ def run_protocol(base: RunConfig, selected: list[Trial], results_path: Path, wor
     keys = {r["key"] for r in done}
     events_dir = results_path.with_suffix("")
     events_dir.mkdir(parents=True, exist_ok=True)
+    if workers > 1:  # a learned detector's torch threads, one per process sharing the cores
+        base = replace(base, {"detector_threads": 1})
     pending = [(base, t, events_dir) for t in selected if t.key not in keys]
     for row in _finished(pending, workers):
         done.append({**row, "commit": commit})

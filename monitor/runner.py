@@ -55,6 +55,7 @@ class RunConfig:
     search_retrace: bool = True  # a search that does not find its object drives the base back
     search_clearance: float = 0.05  # m a search's base moves keep from what is perceived
     robot_overrides: dict[str, Any] = field(default_factory=dict)  # dotted keys for the robot config
+    detector_threads: int | None = None  # torch threads of a learned detector (None: the weights')
 
 
 def load_run_config(name_or_path: str = "tasks/default", overrides: dict | None = None) -> RunConfig:
@@ -88,7 +89,8 @@ def search_service(robot: Robot, config: RunConfig, skills: HalSkills | None = N
     env_config: SearchEnvConfig = replace(trained.env, {"mode": "eval"})
     if detector is not None:
         env_config = replace(env_config, {"detector.backend": detector.backend,
-                                          "detector.weights": detector.weights})
+                                          "detector.weights": detector.weights,
+                                          "detector.threads": detector.threads})
     scene = StaticScene(env_config.targets)  # the monitor's searches leave the world as it is
     env = VisualSearchEnv(robot, MissableDetector(make_detector(env_config.detector), 1), scene, env_config)
     guard = SearchGuard(skills.navigator, skills.obstacles, env_config.steps,
@@ -111,7 +113,8 @@ def run_task(text: str, config: RunConfig, events_path: Path | None = None) -> R
         robot_config = replace(robot_config, {"sim.seed": seed})
     robot = make_robot(robot_config).connect()
     try:
-        perception_config = load_perception_config(config.perception)
+        perception_config = replace(load_perception_config(config.perception),
+                                    {"detector.threads": config.detector_threads})
         detector = make_detector(replace(perception_config.detector, {"sim.seed": seed}))
         perception = Perception(MissableDetector(detector, seed), perception_config)
         world = PerceivedWorld(robot, perception, config.world)

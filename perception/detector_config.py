@@ -19,10 +19,12 @@ class DetectorConfig:
     sim: SimDetectorConfig = field(default_factory=SimDetectorConfig)
     weights: str | None = None  # learned: the checkpoint (None: the shipped weights)
     score_threshold: float | None = None  # learned: report from this score on (None: the weights')
+    threads: int | None = None  # learned: torch threads (None: the weights'; 1 where processes share cores)
 
     def __post_init__(self) -> None:
         check(self.score_threshold is None or 0.0 <= self.score_threshold <= 1.0,
               f"score_threshold: {self.score_threshold} not in [0, 1]")
+        check(self.threads is None or self.threads >= 1, f"threads: {self.threads} must be >= 1")
 
 
 def learned_weights(config: DetectorConfig) -> Path:
@@ -38,4 +40,5 @@ def make_detector(config: DetectorConfig) -> Detector:
         return SimDetector(config.sim)
     from .learned_detector import LearnedDetector
 
-    return LearnedDetector(learned_weights(config), score_threshold=config.score_threshold)
+    return LearnedDetector(learned_weights(config), score_threshold=config.score_threshold,
+                           threads=config.threads)

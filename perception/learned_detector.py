@@ -111,16 +111,19 @@ class LearnedDetector:
     needs_segmentation = False
 
     def __init__(self, weights: str | Path = DEFAULT_WEIGHTS, feature_frames: int = 10,
-                 score_threshold: float | None = None) -> None:
+                 score_threshold: float | None = None, threads: int | None = None) -> None:
         """`feature_frames`: how many of the last frames keep their backbone features for
         segmentation (a perception batch: 10 in the paper). `score_threshold`: report detections
-        from this score on instead of the threshold stored with the weights."""
+        from this score on instead of the threshold stored with the weights; `threads`: torch
+        threads instead of the weights' (1 where several processes share the cores)."""
         path = Path(weights)
         hint = "run `vigil train-detector` first, or name other weights (detector.weights)"
         saved = load_checkpoint(path, "detector weights", required=("model", "model_config"), hint=hint)
         self.config: DetectorModelConfig = saved["model_config"]
         if score_threshold is not None:
             self.config = replace(self.config, score_threshold=score_threshold)
+        if threads is not None:
+            self.config = replace(self.config, threads=threads)
         self.classes = self.config.classes
         self.frame_size = (self.config.max_size, self.config.min_size)  # the renders it was trained on
         self.metrics: dict = saved.get("metrics", {})

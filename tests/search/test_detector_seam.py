@@ -81,3 +81,12 @@ def test_eval_search_on_the_learned_detector_writes_its_own_result_with_the_tran
         assert row["success_rate"] == result["policies"][name]["success_rate"]
         assert row["gap"] == row["sim_detector_success_rate"] - row["success_rate"]
     assert not (tmp_path / "visual_search.json").exists()
+
+
+def test_a_learned_detector_runs_the_threads_its_config_names():
+    from vigil.config import ConfigError
+    from vigil.perception.detector_config import DetectorConfig, make_detector
+
+    assert make_detector(DetectorConfig(backend="learned", threads=1)).config.threads == 1
+    with pytest.raises(ConfigError, match="threads: 0 must be >= 1"):
+        DetectorConfig(backend="learned", threads=0)
