@@ -186,8 +186,9 @@ def disagreements(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
 def found_by_policy(rows: list[dict[str, Any]]) -> dict[str, Any]:
     """Of the searches that found their object, the share the trained policy found within its
     budget (the rest the fallback sweep found)."""
-    searches = [s for r in rows if isinstance(r.get("searches"), list) for s in r["searches"]]  # rows
-    found = [s for s in searches if s["found"]]  # from before this was recorded hold a count
+    # rows from before searches were recorded one by one hold only their count
+    searches = [s for r in rows if isinstance(r.get("searches"), list) for s in r["searches"]]
+    found = [s for s in searches if s["found"]]
     by_policy = sum(s["by"] == "trained" for s in found)
     return {"searches": len(searches), "found": len(found), "found_by_policy": by_policy,
             "share": by_policy / len(found) if found else None}

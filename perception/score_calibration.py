@@ -18,7 +18,6 @@ correlations measured between an object's consecutive sightings (`Persistence`).
 from __future__ import annotations
 
 import json
-import math
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -66,7 +65,9 @@ class Persistence:
         return rho * latent + np.sqrt(1.0 - rho**2) * rng.normal(size=2)
 
 
-def _logit(p: np.ndarray) -> np.ndarray:
+def _score_logit(score: np.ndarray | float) -> np.ndarray:
+    """The logit of a score, kept finite for scores of 0 (not reported) and 1."""
+    p = np.clip(score, 0.02, 0.98)
     return np.log(p / (1.0 - p))
 
 
@@ -102,6 +103,10 @@ class ClassScores:
     false_positives_per_frame: float
     false_positive_scores: np.ndarray  # quantiles
 
+    def report_chance(self, x: np.ndarray) -> float:
+        """The chance that an object with features `x` is reported at all."""
+        return float(_sigmoid(x @ self.detect))
+
     def as_dict(self) -> dict:
         return {"detect": self.detect.tolist(), "score": self.score.tolist(), "score_sigma": self.score_sigma,
                 "false_positives_per_frame": self.false_positives_per_frame,
@@ -126,7 +131,7 @@ class ScoreCalibration:
         if model is None:
             return 0.0
         x = features(pixels, distance, truncated)
-        if _normal_cdf(latent[0]) >= _sigmoid(x @ model.detect):
+        if ndtr(latent[0]) >= model.report_chance(x):
             return 0.0
         logit = x @ model.score + model.score_sigma * latent[1]
         return float(np.clip(_sigmoid(logit), self.floor, 1.0))
@@ -167,10 +172,6 @@ class ScoreCalibration:
                               f"({error}); fit it again") from None
 
 
-def _normal_cdf(z: float) -> float:
-    return 0.5 * (1.0 + math.erf(z / math.sqrt(2.0)))
-
-
 def consecutive_pairs(sightings: list[Sighting]) -> list[tuple[int, int]]:
     """Indices of the sightings of one object in one walk, one step apart."""
     at = {(s.walk, s.object, s.step): i for i, s in enumerate(sightings) if s.object}
@@ -187,7 +188,7 @@ def fit_persistence(sightings: list[Sighting], calibration: ScoreCalibration,
         return Persistence()
     floor = calibration.floor
     reported = np.array([[sightings[i].score >= floor, sightings[j].score >= floor] for i, j in pairs])
-    p = np.array([[_detect_probability(calibration, sightings[k]) for k in pair] for pair in pairs])
+    p = np.array([[_report_chance(calibration, sightings[k]) for k in pair] for pair in pairs])
     both = np.mean(reported.all(axis=1))
     z = np.random.default_rng(0).normal(size=(draws, len(pairs), 2))
     first = ndtr(z[..., 0]) < p[:, 0]
@@ -203,15 +204,14 @@ def fit_persistence(sightings: list[Sighting], calibration: ScoreCalibration,
     return Persistence(detect, score)
 
 
-def _detect_probability(calibration: ScoreCalibration, s: Sighting) -> float:
-    model = calibration.classes[s.label]
-    return float(_sigmoid(features(s.pixels, s.distance, s.truncated) @ model.detect))
+def _report_chance(calibration: ScoreCalibration, s: Sighting) -> float:
+    return calibration.classes[s.label].report_chance(features(s.pixels, s.distance, s.truncated))
 
 
 def _score_residual(calibration: ScoreCalibration, s: Sighting) -> float:
     model = calibration.classes[s.label]
-    logit = float(_logit(np.clip(s.score, 0.02, 0.98)))
-    return (logit - features(s.pixels, s.distance, s.truncated) @ model.score) / model.score_sigma
+    predicted = features(s.pixels, s.distance, s.truncated) @ model.score
+    return float(_score_logit(s.score) - predicted) / model.score_sigma
 
 
 def fit_calibration(sightings: list[Sighting], unmatched: list[tuple[str, float]], frames: int, floor: float,
@@ -221,7 +221,7 @@ def fit_calibration(sightings: list[Sighting], unmatched: list[tuple[str, float]
         raise ConfigError("no objects in view to calibrate on: render more layouts")
     x = np.stack([features(s.pixels, s.distance, s.truncated) for s in sightings])
     reported = np.array([s.score >= floor for s in sightings], dtype=float)
-    logit = _logit(np.clip([s.score for s in sightings], 0.02, 0.98))
+    logit = _score_logit(np.array([s.score for s in sightings]))
     labels = np.array([s.label for s in sightings])
     zero = np.zeros(len(FEATURES))
     pooled_detect = fit_logistic(x, reported, zero, 1e-3)
