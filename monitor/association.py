@@ -22,20 +22,26 @@ class AssociationConfig:
     mode: Literal["name", "nearest"] = "name"
     match_distance: float = 1.0  # m between extents within which a view is a remembered instance
     new_confidence: float = 0.5  # batch confidence a view needs to start a new instance
+    # ... to start an instance the task names (the item to collect, its support): the task says
+    # it is there, so a weak view of its class (a small tool's) more likely shows it than a stray box
+    expected_confidence: float = 0.5
 
     def __post_init__(self) -> None:
         check(self.mode in ("name", "nearest"),
               f"association.mode: {self.mode!r} is neither name nor nearest")
         check(self.match_distance >= 0, "association.match_distance must be >= 0")
-        check(0.0 <= self.new_confidence <= 1.0, "association.new_confidence must be in [0, 1]")
+        for name in ("new_confidence", "expected_confidence"):
+            value = getattr(self, name)
+            check(0.0 <= value <= 1.0, f"association.{name}: {value} must be in [0, 1]")
 
 
 def associate(seen: list[PerceivedObject], memory: dict[str, ObjectGeometry],
-              config: AssociationConfig) -> dict[str, str]:
+              config: AssociationConfig, expected: frozenset[str] = frozenset()) -> dict[str, str]:
     """The memory's name for each perceived object kept (by perception's name). Most confident
     first, each takes the nearest instance of its class within `match_distance`, remembered or
     seen earlier in this batch; one already taken in this batch makes it a second view of that
-    object, dropped. Beyond that distance a view confident enough starts a new instance; a
+    object, dropped. Beyond that distance a view confident enough starts a new instance
+    (`expected_confidence` where that instance is one of `expected`, the task's objects); a
     weaker one (a stray box) is dropped."""
     if config.mode == "name":
         return {o.name: o.name for o in seen}
@@ -47,9 +53,12 @@ def associate(seen: list[PerceivedObject], memory: dict[str, ObjectGeometry],
         if near[0] <= config.match_distance:
             if near[1] not in names.values():
                 names[obj.name] = near[1]
-        elif obj.confidence >= config.new_confidence:
-            names[obj.name] = _new_name(obj.label, set(places))
-            places[names[obj.name]] = obj.geometry
+        else:
+            name = _new_name(obj.label, set(places))
+            needed = config.expected_confidence if name in expected else config.new_confidence
+            if obj.confidence >= needed:
+                names[obj.name] = name
+                places[name] = obj.geometry
     return names
 
 

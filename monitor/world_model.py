@@ -90,9 +90,12 @@ def _distance(point: np.ndarray, g: ObjectGeometry) -> float:
 
 
 class PerceivedWorld:
-    def __init__(self, robot: Robot, perception: Perception, config: WorldModelConfig | None = None) -> None:
+    def __init__(self, robot: Robot, perception: Perception, config: WorldModelConfig | None = None,
+                 expected: frozenset[str] = frozenset()) -> None:
+        """`expected`: the instances the task names, which a weaker view may start (association)."""
         self.robot, self.perception = robot, perception
         self.config = config or WorldModelConfig()
+        self.expected = expected
         self.memory: dict[str, ObjectGeometry] = {}
         self.last_view: View | None = None
         self._held: tuple[str, np.ndarray] | None = None  # name, grasp point when last seen held
@@ -125,7 +128,7 @@ class PerceivedWorld:
             return self._blind_view(frames[-1], gripper)
         self._blind_views = 0
         scene = self.perception.perceive(sighted, gripper)
-        names = associate(scene.objects, self.memory, self.config.association)
+        names = associate(scene.objects, self.memory, self.config.association, self.expected)
         scene = replace(scene, objects=[replace(o, name=names[o.name]) for o in scene.objects
                                         if o.name in names])
         forgotten = self._update(scene, sighted[-1], gripper)

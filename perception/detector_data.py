@@ -12,11 +12,22 @@ import numpy as np
 from tqdm import tqdm
 
 from vigil.config import check
+from vigil.hal.sim.layout import Layout
 from vigil.hal.types import Frame
 from vigil.io import write_bytes_atomic
 
 from .sim_detector import object_masks
-from .sim_views import TARGETS, ViewConfig, fill_toolbox, hold_in_view, place_view, set_random_lid
+from .sim_views import (
+    PERSON,
+    TARGETS,
+    ViewConfig,
+    fill_toolbox,
+    hand_to_person,
+    hold_in_view,
+    place_item_view,
+    place_view,
+    set_random_lid,
+)
 
 REFERENCE_PIXELS = 320 * 240
 
@@ -44,6 +55,8 @@ class RenderConfig:
     layouts: int = 200
     views_per_layout: int = 8
     held_fraction: float = 0.1  # views with an object held up in front of the camera
+    item_fraction: float = 0.0  # views aimed at a movable item from near it (ViewConfig.item_distance)
+    handed_fraction: float = 0.0  # views of a movable item in the person's hand, from near it
     filled_fraction: float = 0.0  # layouts with one more tool moved into the toolbox first
     min_pixels: int = 30  # smaller instances (at 320x240) are not labelled
     randomise: bool = True
@@ -52,9 +65,11 @@ class RenderConfig:
 
     def __post_init__(self) -> None:
         check(self.layouts >= 1 and self.views_per_layout >= 1, "need layouts >= 1 and views_per_layout >= 1")
-        for name in ("held_fraction", "filled_fraction"):
+        for name in ("held_fraction", "item_fraction", "handed_fraction", "filled_fraction"):
             value = getattr(self, name)
             check(0.0 <= value <= 1.0, f"{name}: {value} is outside [0, 1]")
+        check(self.held_fraction + self.item_fraction + self.handed_fraction <= 1.0,
+              "held_fraction + item_fraction + handed_fraction must be <= 1")
 
 
 @dataclass
@@ -157,6 +172,36 @@ def _paint(image: np.ndarray, rng: np.random.Generator, width: int, height: int)
     return shape
 
 
+def _place(world, layout: Layout, rng: np.random.Generator, config: RenderConfig) -> bool:
+    """Set up one view: by one uniform draw, an item held up to the camera, a close view of an
+    item (on its support or in the person's hand), or a view of furniture; False when no free
+    spot was found."""
+    draw = rng.random()
+    held, item, handed = config.held_fraction, config.item_fraction, config.handed_fraction
+    if draw < held + item + handed and layout.movables:
+        placement = layout.movables[int(rng.integers(len(layout.movables)))]
+        if draw < held:
+            hold_in_view(world, placement.name)
+            return True
+        if draw < held + item:
+            return place_item_view(world, placement.name, placement.support, rng, config.view)
+        hand_to_person(world, placement.name)
+        return place_item_view(world, placement.name, PERSON, rng, config.view)
+    return place_view(world, str(rng.choice(TARGETS)), rng, config.view)
+
+
+def _take_back(world, layout: Layout) -> None:
+    """Put an item the person was handed back where the layout placed it."""
+    obj = world.person_holds
+    if obj is None:
+        return
+    placement = next(p for p in layout.movables if p.name == obj.name)
+    world.person_holds = None
+    obj.body.kinematic = False
+    obj.set_pose(placement.pose)
+    world.step(int(0.25 / world.dt))
+
+
 def render_set(robot, classes: tuple[str, ...], config: RenderConfig, seed_offset: int = 0,
                progress: bool = True) -> RenderSet:
     """Render `config.layouts` layouts from `config.first_seed + seed_offset` on, several views each."""
@@ -170,12 +215,11 @@ def render_set(robot, classes: tuple[str, ...], config: RenderConfig, seed_offse
         set_random_lid(world, rng, config.view)
         fill_toolbox(world, layout, rng, config.filled_fraction)
         for _ in range(config.views_per_layout):
-            if rng.random() < config.held_fraction and layout.movables:
-                hold_in_view(world, layout.movables[int(rng.integers(len(layout.movables)))].name)
-            elif not place_view(world, str(rng.choice(TARGETS)), rng, config.view):
+            if not _place(world, layout, rng, config):
                 continue
             frame = robot.camera.read()
             world.grasp.release()  # a held object drops when the robot looks elsewhere
+            _take_back(world, layout)
             if config.randomise:
                 image, covered = randomise(frame, rng, config.randomisation)
                 found = instance_boxes(frame, classes, config.min_pixels, covered,

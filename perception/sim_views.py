@@ -21,6 +21,7 @@ ROBOT_RADIUS = 0.35  # m kept clear of every furniture footprint
 SHOW_ARM = (0.0, 0.5, 0.6, 0.0, 0.6, 0.0)  # arm joints that hold the gripper in the camera's view
 SHOW_TILT = -0.4  # rad; head tilt that sees the gripper in that pose
 TOOLBOX = "toolbox_0"  # the lab has one toolbox
+PERSON = "person_0"
 TARGETS = ("table_0", "shelf_0", TOOLBOX, "chair_0", "person_0", "tv_monitor_0", "door_0")
 
 
@@ -33,12 +34,17 @@ class ViewConfig:
     tilt_jitter_deg: float = 6.0
     tries: int = 40
     lid_open: float = 0.5  # probability that the toolbox lid is open
+    # m from a movable item to the base, in views of the item itself (where a grasp or a check
+    # of it looks from) and of the item in the person's hand
+    item_distance: tuple[float, float] = (0.6, 1.4)
 
     def __post_init__(self) -> None:
         check(0.3 <= self.distance[0] < self.distance[1],
               f"distance: {self.distance}: need 0.3 <= min < max")
         check(0.0 <= self.lid_open <= 1.0, f"lid_open: {self.lid_open} is outside [0, 1]")
         check(self.tries >= 1, "tries must be >= 1")
+        check(0.3 <= self.item_distance[0] < self.item_distance[1],
+              f"item_distance: {self.item_distance}: need 0.3 <= min < max")
 
 
 def _clear(world: SimWorld, x: float, y: float) -> bool:
@@ -64,12 +70,35 @@ def target_point(world: SimWorld, name: str) -> np.ndarray:
 def place_view(world: SimWorld, target: str, rng: np.random.Generator, config: ViewConfig) -> bool:
     """Park the base in front of `target`, facing it, and point the head at it (with jitter);
     False when no free spot was found."""
-    obj = world.objects[target]
-    point = target_point(world, target)
+    return _view_from(world, target, target_point(world, target), rng, config, config.distance)
+
+
+def place_item_view(world: SimWorld, item: str, support: str, rng: np.random.Generator,
+                    config: ViewConfig) -> bool:
+    """Park the base near `item`, on the side its `support` faces, and point the head at the
+    item: the close view a grasp or a postcondition check of it has."""
+    return _view_from(world, support, target_point(world, item), rng, config, config.item_distance)
+
+
+def hand_to_person(world: SimWorld, item: str) -> None:
+    """Put `item` in the person's open hand, as a finished hand-over leaves it (set-up only)."""
+    obj = world.objects[item]
+    world.grasp.release()
+    obj.body.kinematic = True
+    low, high = obj.spec.bounds()
+    obj.set_pose(world.person_hand() @ Pose(-(low + high) / 2 + [0.0, 0.0, 0.05]))
+    world.person_holds = obj
+
+
+def _view_from(world: SimWorld, facing_of: str, point: np.ndarray, rng: np.random.Generator,
+               config: ViewConfig, distances: tuple[float, float]) -> bool:
+    """Park the base `distances` from `point`, within `bearing_deg` of the direction `facing_of`
+    faces, clear of the furniture, and point the head at `point` (with jitter)."""
+    obj = world.objects[facing_of]
     facing = float(np.arctan2(obj.pose.rotation[1, 0], obj.pose.rotation[0, 0]))
     for _ in range(config.tries):
         bearing = facing + np.deg2rad(rng.uniform(-config.bearing_deg, config.bearing_deg))
-        distance = rng.uniform(*config.distance)
+        distance = rng.uniform(*distances)
         x, y = point[:2] + distance * np.array([np.cos(bearing), np.sin(bearing)])
         if not _clear(world, x, y):
             continue

@@ -9,7 +9,7 @@ robot_overrides:
   sim.camera_noise.enabled: true   # depth and pixel noise, depth lost at edges and on dark surfaces
 world:
   batch_frames: 10
-  association: {mode: nearest}  # views become remembered objects by class and place
+  association: {mode: nearest, expected_confidence: 0.2}  # views become remembered objects by class and place
 monitor:
   max_replans: 5
 faults:

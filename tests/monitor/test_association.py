@@ -44,3 +44,14 @@ def test_by_name_keeps_perceptions_names_and_a_bad_mode_is_named():
     assert associate(views, {"cup_0": box(0.0, 0.0)}, AssociationConfig()) == {"cup_0": "cup_0"}
     with pytest.raises(ConfigError, match="association.mode"):
         AssociationConfig(mode="closest")
+
+
+def test_a_weak_view_starts_an_instance_the_task_names_but_not_a_second_one():
+    config = AssociationConfig(mode="nearest", match_distance=0.5, expected_confidence=0.2)
+    weak = [seen("hammer_0", 0.3, 1.0, 1.0)]
+    assert associate(weak, {}, config) == {}
+    assert associate(weak, {}, config, frozenset({"hammer_0"})) == {"hammer_0": "hammer_0"}
+    far = [seen("hammer_0", 0.3, 4.0, 4.0)]  # hammer_1 is not the task's hammer
+    assert associate(far, {"hammer_0": box(1.0, 1.0)}, config, frozenset({"hammer_0"})) == {}
+    with pytest.raises(ConfigError, match="expected_confidence"):
+        AssociationConfig(expected_confidence=1.5)

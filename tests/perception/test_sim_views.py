@@ -1,14 +1,23 @@
 """Staged scenes for detector renders and the grounding benchmark: the toolbox filled with a
-tool before the views."""
+tool before the views, close views of an item, an item in the person's hand."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
+from vigil.config import ConfigError
 from vigil.hal import load_robot_config, make_robot
 from vigil.hal.sim.ground_truth import ground_truth
-from vigil.perception.sim_views import TOOLBOX, fill_toolbox, tools_outside
+from vigil.perception.detector_data import RenderConfig, instance_boxes, render_set
+from vigil.perception.sim_views import (
+    TOOLBOX,
+    ViewConfig,
+    fill_toolbox,
+    hand_to_person,
+    place_item_view,
+    tools_outside,
+)
 
 
 @pytest.fixture(scope="module")
@@ -40,3 +49,27 @@ def test_no_filling_leaves_the_layout_and_the_random_stream_alone(robot):
     fill_toolbox(robot.world, layout, rng, 0.0)
     assert tools_inside(robot.world) == before
     assert rng.random() == np.random.default_rng(0).random()
+
+
+def test_an_item_view_shows_the_item_and_a_handed_item_is_held_by_the_person(robot):
+    world = robot.world
+    layout = world.reset(3)
+    placement = next(p for p in layout.movables if p.support != TOOLBOX)
+    classes = tuple(sorted({p.label for p in layout.movables}))
+    assert place_item_view(world, placement.name, placement.support, np.random.default_rng(0), ViewConfig())
+    _, labels = instance_boxes(robot.camera.read(), classes, min_pixels=30)
+    assert classes.index(placement.label) in labels
+    hand_to_person(world, placement.name)
+    assert ("holding", "person_0", placement.name) in ground_truth(world).relations
+
+
+def test_renders_of_handed_items_put_every_item_back_where_the_layout_placed_it(robot):
+    config = RenderConfig(first_seed=3, layouts=1, views_per_layout=3, held_fraction=0.0, handed_fraction=1.0,
+                          randomise=False)
+    classes = ("person", "cup", "hammer", "spanner", "screwdriver", "brush", "spray_bottle")
+    renders = render_set(robot, classes, config, progress=False)
+    assert len(renders) == 3 and robot.world.person_holds is None
+    supports = {p.name: p.support for p in robot.world.layout.movables}
+    assert {n: ground_truth(robot.world).support_of(n) for n in supports} == supports
+    with pytest.raises(ConfigError, match="must be <= 1"):
+        RenderConfig(held_fraction=0.5, item_fraction=0.4, handed_fraction=0.2)
