@@ -39,10 +39,13 @@ from vigil.perception.relations import (
 )
 from vigil.perception.segmentation import SEGMENTATION_MODES
 from vigil.perception.sim_views import (
+    PERSON,
     TOOLBOX,
     ViewConfig,
     fill_toolbox,
+    hand_to_person,
     hold_in_view,
+    place_item_view,
     place_view,
     set_random_lid,
 )
@@ -53,6 +56,8 @@ LABELS = {"full": "Full", "bb": "BB", "gt_masks": "GT masks", "no_depth": "no de
 VIEW_TARGETS = ("table_0", "shelf_0", "toolbox_0", "table_0", "shelf_0", "toolbox_0", "chair_0", "person_0",
                 "toolbox_0")
 TARGETS = {"full": (0.90, 0.80), "gt_masks": (0.97, None)}  # issue 3: average, lowest predicate
+HOLDERS = ("robot", "person", "free")  # the conditions of the paper's recognition figure
+RECOGNITION_LABELS = {"robot": "held by the robot", "person": "held by the person", "free": "free"}
 
 
 @dataclass(frozen=True)
@@ -69,6 +74,9 @@ class BenchConfig:
     visible_pixels: int = 60  # an instance this visible (at 320x240) is in view; 1..this is ambiguous
     latency_frames: int = 20
     latency_batches: int = 2  # whole batches (`frames` each) timed as the pipeline runs them
+    # scenes per condition of the paper's recognition figure (an item held by the robot, held by
+    # the person, free on its support), from seeds after the grounding scenes'
+    recognition_scenes: int = 60
     seed: int = 0
     view: ViewConfig = field(default_factory=lambda: ViewConfig(lid_open=0.7))
 
@@ -221,6 +229,50 @@ def stage_scene(robot, seed: int, config: BenchConfig, rng: np.random.Generator)
     return place_view(world, target, rng, config.view)
 
 
+def stage_item(robot, seed: int, holder: str, config: BenchConfig, rng: np.random.Generator) -> str | None:
+    """Lay out `seed` and show one of its items held by `holder` (robot, person) or free on its
+    support, from near it; the item's name, or None when no view of it was found."""
+    world = robot.world
+    layout = world.reset(seed)
+    outside = [p for p in layout.movables if p.support != TOOLBOX]
+    if not outside:
+        return None
+    placement = outside[int(rng.integers(len(outside)))]
+    if holder == "robot":
+        hold_in_view(world, placement.name)
+        return placement.name
+    if holder == "person":
+        hand_to_person(world, placement.name)
+    support = PERSON if holder == "person" else placement.support
+    return placement.name if place_item_view(world, placement.name, support, rng, config.view) else None
+
+
+def recognition(robot, perception: Perception, config: BenchConfig, noise: SensorNoise,
+                progress: bool = True) -> dict[str, dict[str, float | int | None]]:
+    """The paper's recognition figure: per holder, the share of views of an item (at least
+    `visible_pixels` of it in view) where perception reports it, by its class, over its pixels,
+    at the confidence Found needs."""
+    first, count = config.first_seed + config.scenes, config.recognition_scenes
+    needed = perception.relations.config.found_confidence
+    rng = np.random.default_rng([config.seed, 2])
+    result = {}
+    for index, holder in enumerate(HOLDERS):
+        hits, views = 0, 0
+        seeds = range(first + index * count, first + (index + 1) * count)
+        for seed in tqdm(seeds, desc=f"recognition ({holder})", disable=not progress):
+            item = stage_item(robot, seed, holder, config, rng)
+            frames = [sensor_frame(robot.camera.read(), noise, robot.camera.body)
+                      for _ in range(config.frames)]
+            perception.detector.reset(seed)
+            if item is None or visible_pixels(frames[0]).get(item, 0) < config.visible_pixels:
+                continue
+            views += 1
+            seen = associate(perception.locate(frames, perception.detect(frames)), frames)
+            hits += any(o.name == item and o.confidence >= needed for o in seen)
+        result[holder] = {"accuracy": hits / views if views else None, "views": views}
+    return result
+
+
 def balanced_accuracy(records: list[tuple[str, bool, dict[str, bool]]], rng: np.random.Generator
                       ) -> tuple[dict[str, dict[str, float | None]], dict[str, int]]:
     """Per column and predicate the accuracy on equally many true and false cases."""
@@ -288,6 +340,7 @@ def run(detectors: dict[str, Detector], scored: str, perception_config: Percepti
                 if truth is not None:
                     records.append((predicate, bool(truth), {m: relations.holds(predicate, args, s)
                                                              for m, s in perceived.items()}))
+        recognised = recognition(robot, pipelines["full"], config, noise, progress)
     finally:
         robot.close()
     accuracy, cases = balanced_accuracy(records, rng)
@@ -313,6 +366,7 @@ def run(detectors: dict[str, Detector], scored: str, perception_config: Percepti
         "batch_latency_ms_per_frame": in_batches,
         "scenes": scenes,
         "seeds": [config.first_seed, config.first_seed + config.scenes - 1],
+        "recognition": recognised,
         "sensor_noise": {"depth_per_m": config.depth_noise, "rgb_grey_levels": config.rgb_noise},
         "settings": settings or {},
     }
@@ -355,6 +409,8 @@ def table(result: dict) -> str:
                  f"{'missing (no trained weights)' if map50 is None else f'{map50:.3f}'}, "
                  f"latency per 320x240 frame (ms): {result['latency_ms_by_detector']}, per frame in "
                  f"batches: {result['batch_latency_ms_per_frame']}")
+    lines.append("recognition: " + ", ".join(f"{RECOGNITION_LABELS[h]} {_percent(r['accuracy']).strip()} "
+                                             f"of {r['views']}" for h, r in result["recognition"].items()))
     return "\n".join(lines)
 
 
@@ -379,6 +435,13 @@ def markdown(result: dict) -> str:
               + ", ".join(f"{k} {v} ms" for k, v in result["latency_ms_by_detector"].items())
               + "; per frame in whole batches: "
               + ", ".join(f"{k} {v} ms" for k, v in result["batch_latency_ms_per_frame"].items()) + ".", ""]
+    if result.get("recognition"):
+        lines += ["Recognition of an item seen from near it (the paper's figure beside its recovery "
+                  "histogram; reported by its class over its pixels at Found's confidence):", "",
+                  "| item | recognised | views |", "|---|---:|---:|"]
+        lines += [f"| {RECOGNITION_LABELS[h]} | {_percent(r['accuracy']).strip()} | {r['views']} |"
+                  for h, r in result["recognition"].items()]
+        lines.append("")
     if result["detector_ap50"]:
         lines += ["| class | AP@0.5 (held-out renders) |", "|---|---:|"]
         lines += [f"| {k} | {'-' if v is None else f'{v:.3f}'} |" for k, v in result["detector_ap50"].items()]

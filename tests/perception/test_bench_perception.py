@@ -12,8 +12,8 @@ from vigil.perception.relations import PREDICATES
 
 def test_tiny_benchmark_writes_json_markdown_and_chart(tmp_path, capsys):
     out = tmp_path / "perception.json"
-    assert main(["bench", "perception", "--scenes", "3", "--detector", "sim", "--out", str(out),
-                 "--set", "segmentation.seed=1"]) == 0
+    assert main(["bench", "perception", "--scenes", "3", "--recognition-scenes", "2", "--detector", "sim",
+                 "--out", str(out), "--set", "segmentation.seed=1"]) == 0
     result = json.loads(out.read_text())
     assert set(result["accuracy"]) == {"full", "bb", "gt_masks", "no_depth"}
     for column in result["accuracy"].values():
@@ -23,6 +23,11 @@ def test_tiny_benchmark_writes_json_markdown_and_chart(tmp_path, capsys):
     assert result["settings"]["overrides"] == {"segmentation.seed": 1}
     assert result["latency_ms_320x240"] > 0 and result["batch_latency_ms_per_frame"]["sim"] > 0
     assert {"detector_map50", "commit", "machine"} <= set(result)
+    recognition = result["recognition"]
+    assert set(recognition) == {"robot", "person", "free"}
+    assert sum(r["views"] for r in recognition.values()) >= 4  # some of the six staged views show the item
+    # the simulated detector reads the segmentation: an item in full view is recognised
+    assert all(r["accuracy"] is None or r["accuracy"] >= 0.5 for r in recognition.values())
     assert out.with_suffix(".md").read_text().startswith("# Predicate grounding")
     assert out.with_suffix(".png").read_bytes()[:4] == b"\x89PNG"
     assert "ours/paper" in capsys.readouterr().out

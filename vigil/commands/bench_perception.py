@@ -1,6 +1,7 @@
 """`vigil bench perception`: predicate grounding accuracy per predicate of L for Full, BB, GT
 masks and no depth on randomised scenes from unseen seeds, beside the paper's ablation table;
-detector mAP@0.5 and the latency per 320x240 frame."""
+recognition of an item held by the robot, by the person and free; detector mAP@0.5 and the
+latency per 320x240 frame."""
 
 from __future__ import annotations
 
@@ -15,6 +16,9 @@ def register(subparsers) -> None:
     parser = bench_subparsers(subparsers).add_parser("perception", help="predicate grounding accuracy",
                                                      description=__doc__)
     parser.add_argument("--scenes", type=int, default=200, help="scenes (viewpoints) to score")
+    parser.add_argument("--recognition-scenes", type=int, default=60,
+                        help="scenes per condition of the recognition figure (an item held by the robot, "
+                             "held by the person, free)")
     parser.add_argument("--detector", choices=("sim", "learned"), default=None,
                         help="the detector scored (default: the config's detector.backend); both are timed "
                              "when the learned detector's weights exist")
@@ -42,7 +46,9 @@ def run(args: argparse.Namespace) -> int:
 
     if args.scenes < 1:
         raise ConfigError(f"--scenes: {args.scenes} must be >= 1")
-    bench = perception.BenchConfig(scenes=args.scenes)
+    if args.recognition_scenes < 1:
+        raise ConfigError(f"--recognition-scenes: {args.recognition_scenes} must be >= 1")
+    bench = perception.BenchConfig(scenes=args.scenes, recognition_scenes=args.recognition_scenes)
     if args.rgb_noise is not None:
         if not 0.0 <= args.rgb_noise <= 64.0:
             raise ConfigError(f"--rgb-noise: {args.rgb_noise} grey levels is outside [0, 64]")
