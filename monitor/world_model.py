@@ -43,7 +43,10 @@ STILL_KINDS = ("surface", "fixture")
 class WorldModelConfig:
     batch_frames: int = 10  # frames per perception decision (the paper's batch)
     close_distance: float = 0.35  # m between the base's footprint and an extent for CloseTo
-    lid_open_height: float = 0.22  # m; a toolbox extent taller than this has its lid up
+    # m; a toolbox extent taller than this has its lid up: halfway between shut (0.2 m, the lid and
+    # its handle) and open as the skill leaves it (0.44 m); depth noise at 3-5 m spreads a shut
+    # toolbox's extent over 0.22 m
+    lid_open_height: float = 0.3
     lid_view_height: float = 0.35  # m above the toolbox's bottom that must be in view to see its lid shut
     lid_view_bottom: float = 0.1  # m; a toolbox extent starting higher is a view of its top part only
     floor_inference_height: float = 0.3  # m; a free object lower than this lies on the floor

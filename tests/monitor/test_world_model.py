@@ -164,6 +164,9 @@ def test_a_lid_seen_open_stays_open_until_the_view_above_the_toolbox_shows_it_sh
         assert ("lid_open", "toolbox_0") in world.atoms(frame, grip)
         world.memory["toolbox_0"] = short
         assert ("lid_open", "toolbox_0") not in world.atoms(frame, grip)  # the view above shows no lid
+        noisy = ObjectGeometry(seen.centre, np.r_[seen.low[:2], -0.013], np.r_[seen.high[:2], 0.216])
+        world.memory["toolbox_0"] = noisy  # a shut toolbox seen from 4.7 m through depth noise
+        assert ("lid_open", "toolbox_0") not in world.atoms(frame, grip)
     finally:
         robot.close()
 
