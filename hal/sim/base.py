@@ -7,15 +7,22 @@ import numpy as np
 from ..config import BaseConfig
 from ..interfaces import Clock, DifferentialBase
 from ..types import Odometry
+from .odometry_drift import DriftingOdometry, OdometryDriftConfig
 from .robot_model import BASE_JOINTS
 from .world import SimWorld
 
 
 class SimBase(DifferentialBase):
-    def __init__(self, world: SimWorld, clock: Clock, config: BaseConfig, poll_period: float) -> None:
+    """With `drift` enabled the odometry reports a drifting estimate of the true pose; the base is
+    placed by hand (a reset, a set-up) at its estimate."""
+
+    def __init__(self, world: SimWorld, clock: Clock, config: BaseConfig, poll_period: float,
+                 drift: OdometryDriftConfig | None = None, seed: int = 0) -> None:
         super().__init__("base", clock, config, poll_period)
         self.world = world
         self._command = (0.0, 0.0)
+        self._drift = DriftingOdometry(drift, seed) if drift is not None and drift.enabled else None
+        self._placements = -1
         world.add_pre_step(self._control)
 
     def _connect(self) -> None:
@@ -31,7 +38,17 @@ class SimBase(DifferentialBase):
         v, omega = self._command
         yaw = self.world.robot.qpos(("base_yaw",))[0]
         self.world.robot.set_velocity_targets(BASE_JOINTS, (v * np.cos(yaw), v * np.sin(yaw), omega))
+        if self._drift is not None:
+            self._track()
+
+    def _track(self) -> tuple[float, float, float]:
+        """The drifting estimate, advanced to the true pose now (reset to it after a placement)."""
+        true = tuple(self.world.robot.qpos(BASE_JOINTS))
+        if self._placements != self.world.base_placements:
+            self._placements = self.world.base_placements
+            self._drift.reset(true)
+        return tuple(self._drift.update(true))
 
     def _read_odometry(self) -> Odometry:
-        x, y, yaw = self.world.robot.qpos(BASE_JOINTS)
+        x, y, yaw = self._track() if self._drift is not None else self.world.robot.qpos(BASE_JOINTS)
         return Odometry(float(x), float(y), float((yaw + np.pi) % (2 * np.pi) - np.pi), self.clock.now())

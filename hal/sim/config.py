@@ -8,6 +8,7 @@ from vigil.config import check
 
 from ..language import MOVABLE_CLASSES
 from .camera_noise import CameraNoiseConfig
+from .odometry_drift import OdometryDriftConfig
 
 SHADERS = ("default", "minimal")  # SAPIEN's camera shaders the world can render with
 
@@ -47,6 +48,7 @@ class SimConfig:
     layout: LayoutConfig = field(default_factory=LayoutConfig)
     segmentation: bool = True  # attach ground-truth instance segmentation to frames
     camera_noise: CameraNoiseConfig = field(default_factory=CameraNoiseConfig)  # off unless enabled
+    odometry_drift: OdometryDriftConfig = field(default_factory=OdometryDriftConfig)  # off unless enabled
     ambient_light: float = 0.35
     grasp_tolerance: float = 0.02  # m of slack around an object between the finger pads
     person_reach: float = 0.5  # m; the person reaches for an object released this close to the hand

@@ -68,6 +68,7 @@ class SimWorld:
         self.grasp = GraspConstraint(config.sim.grasp_tolerance)
         self.lid = LidHandle(self.objects["toolbox_0"], config.sim.grasp_tolerance)
         self.person_holds: SimObject | None = None
+        self.base_placements = 0  # times the base was put somewhere by hand (reset, set-up)
         self.layout: Layout | None = None
         self.reset(config.sim.seed)
 
@@ -130,6 +131,7 @@ class SimWorld:
             obj.body.kinematic = False
             obj.set_pose(placement.pose)
         self.robot.teleport(BASE_JOINTS, layout.robot)
+        self.base_placements += 1
         self.robot.set_velocity_targets(BASE_JOINTS, (0.0, 0.0, 0.0))
         self.robot.teleport(ARM_JOINTS, self.config.arm.home)
         self.robot.teleport(FINGER_JOINTS, (self.config.gripper.max_opening / 2,) * 2)
@@ -155,6 +157,7 @@ class SimWorld:
     def set_base_pose(self, x: float, y: float, yaw: float) -> None:
         """Teleport the base (simulation set-up only; a real robot drives there)."""
         self.robot.teleport(BASE_JOINTS, (x, y, yaw))
+        self.base_placements += 1
 
     def set_lid(self, angle: float) -> None:
         """Open the toolbox lid to `angle` rad (0 closed); the hinge holds it there when near or
