@@ -137,12 +137,19 @@ def check_limit(device: str, quantity: str, value: float, low: float, high: floa
         raise LimitError(device, quantity, float(value), low, high, unit)
 
 
+def _planar(x: float, y: float, yaw: float) -> np.ndarray:
+    """The planar pose (x, y, yaw) as a 3x3 homogeneous matrix."""
+    c, s = np.cos(yaw), np.sin(yaw)
+    return np.array([[c, -s, x], [s, c, y], [0.0, 0.0, 1.0]])
+
+
 class DifferentialBase(Device):
     """Unicycle base: forward speed v (m/s) along x and yaw rate omega (rad/s)."""
 
     def __init__(self, name: str, clock: Clock, config: BaseConfig, poll_period: float = 0.01):
         super().__init__(name, clock, poll_period)
         self.config = config
+        self._map_from_odometry: np.ndarray | None = None  # planar 3x3, set by relocalise()
 
     def set_velocity(self, v: float, omega: float) -> None:
         self._require_active()
@@ -158,7 +165,25 @@ class DifferentialBase(Device):
 
     def odometry(self) -> Odometry:
         self._require_connected()
-        return self._read_odometry()
+        return self._relocated(self._read_odometry())
+
+    def relocalise(self, x: float, y: float, yaw: float) -> None:
+        """Make the odometry read (x, y, yaw) now, a pose found by localisation against a map;
+        later readings move on from it by the wheels' motion."""
+        self._require_connected()
+        raw = self._read_odometry()
+        self._map_from_odometry = _planar(x, y, yaw) @ np.linalg.inv(_planar(raw.x, raw.y, raw.yaw))
+
+    def forget_relocalisation(self) -> None:
+        """Read the wheels' odometry as it is again (the base was placed at a known pose)."""
+        self._map_from_odometry = None
+
+    def _relocated(self, raw: Odometry) -> Odometry:
+        if self._map_from_odometry is None:
+            return raw
+        pose = self._map_from_odometry @ _planar(raw.x, raw.y, raw.yaw)
+        yaw = float(np.arctan2(pose[1, 0], pose[0, 0]))
+        return Odometry(float(pose[0, 2]), float(pose[1, 2]), yaw, raw.t)
 
     def drive(self, v: float, omega: float, duration: float) -> Odometry:
         """Drive at (v, omega) for `duration` seconds, then stop; returns the final odometry."""

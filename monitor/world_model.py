@@ -21,6 +21,7 @@ from vigil.hal.errors import DeviceTimeoutError
 from vigil.hal.language import kind_of, type_of
 from vigil.hal.motions import look_at
 from vigil.hal.types import Frame
+from vigil.perception.floor_plan import Correction, FloorPlanConfig, fit_correction, wall_points
 from vigil.perception.localisation import ObjectGeometry, has_depth, in_sight
 from vigil.perception.pipeline import PerceivedObject, PerceivedScene, Perception
 from vigil.perception.relations import FLOOR, RelationScene, SceneObject, Viewpoint, gap
@@ -72,6 +73,8 @@ class WorldModelConfig:
     occlusion_margin: float = 0.15  # m nearer than an object at which a surface hides it
     max_blind_views: int = 5  # batches in a row without any depth (camera blocked) before that is an error
     association: AssociationConfig = field(default_factory=AssociationConfig)  # views -> remembered objects
+    # the room's walls; with some, each batch re-localises the base against them (odometry drifts)
+    floor_plan: FloorPlanConfig = field(default_factory=FloorPlanConfig)
 
     def __post_init__(self) -> None:
         check(self.batch_frames >= 1, f"batch_frames: {self.batch_frames} must be >= 1")
@@ -104,6 +107,7 @@ class PerceivedWorld:
         self._held: tuple[str, np.ndarray] | None = None  # name, grasp point when last seen held
         self._lid_open = False  # what was last seen of the toolbox's lid
         self._blind_views = 0  # batches in a row without any depth
+        self.corrections: list[Correction] = []  # re-localisations against the floor plan, in order
 
     # -- what the skills ask -----------------------------------------------------------------
     def geometry(self, name: str) -> ObjectGeometry | None:
@@ -125,11 +129,12 @@ class PerceivedWorld:
         self._follow_hand()
         self._look(attend)
         frames = [self.robot.camera.read() for _ in range(self.config.batch_frames)]
-        gripper = self._gripper_point()
         sighted = [f for f in frames if has_depth(f)]
         if not sighted:
-            return self._blind_view(frames[-1], gripper)
+            return self._blind_view(frames[-1], self._gripper_point())
         self._blind_views = 0
+        sighted = self._relocalise(sighted)
+        gripper = self._gripper_point()
         scene = self.perception.perceive(sighted, gripper)
         names = associate(scene.objects, self.memory, self.config.association, self.expected)
         scene = replace(scene, objects=[replace(o, name=names[o.name]) for o in scene.objects
@@ -183,6 +188,20 @@ class PerceivedWorld:
         return frozenset(atoms)
 
     # -- helpers -----------------------------------------------------------------------------------
+    def _relocalise(self, frames: list[Frame]) -> list[Frame]:
+        """Correct the base's pose by the walls the last frame shows, and the frames' poses with
+        it; the frames as they were when the walls give no trusted correction."""
+        plan = self.config.floor_plan
+        if not plan.walls:
+            return frames
+        o = self.robot.base.odometry()
+        fix = fit_correction(wall_points(frames[-1], plan), np.array([o.x, o.y]), plan)
+        if fix is None:
+            return frames
+        self.robot.base.relocalise(o.x + fix.shift[0], o.y + fix.shift[1], o.yaw + fix.turn)
+        self.corrections.append(fix)
+        return [replace(f, pose=fix.apply(f.pose)) for f in frames]
+
     def _gripper_point(self) -> np.ndarray:
         base = self.robot.base.odometry().pose()
         return (base @ self.robot.arm.end_effector_pose()).position

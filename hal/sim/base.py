@@ -42,13 +42,16 @@ class SimBase(DifferentialBase):
             self._track()
 
     def _track(self) -> tuple[float, float, float]:
-        """The drifting estimate, advanced to the true pose now (reset to it after a placement)."""
+        """The wheels' estimate now: the true pose, or with drift the drifting estimate advanced
+        to it. A placement by hand restarts both from the truth and ends any relocalisation."""
         true = tuple(self.world.robot.qpos(BASE_JOINTS))
         if self._placements != self.world.base_placements:
             self._placements = self.world.base_placements
-            self._drift.reset(true)
-        return tuple(self._drift.update(true))
+            self.forget_relocalisation()
+            if self._drift is not None:
+                self._drift.reset(true)
+        return true if self._drift is None else tuple(self._drift.update(true))
 
     def _read_odometry(self) -> Odometry:
-        x, y, yaw = self._track() if self._drift is not None else self.world.robot.qpos(BASE_JOINTS)
+        x, y, yaw = self._track()
         return Odometry(float(x), float(y), float((yaw + np.pi) % (2 * np.pi) - np.pi), self.clock.now())

@@ -57,3 +57,23 @@ def test_without_drift_the_odometry_and_the_camera_pose_are_the_truth():
 def test_a_negative_drift_value_is_named():
     with pytest.raises(ConfigError, match="odometry_drift.slip"):
         OdometryDriftConfig(slip=-0.1)
+
+
+def test_relocalising_sets_the_odometry_and_driving_moves_on_from_there():
+    robot = make_robot(load_robot_config("backend/sim", {"sim.seed": 3})).connect()
+    try:
+        before = robot.base.odometry()
+        target = (before.x + 0.2, before.y - 0.1, before.yaw + 0.1)
+        robot.base.relocalise(*target)
+        after = robot.base.odometry()
+        assert (after.x, after.y, after.yaw) == pytest.approx(target, abs=1e-6)
+        robot.base.drive(0.4, 0.0, 1.0)  # straight on along the corrected heading
+        moved = robot.base.odometry()
+        heading = np.arctan2(moved.y - after.y, moved.x - after.x)
+        assert heading == pytest.approx(after.yaw, abs=0.02)
+        assert moved.yaw == pytest.approx(after.yaw, abs=0.02)
+        robot.world.set_base_pose(1.0, 1.0, 0.5)  # placed by hand: the wheels' reading again
+        placed = robot.base.odometry()
+        assert (placed.x, placed.y, placed.yaw) == pytest.approx((1.0, 1.0, 0.5), abs=1e-4)
+    finally:
+        robot.close()
