@@ -3,7 +3,9 @@
 from .config import RobotConfig, load_robot_config
 from .errors import (
     BackendUnavailableError,
+    BlockedError,
     CommunicationError,
+    DeviceLostError,
     DeviceTimeoutError,
     EmergencyStopError,
     HardwareError,
@@ -17,8 +19,8 @@ from .interfaces import Arm, Clock, DeviceState, DifferentialBase, PanTilt, RGBD
 from .types import Frame, GripperState, Intrinsics, Odometry
 
 __all__ = [
-    "Arm", "BackendUnavailableError", "Clock", "CommunicationError", "DeviceState",
-    "DeviceTimeoutError", "DifferentialBase", "EmergencyStopError", "Frame", "GripperState",
+    "Arm", "BackendUnavailableError", "BlockedError", "Clock", "CommunicationError", "DeviceLostError",
+    "DeviceState", "DeviceTimeoutError", "DifferentialBase", "EmergencyStopError", "Frame", "GripperState",
     "HardwareError", "Intrinsics", "LimitError", "NotConnectedError", "Odometry", "PanTilt",
     "Pose", "RGBDCamera", "Robot", "RobotConfig", "UnreachablePoseError", "load_robot_config",
     "make_robot",

@@ -9,6 +9,7 @@ class HardwareError(RuntimeError):
     def __init__(self, device: str, message: str) -> None:
         super().__init__(f"[{device}] {message}")
         self.device = device
+        self.reason = message  # the message without the device's name
 
 
 class NotConnectedError(HardwareError):
@@ -20,11 +21,22 @@ class EmergencyStopError(HardwareError):
 
 
 class DeviceTimeoutError(HardwareError):
-    """A device did not answer, or did not reach its target, in time."""
+    """A device did not do what it was asked in time. BlockedError says the world held a motion
+    back; a lost link or a device that stops answering raises DeviceLostError instead."""
+
+
+class BlockedError(DeviceTimeoutError):
+    """A motion stopped short of its target because of the world: contact, an obstacle, a stall.
+    The device is fine and still answers; backing off and trying again may help."""
 
 
 class CommunicationError(HardwareError):
-    """The link to a device failed: lost, corrupted or rejected frames."""
+    """The link to a device failed: lost, corrupted or rejected frames, or a refused command."""
+
+
+class DeviceLostError(CommunicationError):
+    """The link to a device is lost, or the device stopped answering. The device is in FAULT
+    and refuses commands until reconnect() brings it back: nothing should move it meanwhile."""
 
 
 class LimitError(HardwareError, ValueError):

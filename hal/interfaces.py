@@ -1,13 +1,20 @@
 """Device interfaces every backend implements, with one lifecycle and one error path.
 
 Lifecycle (after ros2_control): DISCONNECTED -connect()-> ACTIVE -estop()-> ESTOPPED
--reset_estop()-> ACTIVE; a failed call puts the device in FAULT; close() -> DISCONNECTED.
+-reset_estop()-> ACTIVE; close() -> DISCONNECTED from any state. A lost link, a device that
+stops answering (DeviceLostError) or a failed connect() puts the device in FAULT, where it
+refuses every command and read (stop(), estop() and close() still stop it as far as they can)
+and only reconnect() leaves it: that re-opens the link and re-checks the device, back to ACTIVE
+(ESTOPPED if it was e-stopped). reset_estop() does not clear a fault. A motion the world holds
+back (BlockedError) leaves the device ACTIVE.
 Limits are checked here, before any backend sees a command, so every backend rejects the
 same commands with the same errors.
 """
 
 from __future__ import annotations
 
+import contextlib
+import functools
 import time
 from abc import ABC, abstractmethod
 from collections.abc import Callable
@@ -19,7 +26,8 @@ import numpy as np
 from .body_model import BodyModel
 from .config import ArmConfig, BaseConfig, GripperConfig, PanTiltConfig
 from .errors import (
-    DeviceTimeoutError,
+    BlockedError,
+    DeviceLostError,
     EmergencyStopError,
     HardwareError,
     LimitError,
@@ -56,6 +64,21 @@ class DeviceState(StrEnum):
     FAULT = "fault"
 
 
+def faults_on_loss(method):
+    """A device command that raises DeviceLostError for this device puts it in FAULT."""
+
+    @functools.wraps(method)
+    def guarded(self, *args, **kwargs):
+        try:
+            return method(self, *args, **kwargs)
+        except DeviceLostError as exc:
+            if exc.device == self.name:
+                self._enter_fault(exc)
+            raise
+
+    return guarded
+
+
 class Device(ABC):
     """Lifecycle and waiting shared by every device."""
 
@@ -64,59 +87,131 @@ class Device(ABC):
         self.clock = clock
         self.poll_period = poll_period
         self._state = DeviceState.DISCONNECTED
+        self._fault: HardwareError | None = None  # what put the device in FAULT
+        self._estop_latched = False  # e-stopped and not reset: a reconnect comes back ESTOPPED
 
     @property
     def state(self) -> DeviceState:
         return self._state
 
+    @property
+    def fault(self) -> HardwareError | None:
+        """The error that put the device in FAULT (None outside FAULT)."""
+        return self._fault if self._state is DeviceState.FAULT else None
+
     def connect(self) -> None:
-        if self._state is DeviceState.ACTIVE:
+        """DISCONNECTED -> ACTIVE; FAULT if it fails. On a device in FAULT this is reconnect()."""
+        if self._state in (DeviceState.ACTIVE, DeviceState.ESTOPPED):
+            return
+        if self._state is DeviceState.FAULT:
+            self.reconnect()
             return
         try:
             self._connect()
-        except HardwareError:
-            self._state = DeviceState.FAULT
+        except HardwareError as exc:
+            self._enter_fault(exc)
             raise
-        self._state = DeviceState.ACTIVE
+        self._state = DeviceState.ESTOPPED if self._estop_latched else DeviceState.ACTIVE
+        self._fault = None
+
+    def reconnect(self) -> None:
+        """Leave FAULT the only way there is: stop what can be stopped, release the link, open it
+        again and re-check the device (handshake, arming, first telemetry). Back to ACTIVE, or to
+        ESTOPPED if the device was e-stopped and not reset; in FAULT again, raising, if the
+        device is still not there. A device that is not in FAULT is left as it is (one that is
+        DISCONNECTED is connected)."""
+        if self._state is DeviceState.DISCONNECTED:
+            self.connect()
+            return
+        if self._state is not DeviceState.FAULT:
+            return
+        with contextlib.suppress(HardwareError):
+            self._halt()
+        try:
+            self._disconnect()
+        finally:
+            self._state = DeviceState.DISCONNECTED
+        self.connect()
 
     def close(self) -> None:
         """Stop safely and release the device; safe to call twice."""
         if self._state is DeviceState.DISCONNECTED:
             return
         try:
-            self._halt()
+            if self._state is DeviceState.FAULT:
+                with contextlib.suppress(HardwareError):
+                    self._halt()
+            else:
+                self._halt()
         finally:
             self._disconnect()
-            self._state = DeviceState.DISCONNECTED
+            self._state, self._fault, self._estop_latched = DeviceState.DISCONNECTED, None, False
 
     def estop(self) -> None:
-        """Stop all motion now and refuse motion commands until reset_estop()."""
-        if self._state is not DeviceState.DISCONNECTED:
-            self._halt()
-            self._state = DeviceState.ESTOPPED
+        """Stop all motion now and refuse motion commands until reset_estop(). A device in FAULT
+        is stopped as far as it can be and stays in FAULT."""
+        if self._state is DeviceState.DISCONNECTED:
+            return
+        self._estop_latched = True
+        if self._state is DeviceState.FAULT:
+            with contextlib.suppress(HardwareError):
+                self._halt()
+            return
+        self._halt()
+        self._state = DeviceState.ESTOPPED
 
     def reset_estop(self) -> None:
-        if self._state in (DeviceState.ESTOPPED, DeviceState.FAULT):
+        """ESTOPPED -> ACTIVE. A device in FAULT stays there: this raises, saying reconnect() is
+        needed (as in ros2_control, only the error path's own transition leaves the error state)."""
+        if self._state is DeviceState.FAULT:
+            raise self._fault_error("reset_estop() does not clear a fault")
+        self._estop_latched = False
+        if self._state is DeviceState.ESTOPPED:
             self._state = DeviceState.ACTIVE
+
+    def _link_lost(self, error: DeviceLostError) -> None:
+        """A driver's link worker lost the device: FAULT, unless the device is not connected (its
+        link closing, or being opened, where connect() reports what fails)."""
+        if self._state is not DeviceState.DISCONNECTED:
+            self._enter_fault(error)
+
+    def _enter_fault(self, error: HardwareError) -> None:
+        """Go to FAULT because of `error`; the first cause is kept."""
+        if self._state is not DeviceState.FAULT:
+            self._fault = error
+        self._state = DeviceState.FAULT
+
+    def _fault_error(self, what: str = "") -> HardwareError:
+        """The error a command on a device in FAULT raises: the cause and the way out."""
+        cause = self._fault
+        lost = cause is None or isinstance(cause, DeviceLostError)
+        reason = cause.reason if cause is not None else "unknown cause"
+        way_out = ("call reconnect() once the device is back" if lost
+                   else "fix the cause, then call reconnect()")
+        message = f"in FAULT: {reason}; {what + '; ' if what else ''}{way_out}"
+        return DeviceLostError(self.name, message) if lost else HardwareError(self.name, message)
 
     def _require_connected(self) -> None:
         if self._state is DeviceState.DISCONNECTED:
             raise NotConnectedError(self.name, "not connected: call connect() first")
+        if self._state is DeviceState.FAULT:
+            raise self._fault_error()
 
     def _require_active(self) -> None:
         self._require_connected()
         if self._state is DeviceState.ESTOPPED:
             raise EmergencyStopError(self.name, "e-stopped: call reset_estop() before moving")
-        if self._state is DeviceState.FAULT:
-            raise HardwareError(self.name, "in fault: call reset_estop() after fixing the cause")
 
     def _wait_until(self, done: Callable[[], bool], timeout: float, what: str) -> None:
-        """Poll `done` on the device clock; on timeout halt the device and raise."""
+        """Poll `done` on the device clock; on timeout halt the device and raise BlockedError (it
+        answers, so what holds it back is the world); in FAULT meanwhile, raise its fault."""
         deadline = self.clock.now() + timeout
         while not done():
+            if self._state is DeviceState.FAULT:
+                raise self._fault_error()
             if self.clock.now() >= deadline:
                 self._halt()
-                raise DeviceTimeoutError(self.name, f"{what} not reached within {timeout:.2f} s")
+                raise BlockedError(self.name, f"{what} not reached within {timeout:.2f} s")
             self.clock.sleep(self.poll_period)
 
     @abstractmethod
@@ -151,6 +246,7 @@ class DifferentialBase(Device):
         self.config = config
         self._map_from_odometry: np.ndarray | None = None  # planar 3x3, set by relocalise()
 
+    @faults_on_loss
     def set_velocity(self, v: float, omega: float) -> None:
         self._require_active()
         check_limit(self.name, "v", v, -self.config.max_linear_speed,
@@ -160,9 +256,15 @@ class DifferentialBase(Device):
         self._command_velocity(float(v), float(omega))
 
     def stop(self) -> None:
+        """Zero velocity; on a base in FAULT a best-effort stop that does not raise."""
+        if self._state is DeviceState.FAULT:
+            with contextlib.suppress(HardwareError):
+                self._command_velocity(0.0, 0.0)
+            return
         self._require_connected()
         self._command_velocity(0.0, 0.0)
 
+    @faults_on_loss
     def odometry(self) -> Odometry:
         self._require_connected()
         return self._relocated(self._read_odometry())
@@ -220,10 +322,12 @@ class Arm(Device):
         """(6, 2) array of [low, high] joint limits in rad."""
         return np.asarray(self.config.joint_limits, dtype=np.float64)
 
+    @faults_on_loss
     def joint_positions(self) -> np.ndarray:
         self._require_connected()
         return self._read_joints()
 
+    @faults_on_loss
     def move_joints(self, q, wait: bool = True, timeout: float | None = None) -> None:
         self._require_active()
         target = np.asarray(q, dtype=np.float64).reshape(-1)
@@ -249,16 +353,19 @@ class Arm(Device):
         self.move_joints(q, wait=wait, timeout=timeout)
         return q
 
+    @faults_on_loss
     def open_gripper(self, wait: bool = True) -> GripperState:
         self._require_active()
         self._command_gripper(close=False)
         return self._settle_gripper(wait)
 
+    @faults_on_loss
     def close_gripper(self, wait: bool = True) -> GripperState:
         self._require_active()
         self._command_gripper(close=True)
         return self._settle_gripper(wait)
 
+    @faults_on_loss
     def gripper_state(self) -> GripperState:
         self._require_connected()
         return self._read_gripper()
@@ -304,6 +411,7 @@ class RGBDCamera(Device):
 
     body: BodyModel | None = None  # the robot's self filter, attached by the robot's builder
 
+    @faults_on_loss
     def read(self, timeout: float | None = None) -> Frame:
         self._require_connected()
         frame = self._capture(timeout)
@@ -335,6 +443,7 @@ class PanTilt(Device):
         low, high = np.deg2rad(self.config.tilt_limits_deg)
         return float(low), float(high)
 
+    @faults_on_loss
     def set_angles(self, pan: float, tilt: float, wait: bool = True,
                    timeout: float | None = None) -> None:
         self._require_active()
@@ -348,6 +457,7 @@ class PanTilt(Device):
                 lambda: bool(np.max(np.abs(np.array(self._read_angles()) - target)) < tolerance),
                 timeout or self.config.timeout, "pan-tilt target")
 
+    @faults_on_loss
     def angles(self) -> tuple[float, float]:
         self._require_connected()
         return self._read_angles()
@@ -397,9 +507,38 @@ class Robot:
         if errors:
             raise errors[0]
 
-    def estop(self) -> None:
+    @property
+    def state(self) -> DeviceState:
+        """The robot's lifecycle state: FAULT if a device is in FAULT, else DISCONNECTED if one is
+        not connected, else ESTOPPED if one is e-stopped, else ACTIVE."""
+        states = {device.state for device in self.devices}
+        order = (DeviceState.FAULT, DeviceState.DISCONNECTED, DeviceState.ESTOPPED)
+        return next((state for state in order if state in states), DeviceState.ACTIVE)
+
+    def reconnect(self) -> Robot:
+        """Reconnect every device in FAULT (see Device.reconnect); raises the first that fails,
+        after trying them all."""
+        errors = []
         for device in self.devices:
-            device.estop()
+            if device.state is DeviceState.FAULT:
+                try:
+                    device.reconnect()
+                except HardwareError as exc:
+                    errors.append(exc)
+        if errors:
+            raise errors[0]
+        return self
+
+    def estop(self) -> None:
+        """E-stop every device, each one even when stopping another raised (raised after)."""
+        errors = []
+        for device in self.devices:
+            try:
+                device.estop()
+            except HardwareError as exc:
+                errors.append(exc)
+        if errors:
+            raise errors[0]
 
     def sleep(self, seconds: float) -> None:
         self.clock.sleep(seconds)

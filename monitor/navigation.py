@@ -12,7 +12,7 @@ import numpy as np
 
 from vigil.config import check
 from vigil.hal import Robot
-from vigil.hal.errors import DeviceTimeoutError, HardwareError
+from vigil.hal.errors import BlockedError, DeviceTimeoutError, HardwareError
 from vigil.hal.geometry import wrap_angle
 
 Box = tuple[np.ndarray, np.ndarray]  # (low, high) corners in the floor plane
@@ -61,7 +61,7 @@ class Navigator:
 
     def _loop(self, step, what: str) -> None:
         """Call `step()` every control period until it returns True; stop the base after. A
-        base that makes no progress for `stall_time` is blocked."""
+        base that makes no progress for `stall_time` is blocked (BlockedError)."""
         c = self.config
         now = self.robot.clock.now()
         deadline, last_move, last_pose = now + c.timeout, now, self._pose()
@@ -69,12 +69,12 @@ class Navigator:
             while not step():
                 now = self.robot.clock.now()
                 if now > deadline:
-                    raise DeviceTimeoutError("base", f"{what} not reached within {c.timeout:.0f} s")
+                    raise BlockedError("base", f"{what} not reached within {c.timeout:.0f} s")
                 pose = self._pose()
                 if np.max(np.abs(pose - last_pose)) > c.stall_progress:
                     last_move, last_pose = now, pose
                 elif now - last_move > c.stall_time:
-                    raise DeviceTimeoutError("base", f"blocked on the way: {what} not reached")
+                    raise BlockedError("base", f"blocked on the way: {what} not reached")
                 self.robot.sleep(c.control_period)
         finally:
             self.robot.base.stop()

@@ -14,7 +14,7 @@ from vigil.config import check
 from vigil.envs.actions import SearchAction, apply_search_action
 from vigil.envs.config import ActionSteps
 from vigil.hal import HardwareError, Pose, Robot
-from vigil.hal.errors import DeviceTimeoutError, UnreachablePoseError
+from vigil.hal.errors import BlockedError, DeviceLostError, DeviceTimeoutError, UnreachablePoseError
 from vigil.hal.geometry import slerp
 from vigil.hal.language import kind_of, type_of
 from vigil.hal.motions import look_at, pitched_grasp_pose, side_grasp_pose, top_down_grasp_pose
@@ -184,6 +184,9 @@ class HalSkills:
                 return  # the end of a durable action with no motion of its own
             else:
                 raise SkillError(f"no skill carries out {name!r} in this version")
+        except DeviceLostError:
+            self._halt_on_loss()
+            raise
         except HardwareError as exc:
             raise SkillError(f"{name}({', '.join(args)}): {exc}") from exc
 
@@ -202,9 +205,18 @@ class HalSkills:
     def stop(self) -> None:
         self.robot.estop()
 
+    def _halt_on_loss(self) -> None:
+        """A device's link is lost: e-stop the whole robot, as far as it can be stopped, before
+        the DeviceLostError goes on up (not as a SkillError: recovery would drive it again)."""
+        with contextlib.suppress(HardwareError):
+            self.robot.estop()
+
     def go_to(self, x: float, y: float) -> None:
         try:
             self.navigator.drive_to(x, y)
+        except DeviceLostError:
+            self._halt_on_loss()
+            raise
         except HardwareError as exc:
             raise SkillError(f"go_to({x:.2f}, {y:.2f}): {exc}") from exc
 
@@ -223,6 +235,9 @@ class HalSkills:
             looked.add(side)
             if kind_of(name) == "container":
                 self._stand_back_to_look_inside(name)
+        except DeviceLostError:
+            self._halt_on_loss()
+            raise
         except HardwareError as exc:
             raise SkillError(f"look_from_another_side({name}): {exc}") from exc
 
@@ -387,10 +402,11 @@ class HalSkills:
 
     def _backing_off_if_blocked(self, motion) -> None:
         """Run an arm motion; when something (a person beside the robot) blocks the arm, back
-        the base off `blocked_back_off` and run it once more."""
+        the base off `blocked_back_off` and run it once more. Any other failure (a lost device
+        above all) is raised as it is: the base does not move."""
         try:
             motion()
-        except HardwareError:
+        except BlockedError:
             self.navigator.back_off(self.config.blocked_back_off)
             motion()
 
@@ -625,11 +641,15 @@ class HalSkills:
         item is forgotten where it was believed to lie."""
         try:
             above = self._reach(item, support, kind)
+        except DeviceLostError:  # a device is gone: nothing to retry
+            raise
         except HardwareError:
             self._approach(support)
             try:
                 with self._noting_blocked_side(item if type_of(support) == "floor" else support):
                     above = self._reach(item, support, kind)
+            except DeviceLostError:  # a device is gone: nothing to retry
+                raise
             except HardwareError as exc:
                 self._failed_grasps[item].add(kind)
                 raise SkillError(f"the hand was blocked reaching {item}: {exc}") from exc
@@ -662,6 +682,8 @@ class HalSkills:
                     self._rise_arm()  # reach from above the workspace, elbow up, not sweeping through it
                 self._move_grasp_to(above)
             self._slide_to(grasp)
+        except DeviceLostError:  # a device is gone: nothing to retry
+            raise
         except HardwareError:
             self._retreat(above)
             raise
@@ -672,6 +694,8 @@ class HalSkills:
         self.robot.arm.open_gripper()
         try:
             self._slide_to(pose)
+        except DeviceLostError:  # a device is gone: nothing to retry
+            raise
         except HardwareError:
             self._lower_arm()
 
@@ -764,6 +788,8 @@ class HalSkills:
                     self._move_grasp_to(self._hover_pose(item, support))
                     release = self._release_pose(item, support)  # the base may have moved
                 self._slide_to(release, self.config.slide_joint_jump)
+        except DeviceLostError:  # a device is gone: nothing to retry
+            raise
         except HardwareError:
             if kind_of(support) != "container" or not self._over_opening(support):
                 raise
@@ -901,6 +927,8 @@ class HalSkills:
         for angle in [*np.arange(c.step_deg, c.open_deg, c.step_deg), c.open_deg]:
             try:
                 self._move_grasp_to(self._lid_grasp(lid, lid.handle_at(np.radians(angle))))
+            except DeviceLostError:  # a device is gone: nothing to retry
+                raise
             except HardwareError:
                 break
             reached = float(angle)

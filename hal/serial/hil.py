@@ -16,7 +16,7 @@ from vigil.config import replace
 
 from ..config import RobotConfig, load_robot_config
 from ..errors import HardwareError
-from ..interfaces import WallClock
+from ..interfaces import DeviceState, WallClock
 from .dialect import common
 from .emulators import loopback_config, make_base_emulator
 from .endpoint import MavEndpoint, read_signing_key
@@ -36,12 +36,13 @@ class FaultCaseResult:
     protocol: str  # mavlink or arcos
     stop_s: float | None  # fault (or stop command) to standstill; None if it never stopped
     crashed: bool  # an exception other than a HardwareError, or a dead link worker
-    recovered: bool  # after the fault cleared, the base moved again on a new command
+    recovered: bool  # after the fault cleared and reconnect(), the base moved again on a new command
     error: str  # what the driver raised for a command during the fault ("" if nothing)
     stop_reason: str
     frames_damaged: int  # frames the fault corrupted, truncated or swallowed
     frames_rejected: int  # frames refused by either side: bad CRC, bad framing, bad signature
     recover_s: float | None
+    held_fault: bool = False  # with the link back, the base stayed in FAULT until reconnect()
 
     def as_dict(self) -> dict:
         return asdict(self)
@@ -90,9 +91,10 @@ def _wait(condition: Callable[[], bool], timeout: float, period: float = 0.005) 
 
 def run_fault_case(transport: str, fault: Fault, directory: Path, udp_port: int,
                    protocol: str = "mavlink") -> FaultCaseResult:
-    """Cruise, apply `fault` (NOMINAL: an ordinary stop()), time the stop, clear it, try again."""
+    """Cruise, apply `fault` (NOMINAL: an ordinary stop()), time the stop, clear it, reconnect
+    once the link is back, try again."""
     config = hil_config(directory, transport, udp_port, protocol=protocol)
-    crashed, error, stop_s, recover_s, recovered = False, "", None, None, False
+    crashed, error, stop_s, recover_s, recovered, held_fault = False, "", None, None, False, False
     stop_reason = "did not stop"
     with base_pair(config) as (emulator, driver):
         try:
@@ -115,6 +117,8 @@ def run_fault_case(transport: str, fault: Fault, directory: Path, udp_port: int,
             emulator.clear_fault()
             cleared = time.monotonic()
             if _wait(lambda: driver.link.healthy, RECOVER_WAIT):
+                held_fault = driver.state is DeviceState.FAULT
+                driver.reconnect()
                 driver.set_velocity(*CRUISE)
                 recovered = _wait(lambda: emulator.body.moving, 0.5)
                 recover_s = time.monotonic() - cleared
@@ -127,7 +131,7 @@ def run_fault_case(transport: str, fault: Fault, directory: Path, udp_port: int,
         device, host = emulator.frame_counters(), driver.link.frame_counters()
     rejected = sum(c.bad_crc + c.bad_frames + c.rejected_signature for c in (device, host))
     return FaultCaseResult(transport, str(fault), protocol, stop_s, crashed, recovered, error,
-                           stop_reason, emulator.frames_damaged(), rejected, recover_s)
+                           stop_reason, emulator.frames_damaged(), rejected, recover_s, held_fault)
 
 
 def probe_signature_rejection(transport: str, directory: Path, udp_port: int, frames: int = 20) -> float:

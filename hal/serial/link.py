@@ -13,7 +13,7 @@ from collections.abc import Callable
 from types import ModuleType
 from typing import Any, Protocol
 
-from ..errors import CommunicationError, DeviceTimeoutError
+from ..errors import CommunicationError, DeviceLostError
 from .config import LinkConfig
 from .endpoint import FrameCounters, MavEndpoint
 from .transport import Transport, open_transport
@@ -90,7 +90,7 @@ class DeviceLink(ABC):
         try:
             self.wait_for(lambda: self._healthy, self.config.connect_timeout,
                           f"first {self.alive_kind} from {self.config.port}")
-        except DeviceTimeoutError:
+        except DeviceLostError:
             self.close()
             raise
 
@@ -113,10 +113,14 @@ class DeviceLink(ABC):
         return self._thread is not None and self._thread.is_alive()
 
     def require_healthy(self) -> None:
-        """Raise CommunicationError naming the device, the port and the fault when the link is down."""
+        """Raise DeviceLostError naming the device, the port and the fault when the link is down."""
         if not self._healthy:
-            raise CommunicationError(self.device, f"link to {self.config.port} is down: {self._fault} "
-                                     f"({self.describe_counters()})")
+            raise self.down_error()
+
+    def down_error(self) -> DeviceLostError:
+        """What a lost link reports: the device, the port, the fault and the frame counters."""
+        return DeviceLostError(self.device, f"link to {self.config.port} is down: {self._fault} "
+                               f"({self.describe_counters()})")
 
     def frame_counters(self) -> FrameCounters:
         """Totals over every connection, the open one included."""
@@ -149,8 +153,8 @@ class DeviceLink(ABC):
         with self._changed:
             while not done():
                 left = deadline - time.monotonic()
-                if left <= 0:
-                    raise DeviceTimeoutError(
+                if left <= 0:  # the device does not answer
+                    raise DeviceLostError(
                         self.device, f"no {what} within {timeout:.2f} s on {self.config.port} "
                         f"({self._fault if not self._healthy else 'link up'}; "
                         f"{self.describe_counters()})")
@@ -159,14 +163,14 @@ class DeviceLink(ABC):
     # sending -------------------------------------------------------------------------------
 
     def send(self, message) -> None:
-        """Send one message; CommunicationError when the port is closed or failing."""
+        """Send one message; DeviceLostError when the port is closed or failing."""
         codec = self._codec
         if codec is None:
-            raise CommunicationError(self.device, f"port {self.config.port} is not open: {self._fault}")
+            raise DeviceLostError(self.device, f"port {self.config.port} is not open: {self._fault}")
         try:
             codec.send(message)
         except OSError as exc:
-            raise CommunicationError(self.device, f"write to {self.config.port} failed: {exc}") from exc
+            raise DeviceLostError(self.device, f"write to {self.config.port} failed: {exc}") from exc
 
     def try_send(self, message) -> bool:
         """Best-effort send for stop commands: never raises, says whether it went out."""
@@ -183,7 +187,7 @@ class DeviceLink(ABC):
             transport = open_transport(self.config.port, self.config.baud)
         except (OSError, ValueError) as exc:
             self._fault = f"cannot open {self.config.port}: {exc}"
-            raise CommunicationError(self.device, self._fault) from exc
+            raise DeviceLostError(self.device, self._fault) from exc
         self._codec = self._make_codec(transport)
         self._latest.clear()
         try:
@@ -191,7 +195,7 @@ class DeviceLink(ABC):
         except OSError as exc:
             self._close_endpoint()
             self._fault = f"handshake on {self.config.port} failed: {exc}"
-            raise CommunicationError(self.device, self._fault) from exc
+            raise DeviceLostError(self.device, self._fault) from exc
 
     def _close_endpoint(self) -> None:
         codec, self._codec = self._codec, None

@@ -16,7 +16,8 @@ from .link import MavlinkLink
 
 class MavlinkArm(Arm):
     """ARM_JOINT_TARGET / ARM_HALT / GRIPPER_COMMAND out, ARM_JOINT_STATE / GRIPPER_STATE in; kinematics from
-    the robot URDF. On a lost link the driver sends a hold and the device holds by itself."""
+    the robot URDF. On a lost link the driver sends a hold, the device holds by itself and the
+    driver goes to FAULT until reconnect()."""
 
     def __init__(self, name: str, clock: Clock, config: ArmConfig, gripper: GripperConfig,
                  link: ArmLinkConfig, key: bytes | None = None, link_id: int = 0,
@@ -24,7 +25,7 @@ class MavlinkArm(Arm):
         super().__init__(name, clock, config, gripper, poll_period)
         self.link_config = link
         self.link = MavlinkLink(name, link, arm_dialect(), "ARM_JOINT_STATE", key, link_id,
-                                on_lost=lambda _reason: self._halt())
+                                on_lost=self._on_lost)
         self.chain = KinematicChain.from_urdf(robot_urdf(), "base_link", "grasp_link")
         self._close_commanded = False
 
@@ -41,6 +42,10 @@ class MavlinkArm(Arm):
 
     def _disconnect(self) -> None:
         self.link.close()
+
+    def _on_lost(self, reason: str) -> None:
+        self._halt()
+        self._link_lost(self.link.down_error())
 
     def _read_joints(self) -> np.ndarray:
         return np.asarray(self.link.latest("ARM_JOINT_STATE").position, dtype=np.float64)

@@ -15,15 +15,15 @@ from .link import MavlinkLink
 
 class MavlinkPanTilt(PanTilt):
     """GIMBAL_MANAGER_SET_PITCHYAW targets (yaw = -pan, pitch = tilt, vehicle frame) and
-    GIMBAL_DEVICE_ATTITUDE_STATUS feedback. On a lost link the driver sends a hold and the
-    device holds by itself."""
+    GIMBAL_DEVICE_ATTITUDE_STATUS feedback. On a lost link the driver sends a hold, the device
+    holds by itself and the driver goes to FAULT until reconnect()."""
 
     def __init__(self, name: str, clock: Clock, config: PanTiltConfig, link: PanTiltLinkConfig,
                  key: bytes | None = None, link_id: int = 0, poll_period: float = 0.01) -> None:
         super().__init__(name, clock, config, poll_period)
         self.link_config = link
         self.link = MavlinkLink(name, link, common(), "GIMBAL_DEVICE_ATTITUDE_STATUS", key, link_id,
-                                on_lost=lambda _reason: self._halt())
+                                on_lost=self._on_lost)
 
     def _connect(self) -> None:
         mav = common()
@@ -34,6 +34,10 @@ class MavlinkPanTilt(PanTilt):
 
     def _disconnect(self) -> None:
         self.link.close()
+
+    def _on_lost(self, reason: str) -> None:
+        self._halt()
+        self._link_lost(self.link.down_error())
 
     def _command_angles(self, pan: float, tilt: float) -> None:
         self.link.require_healthy()

@@ -19,13 +19,13 @@ class Ptu46PanTilt(PanTilt):
     """PP/TP position targets in resolution steps (read with PR/TR on connect), PS/TS speeds, H to
     halt; angles from position queries. Positive pan turns left and positive tilt looks up, as the
     unit is mounted on this robot. The unit has no link watchdog: on a lost link the driver sends
-    H, which stops it if it still hears."""
+    H, which stops it if it still hears, and goes to FAULT until reconnect()."""
 
     def __init__(self, name: str, clock: Clock, config: PanTiltConfig, link: PanTiltLinkConfig,
                  poll_period: float = 0.01) -> None:
         super().__init__(name, clock, config, poll_period)
         self.link_config = link
-        self.link = Ptu46Link(name, link, on_lost=lambda _reason: self._halt())
+        self.link = Ptu46Link(name, link, on_lost=self._on_lost)
         self._step = (0.0, 0.0)  # rad per position step, pan and tilt
 
     def _connect(self) -> None:
@@ -48,6 +48,10 @@ class Ptu46PanTilt(PanTilt):
 
     def _disconnect(self) -> None:
         self.link.close()
+
+    def _on_lost(self, reason: str) -> None:
+        self._halt()
+        self._link_lost(self.link.down_error())
 
     def _command_angles(self, pan: float, tilt: float) -> None:
         self.link.command(f"PP{round(pan / self._step[0])}", f"TP{round(tilt / self._step[1])}")

@@ -9,7 +9,7 @@ from abc import abstractmethod
 from collections.abc import Callable
 
 from ..config import BaseConfig
-from ..errors import DeviceTimeoutError
+from ..errors import DeviceLostError
 from ..interfaces import Clock, DifferentialBase
 from .config import BaseLinkConfig
 from .link import DeviceLink
@@ -20,7 +20,8 @@ class StreamingBase(DifferentialBase):
 
     The device stops by itself `command_timeout` after the last setpoint it accepted, so a
     crashed host, a cut cable or rejected frames all stop the base. When the link is lost the
-    driver zeroes its setpoint; motion resumes only on a new command once the link is back.
+    driver zeroes its setpoint and the base goes to FAULT; motion resumes only on a new command
+    after reconnect(), once the link is back.
     """
 
     telemetry_kind: str  # the message that carries odometry
@@ -67,7 +68,7 @@ class StreamingBase(DifferentialBase):
             message = self.link.received_after(self.telemetry_kind, sent)
             return message is not None and self._at_rest(message)
 
-        with contextlib.suppress(DeviceTimeoutError):
+        with contextlib.suppress(DeviceLostError):
             self.link.wait_for(at_rest, 3.0 / self.link_config.telemetry_hz,
                                f"{self.telemetry_kind} at rest")
 
@@ -88,3 +89,4 @@ class StreamingBase(DifferentialBase):
         with self._setpoint_lock:
             self._setpoint = (0.0, 0.0)
         self._try_send_setpoint(0.0, 0.0)
+        self._link_lost(self.link.down_error())

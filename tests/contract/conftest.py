@@ -19,4 +19,7 @@ def harness(request):
 
 @pytest.fixture
 def robot(harness):
+    """The harness's robot, every device ACTIVE: one a test left in FAULT (a link lost on a
+    loaded machine) is reconnected, so one lost link does not fail the tests after it too."""
+    harness.robot.reconnect()
     return harness.robot

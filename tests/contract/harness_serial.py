@@ -25,12 +25,18 @@ class SerialHarness:
     # relative; the links and the real-time plant run on wall-clock time, and on a loaded
     # two-core machine a stop has landed 0.2 s late (a 90 degree turn read 100 degrees)
     motion_tolerance = 0.15
+    # s; a lost link puts a device in FAULT until reconnect(), and on a loaded two-core machine
+    # the real-time plant has held every link's heartbeats back for over a second (the link
+    # timings themselves are checked against the kinematic emulators, at the config's 0.35 s)
+    link_timeout = 3.0
 
     def __init__(self) -> None:
         self._folder = tempfile.TemporaryDirectory(prefix="vigil-contract-")
         folder = Path(self._folder.name)
         config = replace(load_robot_config("backend/serial"),
-                         {"sim.seed": CONTRACT_SEED, "sim.layout.require": ["cup"]})
+                         {"sim.seed": CONTRACT_SEED, "sim.layout.require": ["cup"],
+                          **{f"serial.{link}.link_timeout": self.link_timeout
+                             for link in ("base", "arm", "pan_tilt")}})
         config = loopback_config(config, "pty", folder, camera_frames=0)
         config = replace(config, {"serial.camera.sequence": str(folder / "camera")})
         self.emulators = make_emulators(config, folder / "camera").start()

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from vigil.hal import DeviceState, EmergencyStopError, LimitError, Pose
+from vigil.hal import BlockedError, DeviceState, EmergencyStopError, LimitError, Pose
 
 
 def _settled(robot):
@@ -69,6 +69,18 @@ def test_arm_rejects_joint_targets_outside_its_limits(robot):
         robot.arm.move_joints([0.0, 3.0, 0.0, 0.0, 0.0, 0.0])
     with pytest.raises(ValueError, match="needs 6 joint values"):
         robot.arm.move_joints([0.0, 0.0])
+
+
+def test_an_arm_motion_cut_short_raises_blocked_and_leaves_the_arm_active(robot):
+    """What every backend reports for a motion held back: the device answers, the target is not
+    reached in time; the device stays ACTIVE (only a lost device goes to FAULT)."""
+    start = robot.arm.joint_positions()
+    raised = np.array([0.0, -0.2, 1.6, 0.0, 1.2, 0.0])
+    with pytest.raises(BlockedError, match=r"\[arm\] joint target not reached within 0.05 s"):
+        robot.arm.move_joints(raised if np.max(np.abs(raised - start)) > 0.5 else -raised, timeout=0.05)
+    assert robot.arm.state is DeviceState.ACTIVE and robot.state is DeviceState.ACTIVE
+    robot.arm.move_joints(start)
+    assert robot.arm.joint_positions() == pytest.approx(start, abs=0.005)
 
 
 def test_known_world_point_projects_to_the_expected_pixel(harness, robot):

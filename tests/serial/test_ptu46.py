@@ -98,9 +98,10 @@ def test_a_silent_unit_is_reported_and_halted(ptu):
     emulator.inject(Fault.SILENT)
     time.sleep(driver.link.config.link_timeout + 0.2)
     assert not emulator.axes["P"].moving  # the H the driver sent when the replies stopped
-    with pytest.raises(CommunicationError, match=r"\[pan_tilt\] link to .* is down: no PP"):
+    with pytest.raises(CommunicationError, match=r"\[pan_tilt\] in FAULT: link to .* is down: no PP"):
         driver.set_angles(0.0, 0.0)
     emulator.clear_fault()
     driver.link.wait_for(lambda: driver.link.healthy, 3.0, "recovery")
+    driver.reconnect()  # the unit is set up again: echo off, terse feedback, speeds
     driver.set_angles(0.0, 0.0)
     assert driver.angles() == pytest.approx((0.0, 0.0), abs=np.deg2rad(0.06))

@@ -9,8 +9,8 @@ import pytest
 
 from vigil.hal import (
     CommunicationError,
+    DeviceLostError,
     DeviceState,
-    DeviceTimeoutError,
     EmergencyStopError,
     LimitError,
     make_robot,
@@ -123,7 +123,7 @@ def test_host_crash_stops_the_base_within_the_watchdog_time(signed_config):
 def test_a_missing_device_fails_connect_naming_device_and_port(unsigned_config):
     robot = make_robot(unsigned_config)
     started = time.monotonic()
-    with pytest.raises(DeviceTimeoutError, match=r"\[base\] no first HEARTBEAT .* on udpout:127\.0\.0\.1"):
+    with pytest.raises(DeviceLostError, match=r"\[base\] no first HEARTBEAT .* on udpout:127\.0\.0\.1"):
         robot.connect()
     assert time.monotonic() - started < unsigned_config.serial.base.connect_timeout + 0.5
 
@@ -137,7 +137,8 @@ def test_a_missing_serial_port_fails_connect_with_a_communication_error(tmp_path
 
 
 @pytest.mark.parametrize("fault", [Fault.SILENT, Fault.DISCONNECT], ids=str)
-def test_arm_and_pan_tilt_hold_still_when_their_link_fails_and_resume_after(robot, emulators, fault):
+def test_arm_and_pan_tilt_hold_still_when_their_link_fails_and_move_only_after_reconnect(robot, emulators,
+                                                                                           fault):
     far = np.array([-3.0, 0.5, -2.0, 3.0, -2.0, 3.0])  # over a second away at the test speed
     robot.arm.move_joints(far, wait=False)
     robot.pan_tilt.set_angles(-2.5, 0.5, wait=False)
@@ -148,13 +149,18 @@ def test_arm_and_pan_tilt_hold_still_when_their_link_fails_and_resume_after(robo
     held_joints, held_axes = emulators.arm.joints.position.copy(), emulators.pan_tilt.axes.position.copy()
     assert not emulators.arm.joints.moving and not emulators.pan_tilt.axes.moving
     assert np.max(np.abs(held_joints - far)) > 0.1  # stopped short of the target
-    with pytest.raises(CommunicationError, match=r"\[arm\] link to .* is down"):
+    assert robot.arm.state is DeviceState.FAULT and robot.pan_tilt.state is DeviceState.FAULT
+    with pytest.raises(CommunicationError, match=r"\[arm\] in FAULT: link to .* is down"):
         robot.arm.move_joints(far)
-    with pytest.raises(CommunicationError, match=r"\[pan_tilt\] link to .* is down"):
+    with pytest.raises(CommunicationError, match=r"\[pan_tilt\] in FAULT: link to .* is down"):
         robot.pan_tilt.set_angles(0.0, 0.0)
     for device in (emulators.arm, emulators.pan_tilt):
         device.clear_fault()
     robot.arm.link.wait_for(lambda: robot.arm.link.healthy and robot.pan_tilt.link.healthy, 3.0, "recovery")
+    with pytest.raises(DeviceLostError, match=r"\[pan_tilt\] in FAULT: .*call reconnect\(\)"):
+        robot.pan_tilt.set_angles(0.0, 0.0)  # the link is back, the device still in FAULT
+    robot.reconnect()
+    assert robot.state is DeviceState.ACTIVE
     robot.pan_tilt.set_angles(0.0, 0.0)
     assert robot.pan_tilt.angles() == pytest.approx((0.0, 0.0), abs=np.deg2rad(0.2))
     assert np.abs(held_axes).max() > 0.1

@@ -11,15 +11,29 @@ from vigil.hal import load_robot_config, make_robot
 from vigil.hal.motions import pick_from_above
 from vigil.hal.serial.emulators import loopback_config, make_emulators
 
+# s; a lost link puts a device in FAULT until reconnect(), and on a loaded two-core machine the
+# real-time plant has held every link's heartbeats back for over a second (the link timings
+# themselves are checked against the kinematic emulators, at the config's 0.35 s)
+LINK_TIMEOUT = 3.0
+
 
 @pytest.fixture(scope="module")
-def hil(tmp_path_factory):
+def plant_and_robot(tmp_path_factory):
     folder = tmp_path_factory.mktemp("sapien-hil")
-    config = replace(load_robot_config("backend/serial"), {"sim.seed": 11, "sim.layout.require": ["cup"]})
+    config = replace(load_robot_config("backend/serial"), {
+        "sim.seed": 11, "sim.layout.require": ["cup"],
+        **{f"serial.{link}.link_timeout": LINK_TIMEOUT for link in ("base", "arm", "pan_tilt")}})
     config = loopback_config(config, "pty", folder, camera_frames=0)
     config = replace(config, {"serial.camera.sequence": str(folder / "camera")})
     with make_emulators(config, folder / "camera") as emulators, make_robot(config) as robot:
         yield robot, emulators.plant
+
+
+@pytest.fixture
+def hil(plant_and_robot):
+    """The robot with every device ACTIVE (one an earlier test left in FAULT reconnected)."""
+    plant_and_robot[0].reconnect()
+    return plant_and_robot
 
 
 def test_the_base_drives_half_a_metre_in_the_simulated_world(hil):
