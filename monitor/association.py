@@ -22,8 +22,8 @@ class AssociationConfig:
     mode: Literal["name", "nearest"] = "name"
     match_distance: float = 1.0  # m between extents within which a view is a remembered instance
     new_confidence: float = 0.5  # batch confidence a view needs to start a new instance
-    # ... to start an instance the task names (the item to collect, its support): the task says
-    # it is there, so a weak view of its class (a small tool's) more likely shows it than a stray box
+    # ... to start the instance the task handles (its item): the task says it is there, so a weak
+    # view of its class (a small tool's) more likely shows it than a stray box
     expected_confidence: float = 0.5
 
     def __post_init__(self) -> None:
@@ -41,7 +41,7 @@ def associate(seen: list[PerceivedObject], memory: dict[str, ObjectGeometry],
     first, each takes the nearest instance of its class within `match_distance`, remembered or
     seen earlier in this batch; one already taken in this batch makes it a second view of that
     object, dropped. Beyond that distance a view confident enough starts a new instance
-    (`expected_confidence` where that instance is one of `expected`, the task's objects); a
+    (`expected_confidence` where that instance is one of `expected`, the task's item); a
     weaker one (a stray box) is dropped."""
     if config.mode == "name":
         return {o.name: o.name for o in seen}

@@ -36,13 +36,6 @@ class Task:
     source: str | None
     subgoals: tuple[frozenset[Atom], ...]
 
-    @property
-    def objects(self) -> frozenset[str]:
-        """The instances the task names: its item, its source and those its sub-goals relate."""
-        named = {self.item, *([self.source] if self.source else [])}
-        named |= {arg for goal in self.subgoals for atom in goal for arg in atom[1:]}
-        return frozenset(named - {ROBOT})
-
 
 def _label(words: str) -> str:
     return words.strip().replace(" ", "_")

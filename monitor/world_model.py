@@ -98,7 +98,7 @@ def _distance(point: np.ndarray, g: ObjectGeometry) -> float:
 class PerceivedWorld:
     def __init__(self, robot: Robot, perception: Perception, config: WorldModelConfig | None = None,
                  expected: frozenset[str] = frozenset()) -> None:
-        """`expected`: the instances the task names, which a weaker view may start (association)."""
+        """`expected`: the instances the task handles, which a weaker view may start (association)."""
         self.robot, self.perception = robot, perception
         self.config = config or WorldModelConfig()
         self.expected = expected
@@ -139,8 +139,11 @@ class PerceivedWorld:
         names = associate(scene.objects, self.memory, self.config.association, self.expected)
         scene = replace(scene, objects=[replace(o, name=names[o.name]) for o in scene.objects
                                         if o.name in names])
+        known = set(self.memory)
         forgotten = self._update(scene, sighted[-1], gripper)
-        self.last_view = View(sighted[-1], scene, forgotten)
+        renamed = self._take_forgotten_names({n for n in names.values() if n not in known}, forgotten)
+        scene = replace(scene, objects=[replace(o, name=renamed.get(o.name, o.name)) for o in scene.objects])
+        self.last_view = View(sighted[-1], scene, [n for n in forgotten if n not in renamed.values()])
         return self.atoms(sighted[-1], gripper)
 
     def _blind_view(self, frame: Frame, gripper: np.ndarray) -> frozenset[Atom]:
@@ -247,6 +250,22 @@ class PerceivedWorld:
             for name in forgotten:
                 del self.memory[name]
         return forgotten
+
+    def _take_forgotten_names(self, started: set[str], forgotten: list[str]) -> dict[str, str]:
+        """A view that started a new instance takes the name of one of its class forgotten in the
+        same batch (not where it was remembered, so it is the one seen elsewhere: the person
+        walked, or the first view of it was wrong); returns new name -> the name it took. By
+        name, perception's names are the memory's and nothing is renamed."""
+        renamed: dict[str, str] = {}
+        if self.config.association.mode == "name":
+            return renamed
+        for name in sorted(started):
+            lost = next((n for n in forgotten if type_of(n) == type_of(name) and n not in renamed.values()),
+                        None)
+            if lost is not None and name in self.memory:
+                self.memory[lost] = self.memory.pop(name)
+                renamed[name] = lost
+        return renamed
 
     def _see_lid(self, frame: Frame) -> None:
         """An open lid shows as a tall toolbox. A short one means a shut lid only when it reaches

@@ -94,8 +94,6 @@ def test_tasks_become_ordered_subgoals():
     )
     put = parse_task("put away the hammer in the toolbox")
     assert [next(iter(g))[0] for g in put.subgoals] == ["lid_open", "holding", "inside"]
-    assert task.objects == {"spray_bottle_0", "table_0", "person_0"}
-    assert put.objects == {"hammer_0", "toolbox_0"}
 
 
 def test_unknown_tasks_and_objects_list_the_valid_ones():

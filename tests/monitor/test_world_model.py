@@ -12,8 +12,9 @@ from vigil.hal import Pose, load_robot_config, make_robot
 from vigil.hal.motions import look_at
 from vigil.hal.sim.staging import approach_pose
 from vigil.hal.types import GripperState
+from vigil.monitor.association import AssociationConfig
 from vigil.monitor.tasks import ROBOT
-from vigil.monitor.world_model import PerceivedWorld
+from vigil.monitor.world_model import PerceivedWorld, WorldModelConfig
 from vigil.perception.localisation import ObjectGeometry
 from vigil.perception.pipeline import Perception, load_perception_config
 from vigil.perception.sim_detector import SimDetector
@@ -283,3 +284,15 @@ def test_an_item_that_slipped_from_the_hand_is_forgotten_where_it_was_held_not_w
     world.memory = {ITEM: lying}
     monkeypatch.setattr(robot.arm, "gripper_state", lambda: GripperState(0.16, False, False))
     assert ("on", ITEM, "floor_0") in world.atoms(frame, held_at) and ITEM in world.memory
+
+
+def test_a_new_view_takes_the_name_of_its_class_forgotten_in_the_same_batch():
+    here = ObjectGeometry(np.array([1.0, 1.0, 0.9]), np.array([0.8, 0.8, 0.0]), np.array([1.2, 1.2, 1.8]))
+    nearest = WorldModelConfig(association=AssociationConfig(mode="nearest"))
+    world = PerceivedWorld(None, None, nearest)  # the person walked: seen as a new one, the old one forgotten
+    world.memory = {"person_1": here, "cup_0": here}
+    assert world._take_forgotten_names({"person_1"}, ["person_0", "cup_1"]) == {"person_1": "person_0"}
+    assert set(world.memory) == {"person_0", "cup_0"} and world.memory["person_0"] is here
+    by_name = PerceivedWorld(None, None, WorldModelConfig())
+    by_name.memory = {"person_1": here}
+    assert by_name._take_forgotten_names({"person_1"}, ["person_0"]) == {}
