@@ -498,14 +498,7 @@ class Robot:
         return self
 
     def close(self) -> None:
-        errors = []
-        for device in self.devices:
-            try:
-                device.close()
-            except HardwareError as exc:
-                errors.append(exc)
-        if errors:
-            raise errors[0]
+        _on_each(self.devices, "close")
 
     @property
     def state(self) -> DeviceState:
@@ -518,27 +511,12 @@ class Robot:
     def reconnect(self) -> Robot:
         """Reconnect every device in FAULT (see Device.reconnect); raises the first that fails,
         after trying them all."""
-        errors = []
-        for device in self.devices:
-            if device.state is DeviceState.FAULT:
-                try:
-                    device.reconnect()
-                except HardwareError as exc:
-                    errors.append(exc)
-        if errors:
-            raise errors[0]
+        _on_each([d for d in self.devices if d.state is DeviceState.FAULT], "reconnect")
         return self
 
     def estop(self) -> None:
         """E-stop every device, each one even when stopping another raised (raised after)."""
-        errors = []
-        for device in self.devices:
-            try:
-                device.estop()
-            except HardwareError as exc:
-                errors.append(exc)
-        if errors:
-            raise errors[0]
+        _on_each(self.devices, "estop")
 
     def sleep(self, seconds: float) -> None:
         self.clock.sleep(seconds)
@@ -548,3 +526,15 @@ class Robot:
 
     def __exit__(self, *exc_info) -> None:
         self.close()
+
+
+def _on_each(devices: list[Device], method: str) -> None:
+    """Call `method` on every device, even after one raised; then raise the first HardwareError."""
+    errors = []
+    for device in devices:
+        try:
+            getattr(device, method)()
+        except HardwareError as exc:
+            errors.append(exc)
+    if errors:
+        raise errors[0]
