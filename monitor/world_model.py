@@ -21,7 +21,7 @@ from vigil.hal.errors import DeviceTimeoutError
 from vigil.hal.language import kind_of, type_of
 from vigil.hal.motions import look_at
 from vigil.hal.types import Frame
-from vigil.perception.floor_plan import Correction, FloorPlanConfig, fit_correction, wall_points
+from vigil.perception.floor_plan import FloorPlanConfig, fit_correction, wall_points
 from vigil.perception.localisation import ObjectGeometry, has_depth, in_sight
 from vigil.perception.pipeline import PerceivedObject, PerceivedScene, Perception
 from vigil.perception.relations import FLOOR, RelationScene, SceneObject, Viewpoint, gap
@@ -107,7 +107,6 @@ class PerceivedWorld:
         self._held: tuple[str, np.ndarray] | None = None  # name, grasp point when last seen held
         self._lid_open = False  # what was last seen of the toolbox's lid
         self._blind_views = 0  # batches in a row without any depth
-        self.corrections: list[Correction] = []  # re-localisations against the floor plan, in order
 
     # -- what the skills ask -----------------------------------------------------------------
     def geometry(self, name: str) -> ObjectGeometry | None:
@@ -202,7 +201,6 @@ class PerceivedWorld:
         if fix is None:
             return frames
         self.robot.base.relocalise(o.x + fix.shift[0], o.y + fix.shift[1], o.yaw + fix.turn)
-        self.corrections.append(fix)
         return [replace(f, pose=fix.apply(f.pose)) for f in frames]
 
     def _gripper_point(self) -> np.ndarray:
