@@ -1,6 +1,6 @@
 """The vocabulary of the paper's language L: its object classes by kind and its instance names
-('cup_0'). Every layer takes its classes from here; `monitor/pddl/domain.pddl` declares the
-same classes as types (checked by a test)."""
+('cup_0'). Every layer takes its classes and the lab's one-of-a-kind instances from here;
+`monitor/pddl/domain.pddl` declares the same classes as types (checked by a test)."""
 
 from __future__ import annotations
 
@@ -9,6 +9,7 @@ FURNITURE_CLASSES = ("table", "shelf", "toolbox", "person", "chair", "tv_monitor
 LANGUAGE_OBJECTS = (*MOVABLE_CLASSES, *FURNITURE_CLASSES, "floor")
 SURFACE_CLASSES = ("table", "shelf", "chair")  # furniture things are put on
 CONTAINER_CLASSES = ("toolbox",)
+TOOL_CLASSES = ("hammer", "screwdriver", "spanner", "brush")  # the movables the toolbox holds
 # The classes a detector reports (all but the floor). The order is part of trained models: it
 # fixes the mental maps' grey levels, the search policy's target encoding and the learned
 # detector's class indices.
@@ -19,6 +20,10 @@ DETECTABLE_CLASSES = ("brush", "chair", "cup", "hammer", "person", "spray_bottle
 def instance(label: str, index: int = 0) -> str:
     """The name of an instance of `label`: instance('cup') -> 'cup_0'."""
     return f"{label}_{index}"
+
+
+# the lab has one of each: the agents, the toolbox and the floor
+ROBOT, PERSON, TOOLBOX, FLOOR = (instance(label) for label in ("robot", "person", "toolbox", "floor"))
 
 
 def type_of(name: str) -> str:

@@ -6,9 +6,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from vigil.hal import Robot
+from vigil.hal.language import ROBOT
 
 from .planner import Atom
-from .tasks import ROBOT, Task
+from .tasks import Task
 
 LID_OPEN_RAD = 1.05  # a lid opened at least this far (60 degrees) counts as open
 

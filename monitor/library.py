@@ -11,12 +11,12 @@ import itertools
 from collections.abc import Iterator
 from dataclasses import dataclass
 
-from vigil.hal.language import MOVABLE_CLASSES, instance, type_of
+from vigil.hal.language import MOVABLE_CLASSES, PERSON, ROBOT, TOOLBOX, instance, type_of
 
 from .planner import Atom
-from .tasks import PERSON, ROBOT, TOOLBOX
+from .tasks import SOURCES
 
-SURFACES = ("table_0", "shelf_0")
+SURFACES = tuple(instance(label) for label in SOURCES)
 ITEMS = tuple(instance(label) for label in MOVABLE_CLASSES)
 
 

@@ -11,14 +11,13 @@ from typing import Protocol
 
 from vigil.config import check
 from vigil.hal.errors import HardwareError
-from vigil.hal.language import kind_of
-from vigil.perception.relations import FLOOR
+from vigil.hal.language import FLOOR, PERSON, ROBOT, kind_of
 
 from .belief import belief, source_of
 from .events import EventLog
 from .planner import Atom, Planner, PlanningError, Step
 from .selection import PlanSelector
-from .tasks import PERSON, ROBOT, Task
+from .tasks import Task
 
 # actions that put an item on or in their last argument (each a start and an end)
 PUTTING_ACTIONS = frozenset({"place", "put_inside", "dispose"})

@@ -6,12 +6,11 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
+from vigil.hal.language import MOVABLE_CLASSES, PERSON, ROBOT, TOOL_CLASSES, TOOLBOX, instance
+
 from .planner import Atom
 
-ROBOT, PERSON, TOOLBOX = "robot_0", "person_0", "toolbox_0"
-COLLECTABLE = ("spray_bottle", "screwdriver", "hammer", "cup", "brush", "spanner")
-PUTAWAY = ("screwdriver", "hammer", "spanner", "brush")
-SOURCES = ("table", "shelf")
+SOURCES = ("table", "shelf")  # where a collect task takes its item from
 PATTERNS = {
     "collect": re.compile(
         r"^collect (?:the )?(?P<object>[a-z_ ]+?) from (?:the )?(?P<source>[a-z_]+) "
@@ -52,15 +51,15 @@ def parse_task(text: str) -> Task:
 
 
 def _build(kind: str, label: str, source: str | None) -> Task:
-    valid = COLLECTABLE if kind == "collect" else PUTAWAY
+    valid = MOVABLE_CLASSES if kind == "collect" else TOOL_CLASSES
     if label not in valid:
         raise TaskError(f"cannot {kind.replace('_', ' ')} {label!r}; valid objects: {', '.join(valid)}")
-    item = f"{label}_0"
+    item = instance(label)
     if kind == "collect":
         if source not in SOURCES:
             raise TaskError(f"unknown place {source!r}; valid: {', '.join(SOURCES)}")
         goals = (frozenset({("holding", ROBOT, item)}), frozenset({("holding", PERSON, item)}))
-        return Task(kind, item, f"{source}_0", goals)
+        return Task(kind, item, instance(source), goals)
     goals = (
         frozenset({("lid_open", TOOLBOX)}),
         frozenset({("holding", ROBOT, item)}),

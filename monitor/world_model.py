@@ -18,18 +18,17 @@ import numpy as np
 from vigil.config import check
 from vigil.hal import Robot
 from vigil.hal.errors import DeviceTimeoutError
-from vigil.hal.language import kind_of, type_of
+from vigil.hal.language import FLOOR, PERSON, ROBOT, TOOLBOX, kind_of, type_of
 from vigil.hal.motions import look_at
 from vigil.hal.types import Frame
 from vigil.perception.floor_plan import FloorPlanConfig, fit_correction, wall_points
 from vigil.perception.localisation import ObjectGeometry, has_depth, in_sight
 from vigil.perception.pipeline import PerceivedObject, PerceivedScene, Perception
-from vigil.perception.relations import FLOOR, RelationScene, SceneObject, Viewpoint, gap
+from vigil.perception.relations import RelationScene, SceneObject, Viewpoint, gap
 from vigil.perception.state import perceived_state
 
 from .association import AssociationConfig, associate
 from .planner import Atom
-from .tasks import PERSON, ROBOT, TOOLBOX
 
 # predicates of L (perception's names) -> PDDL predicates; the robot is the agent of unary ones
 BINARY_NAMES = {"On": "on", "Inside": "inside", "InFront": "in_front", "Behind": "behind",

@@ -18,14 +18,13 @@ import numpy as np
 
 from vigil.config import check
 from vigil.hal.geometry import Pose
-from vigil.hal.language import CONTAINER_CLASSES, LANGUAGE_OBJECTS, MOVABLE_CLASSES, SURFACE_CLASSES
+from vigil.hal.language import CONTAINER_CLASSES, FLOOR, LANGUAGE_OBJECTS, MOVABLE_CLASSES, SURFACE_CLASSES
 
 from .localisation import ObjectGeometry
 
 PREDICATES: tuple[str, ...] = ("CloseTo", "Found", "Free", "Holding", "Inside", "On", "InFront", "Left",
                                "Right", "Under", "Behind", "Clear", "Empty")
 BINARY: tuple[str, ...] = ("CloseTo", "Inside", "On", "InFront", "Behind", "Left", "Right", "Under")
-FLOOR = "floor_0"  # the floor instance, named like every other object (table_0, cup_0)
 
 
 @dataclass(frozen=True)

@@ -11,7 +11,8 @@ import numpy as np
 from vigil.config import check
 from vigil.hal.geometry import Pose
 from vigil.hal.kinematics import ARM_JOINTS
-from vigil.hal.sim.layout import TOOL_CLASSES, Layout
+from vigil.hal.language import PERSON, TOOL_CLASSES, TOOLBOX
+from vigil.hal.sim.layout import Layout
 from vigil.hal.sim.objects import TOOLBOX_LID_OPEN
 from vigil.hal.sim.robot_model import HEAD_JOINTS
 from vigil.hal.sim.staging import look_at
@@ -20,9 +21,7 @@ from vigil.hal.sim.world import SimWorld
 ROBOT_RADIUS = 0.35  # m kept clear of every furniture footprint
 SHOW_ARM = (0.0, 0.5, 0.6, 0.0, 0.6, 0.0)  # arm joints that hold the gripper in the camera's view
 SHOW_TILT = -0.4  # rad; head tilt that sees the gripper in that pose
-TOOLBOX = "toolbox_0"  # the lab has one toolbox
-PERSON = "person_0"
-TARGETS = ("table_0", "shelf_0", TOOLBOX, "chair_0", "person_0", "tv_monitor_0", "door_0")
+TARGETS = ("table_0", "shelf_0", TOOLBOX, "chair_0", PERSON, "tv_monitor_0", "door_0")
 
 
 @dataclass(frozen=True)

@@ -6,7 +6,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .relations import FLOOR, PREDICATES, Relations, RelationScene
+from vigil.hal.language import FLOOR
+
+from .relations import PREDICATES, Relations, RelationScene
 
 Atom = tuple[str, tuple[str, ...]]  # (predicate, arguments)
 

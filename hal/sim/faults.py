@@ -9,6 +9,7 @@ from collections.abc import Callable
 import numpy as np
 
 from ..geometry import Pose
+from ..language import PERSON
 from .objects import SPECS
 from .world import SimWorld
 
@@ -66,7 +67,7 @@ def push_aside(world: SimWorld, name: str, distance: float, rng: np.random.Gener
 def move_person(world: SimWorld, distance: float, rng: np.random.Generator) -> Pose:
     """Walk the person `distance` (m) sideways along the wall it stands by, to a spot clear of
     the other furniture and the robot; returns the new pose."""
-    person = world.objects["person_0"]
+    person = world.objects[PERSON]
     start = person.pose
     radius = SPECS["person"].footprint_radius()
     half_room = world.config.sim.layout.room_size / 2 - radius
@@ -76,7 +77,7 @@ def move_person(world: SimWorld, distance: float, rng: np.random.Generator) -> P
         clear = all(
             np.hypot(x - p.position[0], y - p.position[1])
             > radius + SPECS[n.rsplit("_", 1)[0]].footprint_radius()
-            for n, p in world.layout.furniture.items() if n != "person_0"
+            for n, p in world.layout.furniture.items() if n != PERSON
         ) and np.hypot(x - world.base_pose().position[0], y - world.base_pose().position[1]) > radius + 0.5
         if abs(x) < half_room and abs(y) < half_room and clear:
             person.set_pose(pose)

@@ -7,11 +7,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..geometry import Pose
+from ..language import FLOOR, PERSON
 from .objects import Region, SimObject
 from .world import SimWorld
 
 RESTING_TOLERANCE = 0.03  # m between an object's bottom and a surface for it to rest there
-FLOOR = "floor_0"
 
 
 @dataclass(frozen=True)
@@ -69,7 +69,7 @@ def ground_truth(world: SimWorld) -> GroundTruth:
             relations.add(("holding", "robot", obj.name))
             continue
         if world.person_holds is obj:
-            relations.add(("holding", "person_0", obj.name))
+            relations.add(("holding", PERSON, obj.name))
             continue
         found = _relation(obj, furniture)
         if found is not None:

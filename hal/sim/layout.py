@@ -10,13 +10,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..geometry import Pose
-from ..language import MOVABLE_CLASSES
+from ..language import FURNITURE_CLASSES, MOVABLE_CLASSES, TOOL_CLASSES, TOOLBOX
 from .config import LayoutConfig
 from .objects import SPECS, ObjectSpec, Region
 
 WALL_OFFSETS = (-1.6, 0.0, 1.6)  # slot centres along each wall, m from the wall's middle
-FURNITURE_ORDER = ("table", "shelf", "toolbox", "person", "chair", "tv_monitor")
-TOOL_CLASSES = ("hammer", "screwdriver", "spanner", "brush")
+FURNITURE_ORDER = tuple(c for c in FURNITURE_CLASSES if c != "door")  # in wall slots; the door is in a wall
 ROBOT_RADIUS = 0.35
 PLACEMENT_TRIES = 60
 
@@ -90,7 +89,7 @@ def _place_furniture(rng: np.random.Generator, config: LayoutConfig) -> dict[str
 def _supports_for(label: str) -> tuple[tuple[str, int], ...]:
     supports = [("table_0", 0), ("shelf_0", 0), ("shelf_0", 1)]
     if label in TOOL_CLASSES:
-        supports.append(("toolbox_0", -1))
+        supports.append((TOOLBOX, -1))
     return tuple(supports)
 
 

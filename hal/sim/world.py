@@ -17,6 +17,7 @@ from ..config import RobotConfig
 from ..errors import BackendUnavailableError
 from ..geometry import Pose
 from ..kinematics import ARM_JOINTS, FINGER_JOINTS, OPTICAL_FROM_CAMERA
+from ..language import FLOOR, PERSON, TOOLBOX
 from .grasp import GraspConstraint
 from .layout import Layout, furniture_inventory, movable_inventory, sample_layout
 from .lid import LidHandle
@@ -66,7 +67,7 @@ class SimWorld:
             for entity_id in obj.entity_ids:
                 self._register(entity_id, obj.label, name)
         self.grasp = GraspConstraint(config.sim.grasp_tolerance)
-        self.lid = LidHandle(self.objects["toolbox_0"], config.sim.grasp_tolerance)
+        self.lid = LidHandle(self.objects[TOOLBOX], config.sim.grasp_tolerance)
         self.person_holds: SimObject | None = None
         self.base_placements = 0  # times the base was put somewhere by hand (reset, set-up)
         self.layout: Layout | None = None
@@ -87,7 +88,7 @@ class SimWorld:
         ground = self.scene.add_ground(
             0.0, render_material=floor_material, render_half_size=[half + 0.5, half + 0.5]
         )
-        self._register(ground.per_scene_id, "floor", "floor_0")
+        self._register(ground.per_scene_id, "floor", FLOOR)
         wall_material = sapien.render.RenderMaterial(base_color=[0.82, 0.82, 0.78, 1.0])
         for wall in range(4):
             angle = wall * np.pi / 2
@@ -141,7 +142,7 @@ class SimWorld:
         return layout
 
     def person_hand(self) -> Pose:
-        return self.objects["person_0"].pose @ Pose(PERSON_HAND)
+        return self.objects[PERSON].pose @ Pose(PERSON_HAND)
 
     def release_grasp(self) -> SimObject | None:
         """Open the grasp: the object falls, unless the person's hand is near enough to take it;

@@ -99,7 +99,7 @@ def test_tasks_become_ordered_subgoals():
 def test_unknown_tasks_and_objects_list_the_valid_ones():
     with pytest.raises(TaskError, match="unknown task 'dance'; known tasks: collect <object>"):
         parse_task("dance")
-    with pytest.raises(TaskError, match="cannot put away 'cup'; valid objects: screwdriver"):
+    with pytest.raises(TaskError, match="cannot put away 'cup'; valid objects: hammer, screwdriver"):
         parse_task("put away the cup in the toolbox")
     with pytest.raises(TaskError, match="unknown place 'floor'"):
         parse_task("collect the cup from the floor and hand it to the person")

@@ -33,6 +33,6 @@ def test_main_job_recovers_from_the_drop_and_writes_its_report(tmp_path, capsys)
 def test_unknown_tasks_and_objects_are_refused_clearly(tmp_path):
     with pytest.raises(SystemExit, match="known tasks: collect <object>"):
         main(["run-task", "fetch me a coffee", "--out", str(tmp_path)])
-    with pytest.raises(SystemExit, match="valid objects: spray_bottle"):
+    with pytest.raises(SystemExit, match="valid objects: cup, spray_bottle"):
         main(["run-task", "collect the teapot from the table and hand it to the person",
               "--out", str(tmp_path)])
