@@ -42,7 +42,6 @@ STILL_KINDS = ("surface", "fixture")
 @dataclass(frozen=True)
 class WorldModelConfig:
     batch_frames: int = 10  # frames per perception decision (the paper's batch)
-    close_distance: float = 0.35  # m between the base's footprint and an extent for CloseTo
     # m; a toolbox extent taller than this has its lid up: halfway between shut (0.2 m, the lid and
     # its handle) and open as the skill leaves it (0.44 m); depth noise at 3-5 m spreads a shut
     # toolbox's extent over 0.22 m
@@ -77,7 +76,6 @@ class WorldModelConfig:
 
     def __post_init__(self) -> None:
         check(self.batch_frames >= 1, f"batch_frames: {self.batch_frames} must be >= 1")
-        check(self.close_distance > 0, "close_distance must be > 0")
 
 
 @dataclass
@@ -341,6 +339,9 @@ class PerceivedWorld:
                 and gap(g, person) <= self.config.person_holding_distance}
 
     def _robot_close_to(self, atoms: set[Atom]) -> set[Atom]:
+        """CloseTo for the robot, by perception's CloseTo threshold: the column over the base's
+        footprint against the column over each remembered extent's (heights left out: the base
+        stands below a table top it is close to)."""
         o = self.robot.base.odometry()
         c, s = np.cos(o.yaw), np.sin(o.yaw)
         hx, hy = self.robot.base.config.half_size
@@ -351,7 +352,7 @@ class PerceivedWorld:
         close = set()
         for name, g in self.memory.items():
             flat = replace(g, low=np.r_[g.low[:2], 0.0], high=np.r_[g.high[:2], 0.4])
-            if gap(footprint, flat) <= self.config.close_distance and kind_of(name) != "robot":
+            if self.perception.relations.close(footprint, flat) and kind_of(name) != "robot":
                 close.add(("close_to", ROBOT, name))
         on_floor = {a[1] for a in atoms if a[0] == "on" and a[2] == FLOOR}
         if any(("close_to", ROBOT, n) in close for n in on_floor):

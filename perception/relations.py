@@ -29,7 +29,9 @@ BINARY: tuple[str, ...] = ("CloseTo", "Inside", "On", "InFront", "Behind", "Left
 
 @dataclass(frozen=True)
 class RelationConfig:
-    close_distance: float = 0.25  # m between extents for CloseTo
+    # m between two extents for CloseTo, the one threshold of L's CloseTo: between objects, and
+    # between the robot and an object (the world model, from the column over the base's footprint)
+    close_distance: float = 0.35
     free_clearance: float = 0.05  # m around a movable object's grasp region that no other movable may enter
     # of an object's height above its bottom: a neighbour no taller stays below where the hand closes
     # (a tool lying by a standing bottle); a flat object's band is thin, so any neighbour counts
@@ -179,7 +181,7 @@ class Relations:
     def __init__(self, config: RelationConfig | None = None) -> None:
         self.config = config or RelationConfig()
         self._binary: dict[str, Callable[[SceneObject, SceneObject, RelationScene], bool]] = {
-            "CloseTo": lambda x, y, s: gap(x.geometry, y.geometry) <= self.config.close_distance,
+            "CloseTo": lambda x, y, s: self.close(x.geometry, y.geometry),
             "Inside": lambda x, y, s: self._inside(x, y),
             "On": lambda x, y, s: self._on(x, y),
             "InFront": lambda x, y, s: self._in_front(x, y, s.viewpoint),
@@ -195,6 +197,10 @@ class Relations:
             "Empty": self._empty,
         }
         assert {*self._binary, *self._unary, "Found"} == set(PREDICATES)
+
+    def close(self, a: ObjectGeometry, b: ObjectGeometry) -> bool:
+        """CloseTo between two extents: within `close_distance` of each other."""
+        return gap(a, b) <= self.config.close_distance
 
     @staticmethod
     def arity(predicate: str) -> int:

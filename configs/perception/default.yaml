@@ -17,7 +17,7 @@ localisation:
   outlier_fraction: 0.15  # those farther beyond it than this fraction of the span between the quantiles
   outlier_distance: 0.01  # plus this (m) are cut
 relations:
-  close_distance: 0.25
+  close_distance: 0.35    # m; also the robot's CloseTo, from its base (docs/configs.md)
   free_clearance: 0.05
   free_band: 0.3          # of the height: neighbours no taller stay below where the hand closes
   grasp_radius: 0.04

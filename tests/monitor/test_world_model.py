@@ -17,6 +17,7 @@ from vigil.monitor.tasks import ROBOT
 from vigil.monitor.world_model import PerceivedWorld, WorldModelConfig
 from vigil.perception.localisation import ObjectGeometry
 from vigil.perception.pipeline import Perception, load_perception_config
+from vigil.perception.relations import RelationConfig, Relations
 from vigil.perception.sim_detector import SimDetector
 
 ITEM = "cup_0"
@@ -72,6 +73,23 @@ def test_close_to_needs_the_base_near_the_extent(scene):
     atoms = world.atoms(frame, world._gripper_point())
     assert not any(a[0] == "close_to" and a[1] == ROBOT for a in atoms)
     assert ("away", ROBOT) not in atoms  # derived by the monitor's belief, not perceived
+
+
+def test_the_robots_close_to_takes_perceptions_threshold(fresh_scene):
+    robot, world = fresh_scene
+    sim = robot.world
+    support = next(p.support for p in sim.layout.movables if p.name == ITEM)
+    x, y, yaw = approach_pose(sim, ITEM)
+    sim.set_base_pose(x, y, yaw)
+    sim.step(5)
+    look_at(robot, sim.get(ITEM).pose.position)
+    assert ("close_to", ROBOT, support) in world.perceive()
+    sim.set_base_pose(x + 1.5 * np.cos(yaw + np.pi), y + 1.5 * np.sin(yaw + np.pi), yaw)
+    sim.step(5)
+    frame = robot.camera.read()
+    assert ("close_to", ROBOT, support) not in world.atoms(frame, world._gripper_point())
+    world.perception.relations = Relations(RelationConfig(close_distance=3.0))
+    assert ("close_to", ROBOT, support) in world.atoms(frame, world._gripper_point())
 
 
 def test_views_of_parts_of_still_furniture_add_up_to_its_extent(fresh_scene):

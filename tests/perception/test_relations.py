@@ -104,6 +104,12 @@ def test_thresholds_come_from_config():
     assert Relations().holds("CloseTo", ("cup_0", "hammer_0"), ALL)
 
 
+def test_close_to_is_within_close_distance_of_the_extent():
+    base = box("robot_0", "robot", (1.0, -0.2, 0.0), (1.4, 0.2, 0.4)).geometry  # 0.3 m before the table
+    assert Relations().close(base, TABLE.geometry)
+    assert not Relations(RelationConfig(close_distance=0.25)).close(base, TABLE.geometry)
+
+
 def test_holding_needs_the_gripper():
     assert not Relations().holds("Holding", ("brush_0",), scene(HELD, gripper=None))
 
