@@ -10,7 +10,6 @@ from vigil.hal.language import DETECTABLE_CLASSES
 from vigil.perception.detector_config import DetectorConfig
 from vigil.perception.mental_map import MentalMapConfig
 
-from .last_action import LastActionConfig
 from .target_sampling import TargetSamplingConfig
 from .view_memory import ViewMemoryConfig
 
@@ -30,14 +29,12 @@ class ActionSteps:
 @dataclass(frozen=True)
 class RewardConfig:
     """The paper's reward: scale * score ** power when the target's score exceeds
-    `threshold`, else `penalty`; plus `success_bonus` (ours; the paper: 0) when the score
-    reaches the environment's decision threshold, the evaluation's criterion of success."""
+    `threshold`, else `penalty`."""
 
     scale: float = 50.0
     power: float = 5.0
     threshold: float = 0.3
     penalty: float = -0.1
-    success_bonus: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -54,7 +51,6 @@ class SearchEnvConfig:
     reward: RewardConfig = field(default_factory=RewardConfig)
     mental_map: MentalMapConfig = field(default_factory=MentalMapConfig)
     view_memory: ViewMemoryConfig = field(default_factory=ViewMemoryConfig)
-    last_action: LastActionConfig = field(default_factory=LastActionConfig)
     # sim: the simulator's noisy detector (reads ground-truth segmentation: training and oracle
     # ablations); learned: the Faster R-CNN on the camera's pixels, as on a real robot
     detector: DetectorConfig = field(default_factory=DetectorConfig)

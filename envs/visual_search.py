@@ -1,8 +1,7 @@
 """The paper's visual search as a TorchRL environment over any `hal.Robot` and `Detector`.
 
 Observation: the mental map (last N detection frames) and the target class (one-hot); with
-`view_memory` enabled, also where the search has looked and glimpsed its target; with
-`last_action` enabled, the last action and whether it changed the view.
+`view_memory` enabled, also where the search has looked and glimpsed its target.
 Eight discrete actions move the pan-tilt unit or the base. The reward follows the paper:
 50 * score**5 when the target's score exceeds 0.3, else -0.1. Training episodes last a fixed
 number of steps and go on after a detection; evaluation episodes end on success. An action
@@ -25,19 +24,16 @@ from vigil.perception.mental_map import MentalMap
 
 from .actions import SearchAction, apply_search_action
 from .config import RewardConfig, SearchEnvConfig
-from .last_action import camera_pose, last_action_vector, view_changed
 from .scene import Scene
 from .target_sampling import TargetSampler, TargetSamplingConfig
 from .view_memory import ViewMemory
 
 
-def search_reward(score: float, config: RewardConfig, success_threshold: float) -> float:
-    """The paper's reward for a target detected with `score` (0 when not detected), with the
-    bonus for a score at or above `success_threshold`."""
+def search_reward(score: float, config: RewardConfig) -> float:
+    """The paper's reward for a target detected with `score` (0 when not detected)."""
     if score <= config.threshold:
         return float(config.penalty)
-    bonus = config.success_bonus if score >= success_threshold else 0.0
-    return float(config.scale * score**config.power + bonus)
+    return float(config.scale * score**config.power)
 
 
 def target_score(detections: list[Detection], target: str) -> float:
@@ -61,7 +57,6 @@ class VisualSearchEnv(EnvBase):
         self.last_detections: list[Detection] = []
         self.last_frame = None
         self.blocked_actions = 0  # actions that timed out (each ended its episode)
-        self._last_action = last_action_vector(None, False, len(SearchAction))
         self._make_specs()
 
     def _make_specs(self) -> None:
@@ -81,9 +76,6 @@ class VisualSearchEnv(EnvBase):
             self.observation_spec["view_memory"] = Unbounded(
                 shape=(self.config.view_memory.size,), dtype=torch.float32
             )
-        if self.config.last_action.enabled:
-            size = (len(SearchAction) + 1,)
-            self.observation_spec["last_action"] = Bounded(0, 1, shape=size, dtype=torch.float32)
         self.action_spec = OneHot(len(SearchAction))
         self.reward_spec = Unbounded(shape=(1,))
         flag = Categorical(2, shape=(1,), dtype=torch.bool)
@@ -129,22 +121,18 @@ class VisualSearchEnv(EnvBase):
 
     def _step(self, tensordict: TensorDictBase) -> TensorDictBase:
         action = SearchAction(int(tensordict["action"].to(torch.uint8).argmax()))
-        before = camera_pose(self.robot) if self.config.last_action.enabled else None
         try:
             self.apply(action)
             blocked = False
         except DeviceTimeoutError:  # the base or head got stuck: end the episode, keep collecting
             self.blocked_actions += 1
             blocked = True
-        if before is not None:
-            changed = view_changed(before, camera_pose(self.robot), self.config.last_action)
-            self._last_action = last_action_vector(int(action), changed, len(SearchAction))
         self.steps_taken += 1
         score = self._observe()
         success = score >= self.config.success_threshold
         self._found |= success
         out = self._observation(score, int(tensordict.get("episode_seed", torch.tensor(0))))
-        reward = search_reward(score, self.config.reward, self.config.success_threshold)
+        reward = search_reward(score, self.config.reward)
         out["reward"] = torch.tensor([reward], dtype=torch.float32)
         truncated = self.steps_taken >= self.config.episode_steps or blocked
         terminated = success and self.config.mode == "eval"
@@ -160,7 +148,6 @@ class VisualSearchEnv(EnvBase):
         """Empty what the observation remembers of earlier steps."""
         self.mental_map.reset()
         self.view_memory.reset()
-        self._last_action = last_action_vector(None, False, len(SearchAction))
 
     def _random_camera(self, rng: np.random.Generator) -> None:
         pan = np.deg2rad(rng.uniform(*self.config.start_pan_deg))
@@ -214,6 +201,4 @@ class VisualSearchEnv(EnvBase):
         )
         if self.config.view_memory.enabled:
             observation["view_memory"] = self._memory_vector
-        if self.config.last_action.enabled:
-            observation["last_action"] = torch.from_numpy(self._last_action)
         return observation

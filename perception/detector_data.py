@@ -21,7 +21,6 @@ from .sim_views import (
     PERSON,
     TARGETS,
     ViewConfig,
-    fill_toolbox,
     hand_to_person,
     hold_in_view,
     place_item_view,
@@ -57,7 +56,6 @@ class RenderConfig:
     held_fraction: float = 0.1  # views with an object held up in front of the camera
     item_fraction: float = 0.0  # views aimed at a movable item from near it (ViewConfig.item_distance)
     handed_fraction: float = 0.0  # views of a movable item in the person's hand, from near it
-    filled_fraction: float = 0.0  # layouts with one more tool moved into the toolbox first
     min_pixels: int = 30  # smaller instances (at 320x240) are not labelled
     randomise: bool = True
     randomisation: RandomisationConfig = field(default_factory=RandomisationConfig)
@@ -65,7 +63,7 @@ class RenderConfig:
 
     def __post_init__(self) -> None:
         check(self.layouts >= 1 and self.views_per_layout >= 1, "need layouts >= 1 and views_per_layout >= 1")
-        for name in ("held_fraction", "item_fraction", "handed_fraction", "filled_fraction"):
+        for name in ("held_fraction", "item_fraction", "handed_fraction"):
             value = getattr(self, name)
             check(0.0 <= value <= 1.0, f"{name}: {value} is outside [0, 1]")
         check(self.held_fraction + self.item_fraction + self.handed_fraction <= 1.0,
@@ -213,7 +211,6 @@ def render_set(robot, classes: tuple[str, ...], config: RenderConfig, seed_offse
         rng = np.random.default_rng(seed)
         layout = world.reset(seed)
         set_random_lid(world, rng, config.view)
-        fill_toolbox(world, layout, rng, config.filled_fraction)
         for _ in range(config.views_per_layout):
             if not _place(world, layout, rng, config):
                 continue

@@ -156,8 +156,8 @@ def tools_outside(layout: Layout, container: str) -> list[str]:
 
 
 def fill_toolbox(world: SimWorld, layout: Layout, rng: np.random.Generator, fraction: float) -> None:
-    """With probability `fraction`, move one of the tools outside the toolbox into it. Draws
-    nothing from `rng` at fraction 0, so the renders of recipes without it stay the same."""
+    """With probability `fraction`, move one of the tools outside the toolbox into it (the
+    grounding benchmark's toolbox views). Draws nothing from `rng` at fraction 0."""
     tools = tools_outside(layout, TOOLBOX)
     if fraction > 0.0 and tools and rng.random() < fraction:
         put_inside(world, tools[int(rng.integers(len(tools)))], TOOLBOX, rng)

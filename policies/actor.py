@@ -12,8 +12,7 @@ from .qnet import MentalMapQNet, QNetConfig
 
 def vector_keys(env: VisualSearchEnv) -> list[str]:
     """The vector observations the Q-network reads beside the mental map, in order."""
-    optional = {"view_memory": env.config.view_memory.enabled, "last_action": env.config.last_action.enabled}
-    return ["target", *(key for key, enabled in optional.items() if enabled)]
+    return ["target", *(["view_memory"] if env.config.view_memory.enabled else [])]
 
 
 def build_actor(env: VisualSearchEnv, config: QNetConfig) -> QValueActor:

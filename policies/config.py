@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+import copy
+import functools
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
-from typing import Literal
+from typing import Any, Literal
 
-from vigil.config import check, from_dict, load_yaml, resolve_config_path
+from vigil.config import ConfigError, check, from_dict, load_yaml, resolve_config_path
 from vigil.envs.config import SearchEnvConfig
 
 from .qnet import QNetConfig
@@ -33,10 +36,9 @@ class TrainConfig:
     target_update: Literal["hard", "soft"] = "hard"
     target_update_interval: int = 1000  # gradient updates between hard target updates
     target_tau: float = 0.005  # soft target updates
-    # the weights policy.pt holds: the online network's; with soft target updates the target
-    # network's, an exponential average of the online weights over about 1 / target_tau updates;
-    # or an exponential average kept for export alone, over about 1 / average_tau updates
-    export: Literal["online", "target", "average"] = "online"
+    # the weights policy.pt holds: the online network's, or an exponential average of them kept
+    # for export alone, over about 1 / average_tau updates
+    export: Literal["online", "average"] = "online"
     average_tau: float = 0.001
     eps_start: float = 1.0
     eps_end: float = 0.1
@@ -66,11 +68,8 @@ class TrainConfig:
               "Ray workers")
         check(self.updates_per_step > 0, "updates_per_step must be > 0")
         check(self.time_budget_s >= 0, "time_budget_s must be >= 0 (0: no limit)")
-        check(self.export in ("online", "target", "average"),
-              f"export: {self.export!r} is not 'online', 'target' or 'average'")
+        check(self.export in ("online", "average"), f"export: {self.export!r} is not 'online' or 'average'")
         check(0.0 < self.average_tau <= 1.0, f"average_tau: {self.average_tau} is outside (0, 1]")
-        check(self.export != "target" or self.target_update == "soft",
-              "export: 'target' needs target_update 'soft' (a hard target is a stale copy, not an average)")
 
 
 @dataclass(frozen=True)
@@ -92,12 +91,35 @@ def load_policy(path: str | Path | None = None) -> tuple[dict, SearchConfig]:
 
 def search_config_of(state: dict) -> SearchConfig:
     """The config a checkpoint was trained with. Files written before the detector seam hold
-    the simulated detector's settings directly under env.detector; they are read as such."""
-    data = state["config"]
+    the simulated detector's settings directly under env.detector; they are read as such.
+    Files written before a `RETIRED` option was removed are read without it."""
+    data = _without_retired(state["config"])
     detector = data.get("env", {}).get("detector")
     if isinstance(detector, dict) and "backend" not in detector:
         data = {**data, "env": {**data["env"], "detector": {"backend": "sim", "sim": detector}}}
     return from_dict(SearchConfig, data)
+
+
+# Options tried and not adopted, since removed (their results: docs/experiments.md), each with
+# whether a stored value of it trained as the code without the option does.
+RETIRED: dict[str, Callable[[Any], bool]] = {
+    "env.last_action": lambda value: not value["enabled"],
+    "env.reward.success_bonus": lambda value: value == 0.0,
+    "qnet.conv": lambda value: value == "paper",
+}
+
+
+def _without_retired(data: dict) -> dict:
+    """A stored config without the retired options; one that trained with a retired option is
+    refused, naming it."""
+    data = copy.deepcopy(data)
+    for dotted, inert in RETIRED.items():
+        *parents, leaf = dotted.split(".")
+        node = functools.reduce(lambda d, key: d.get(key, {}), parents, data)
+        if leaf in node and not inert(node.pop(leaf)):
+            raise ConfigError(f"{dotted}: this policy was trained with an option since removed "
+                              "(docs/experiments.md); run it with the vigil it was trained with")
+    return data
 
 
 def load_search_config(

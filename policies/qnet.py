@@ -5,21 +5,16 @@ connected part; a dueling head as an option."""
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal
 
 import torch
 from torch import nn
 
-# (out_channels, kernel, stride) per conv layer
-CONV_STACKS = {
-    "paper": ((8, 4, 2), (64, 8, 4), (128, 4, 2)),  # the paper's filters and strides
-    "nature": ((32, 8, 4), (64, 4, 2), (64, 3, 1)),  # Mnih et al. 2015
-}
+# (out_channels, kernel, stride) per conv layer: the paper's filters and strides
+CONV_STACK = ((8, 4, 2), (64, 8, 4), (128, 4, 2))
 
 
 @dataclass(frozen=True)
 class QNetConfig:
-    conv: Literal["paper", "nature"] = "paper"
     hidden: int = 512
     dueling: bool = False
 
@@ -38,17 +33,16 @@ class MentalMapQNet(nn.Module):
         super().__init__()
         layers: list[nn.Module] = []
         channels = in_channels
-        for out, kernel, stride in CONV_STACKS[config.conv]:
+        for out, kernel, stride in CONV_STACK:
             layers += [nn.Conv2d(channels, out, kernel, stride), nn.ReLU()]
             channels = out
         self.conv = nn.Sequential(*layers, nn.Flatten())
         minimum = 1
-        for _, kernel, stride in reversed(CONV_STACKS[config.conv]):
+        for _, kernel, stride in reversed(CONV_STACK):
             minimum = (minimum - 1) * stride + kernel
         if size < minimum:
             raise ValueError(
-                f"mental_map.size {size} is too small for the {config.conv!r} conv stack; "
-                f"use at least {minimum}"
+                f"mental_map.size {size} is too small for the conv stack; use at least {minimum}"
             )
         with torch.no_grad():
             features = self.conv(torch.zeros(1, in_channels, size, size)).shape[-1]

@@ -78,7 +78,7 @@ def start_from(actor: torch.nn.Module, path: str, config: SearchConfig) -> None:
     """Load the weights of the policy at `path` into `actor`, refusing one whose network or
     observations differ from `config`'s."""
     state, trained = load_policy(path)
-    for part in ("qnet", "env.mental_map", "env.view_memory", "env.last_action", "env.targets"):
+    for part in ("qnet", "env.mental_map", "env.view_memory", "env.targets"):
         mine, theirs = (functools.reduce(getattr, part.split("."), c) for c in (config, trained))
         if mine != theirs:
             raise ConfigError(f"train.init: {path} was trained with another {part} ({theirs}, here {mine}); "
@@ -160,13 +160,7 @@ class SearchTrainer:
 
     def exported_weights(self) -> dict[str, torch.Tensor]:
         """The actor's weights that policy.pt holds (`train.export`), keyed as `actor.state_dict()`."""
-        export = self.config.train.export
-        if export == "online":
-            return self.actor.state_dict()
-        if export == "average":
-            return self.average.module.state_dict()
-        target = self.loss.target_value_network_params.flatten_keys(".")
-        return {key: target[key].detach().clone() for key in self.actor.state_dict()}
+        return self.average.module.state_dict() if self.average else self.actor.state_dict()
 
     def resume(self) -> None:
         state = load_checkpoint(self.checkpoint_path)

@@ -9,7 +9,6 @@ env:
   reward: {scale: 1.0, power: 2.0, penalty: -0.002, threshold: 0.1}  # the paper's, rescaled
   detector: {backend: sim, score_threshold: 0.1}  # training runs the simulated detector
 qnet:
-  conv: paper
   dueling: true
 train:
   total_steps: 200000

@@ -5,7 +5,6 @@ env:
   episode_steps: 50
   mental_map: {history: 15, size: 84, target_salience: false}
 qnet:
-  conv: paper
   dueling: false
 train:
   total_steps: 4000000

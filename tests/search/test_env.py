@@ -37,15 +37,7 @@ def test_env_specs_hold(env):
     "score, expected", [(0.0, -0.1), (0.3, -0.1), (0.31, 50 * 0.31**5), (0.8, 50 * 0.8**5), (1.0, 50.0)]
 )
 def test_reward_follows_the_paper_at_its_edges(score, expected):
-    assert search_reward(score, RewardConfig(), success_threshold=0.5) == pytest.approx(expected)
-
-
-@pytest.mark.parametrize(
-    "score, expected", [(0.2, -0.002), (0.49, 0.49**2), (0.5, 0.5**2 + 0.5), (0.9, 0.9**2 + 0.5)]
-)
-def test_success_bonus_starts_at_the_decision_threshold(score, expected):
-    config = RewardConfig(scale=1.0, power=2.0, penalty=-0.002, success_bonus=0.5)
-    assert search_reward(score, config, success_threshold=0.5) == pytest.approx(expected)
+    assert search_reward(score, RewardConfig()) == pytest.approx(expected)
 
 
 def test_reset_is_reproducible_by_seed_and_within_bounds(env):

@@ -62,16 +62,14 @@ def test_time_budget_ends_the_run_and_counts_over_resumes(tmp_path):
     assert more.steps == 200 and more.wall_s > trainer.wall_s
 
 
-def test_view_memory_and_last_action_reach_the_q_network_in_training(tmp_path):
-    config = load_search_config("search/fast", {**SHORT, "env.view_memory.enabled": True,
-                                                "env.last_action.enabled": True, "train.total_steps": 100})
+def test_the_view_memory_reaches_the_q_network_in_training(tmp_path):
+    overrides = {**SHORT, "env.view_memory.enabled": True, "train.total_steps": 100}
+    config = load_search_config("search/fast", overrides)
     trainer = SearchTrainer(config, tmp_path)
-    assert trainer.actor.in_keys[-2:] == ["view_memory", "last_action"]
+    assert trainer.actor.in_keys[-1] == "view_memory"
     trainer.train(progress=False)
     sample = trainer.replay.sample(8)
     assert sample["next", "view_memory"].shape == (8, config.env.view_memory.size)
-    assert sample["next", "last_action"].shape == (8, 9)
-    assert (sample["next", "last_action"][:, :8].sum(-1) == 1).all()  # every successor follows an action
     assert trainer.updates > 0
 
 
@@ -111,27 +109,20 @@ def test_ray_workers_must_split_the_batch_evenly():
                                            "train.frames_per_batch": 100})
 
 
-def test_policy_holds_the_online_or_the_averaged_target_weights(tmp_path):
+def test_policy_holds_the_online_weights_and_a_finished_run_exports_them_again(tmp_path):
     config = load_search_config("search/fast", {**SHORT, "train.export": "online"})
     trainer = SearchTrainer(config, tmp_path)
     trainer.train(progress=False)
     online = trainer.actor.state_dict()
-    target = trainer.loss.target_value_network_params.flatten_keys(".")
     exported = load_checkpoint(tmp_path / "policy.pt")["actor"]
     assert exported.keys() == online.keys() and all(torch.equal(exported[k], online[k]) for k in exported)
-    assert any(not torch.equal(target[k], online[k]) for k in exported)  # it trained past the copy
 
-    finished = SearchTrainer(load_search_config("search/fast", {**SHORT, "train.export": "target"}), tmp_path)
+    (tmp_path / "policy.pt").unlink()
+    finished = SearchTrainer(config, tmp_path)
     finished.resume()
     finished.train(progress=False)  # nothing left to train: the policy is exported again
     exported = load_checkpoint(tmp_path / "policy.pt")["actor"]
-    assert exported.keys() == online.keys() and all(torch.equal(exported[k], target[k]) for k in exported)
-
-
-def test_exporting_a_hard_target_is_refused_and_an_average_is_not():
-    with pytest.raises(ConfigError, match="export: 'target' needs target_update 'soft'"):
-        load_search_config("search/paper", {"train.export": "target"})
-    assert load_search_config("search/paper", {"train.export": "average"}).train.target_update == "hard"
+    assert all(torch.equal(exported[k], online[k]) for k in exported)
 
 
 def test_averaged_weights_are_kept_over_resumes_and_exported(tmp_path):
