@@ -24,14 +24,17 @@ ensure_venv() {
   fi
   if [[ "$(cat "$STAMP" 2>/dev/null || true)" != "$(want_stamp)" ]]; then
     log "installing pinned packages (first run takes a few minutes)"
-    "$VENV/bin/python" -m pip install --quiet --upgrade pip
-    "$VENV/bin/python" -m pip install --quiet -e "$ROOT[dev,distributed]"
+    # -qq: errors only (pip and setuptools warn about index locations and editable installs)
+    "$VENV/bin/python" -m pip install -qq --upgrade pip
+    "$VENV/bin/python" -m pip install -qq -e "$ROOT[dev,distributed]"
     want_stamp > "$STAMP"
+    DID+=("packages installed")
   fi
 }
 
 can_render() {
-  "$VENV/bin/python" - <<'PY' >/dev/null 2>&1
+  # in a subshell whose stderr is discarded: the shell's own "Segmentation fault" line goes there too
+  ( "$VENV/bin/python" - <<'PY' ) >/dev/null 2>&1
 import warnings
 warnings.simplefilter("ignore")
 import sapien
@@ -61,9 +64,16 @@ ensure_vulkan() {
   if ! can_render; then
     install_mesa_backports
     can_render || die "SAPIEN still finds no Vulkan device after installing Mesa from backports"
+    DID+=("Mesa's Vulkan driver installed")
   fi
+  DID+=("SAPIEN renders")
   touch "$VENV/.vigil-vulkan-ok"
 }
 
+DID=()
 ensure_venv
 ensure_vulkan
+if ((${#DID[@]})); then
+  printf -v done_list '%s, ' "${DID[@]}"
+  log "set-up done: ${done_list%, }"
+fi
