@@ -13,6 +13,8 @@ from vigil.hal.config import BodyFilterConfig
 from vigil.hal.geometry import Pose
 from vigil.hal.types import Frame, Intrinsics
 
+pytestmark = pytest.mark.fast
+
 URDF = """<robot name="probe">
   <link name="base_link"/>
   <joint name="swing" type="revolute">

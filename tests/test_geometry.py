@@ -8,6 +8,8 @@ import pytest
 from vigil.hal import Intrinsics, Pose
 from vigil.hal.geometry import rpy_to_quat, slerp, yaw_of
 
+pytestmark = pytest.mark.fast
+
 
 def test_pose_composition_and_inverse_round_trip():
     rng = np.random.default_rng(0)

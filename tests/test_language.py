@@ -6,8 +6,12 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
+import pytest
+
 from vigil.hal import language
 from vigil.perception.palette import CLASS_COLORS
+
+pytestmark = pytest.mark.fast
 
 DOMAIN = Path(language.__file__).resolve().parents[1] / "monitor" / "pddl" / "domain.pddl"
 

@@ -11,6 +11,8 @@ from vigil.perception.detection import Detection
 from vigil.perception.localisation import ObjectGeometry
 from vigil.perception.pipeline import PerceivedObject
 
+pytestmark = pytest.mark.fast
+
 NEAREST = AssociationConfig(mode="nearest", match_distance=0.5, new_confidence=0.5)
 
 

@@ -1,8 +1,12 @@
 """The monitor's belief: perceived atoms a failure showed wrong are left out, and the robot is
 `away` exactly when no CloseTo atom is left."""
 
+import pytest
+
 from vigil.monitor.belief import belief
 from vigil.monitor.tasks import PERSON, ROBOT
+
+pytestmark = pytest.mark.fast
 
 HAND = frozenset({("hand_free", ROBOT)})
 

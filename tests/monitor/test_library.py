@@ -9,6 +9,8 @@ from vigil.monitor.planner import Planner
 from vigil.monitor.selection import trained_selector
 from vigil.monitor.tasks import PERSON, ROBOT, TOOLBOX
 
+pytestmark = pytest.mark.fast
+
 TRANSFORMATIONS = (
     "grasp",
     "grasp_from_inside",

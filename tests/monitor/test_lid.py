@@ -8,6 +8,8 @@ import pytest
 from vigil.monitor.lid import LidConfig, footprint, shut_lid
 from vigil.perception.localisation import ObjectGeometry
 
+pytestmark = pytest.mark.fast
+
 
 def _box(length: float, width: float, height: float, yaw_deg: float) -> ObjectGeometry:
     """The axis-aligned extent of a box turned by `yaw_deg`, with its long axis."""

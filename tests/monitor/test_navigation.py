@@ -11,6 +11,8 @@ from vigil.hal.config import BaseConfig
 from vigil.hal.errors import DeviceTimeoutError
 from vigil.monitor.navigation import NavigationConfig, Navigator, _crosses
 
+pytestmark = pytest.mark.fast
+
 
 class StillBase:
     config = BaseConfig()

@@ -7,6 +7,8 @@ import pytest
 from vigil.monitor.planner import Planner, PlanningError, ground, problem_text, progress
 from vigil.monitor.tasks import TaskError, parse_task
 
+pytestmark = pytest.mark.fast
+
 OBJECTS = {
     "robot_0": "robot",
     "person_0": "person",

@@ -4,12 +4,15 @@ failures and recoveries, frames and mental maps inline."""
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from vigil.monitor.events import EventLog
 from vigil.monitor.loop import Failure, MonitorResult
 from vigil.monitor.report import write_report
 from vigil.monitor.runner import RunRecord
 from vigil.monitor.tasks import ROBOT, parse_task
+
+pytestmark = pytest.mark.fast
 
 
 def test_report_shows_plans_checks_failures_and_images(tmp_path):

@@ -16,6 +16,8 @@ from vigil.perception.pipeline import PerceivedObject
 
 from .conftest import square_frame
 
+pytestmark = pytest.mark.fast
+
 MOVABLES = ("hammer", "brush", "cup")
 
 

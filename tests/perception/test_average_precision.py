@@ -7,6 +7,8 @@ import pytest
 
 from vigil.perception.average_precision import average_precision, box_iou_matrix
 
+pytestmark = pytest.mark.fast
+
 BOX = np.array([[10.0, 10.0, 30.0, 30.0]])
 TRUTH = [(BOX, np.array([0]))]
 

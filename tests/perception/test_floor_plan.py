@@ -12,6 +12,8 @@ from vigil.perception.floor_plan import Correction, FloorPlanConfig, fit_correct
 
 from .conftest import square_frame
 
+pytestmark = pytest.mark.fast
+
 ROOM = FloorPlanConfig.square_room(6.0)
 rng = np.random.default_rng(0)
 

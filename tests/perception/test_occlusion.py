@@ -8,6 +8,8 @@ import pytest
 from vigil.config import ConfigError
 from vigil.perception.occlusion import OcclusionConfig, occluders
 
+pytestmark = pytest.mark.fast
+
 SHAPE = (60, 80)
 
 

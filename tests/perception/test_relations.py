@@ -19,6 +19,8 @@ from vigil.perception.relations import (
 )
 from vigil.perception.state import perceived_state
 
+pytestmark = pytest.mark.fast
+
 # the robot looks along +x from the origin, 1 m up: left is +y
 VIEW = Viewpoint.from_camera(Pose.from_matrix(np.array(
     [[0.0, 0, 1, 0], [-1, 0, 0, 0], [0, -1, 0, 1.0], [0, 0, 0, 1]])))

@@ -14,6 +14,8 @@ from vigil.perception.sim_detector import SimDetector, SimDetectorConfig
 
 from .conftest import square_frame
 
+pytestmark = pytest.mark.fast
+
 FLOOR = 0.1
 
 

@@ -14,6 +14,8 @@ from vigil.perception.segmentation import BoxSegmenter, SegmentationConfig
 
 from .conftest import square_frame
 
+pytestmark = pytest.mark.fast
+
 
 def iou(a: np.ndarray, b: np.ndarray) -> float:
     return float((a & b).sum() / (a | b).sum())

@@ -7,6 +7,8 @@ import pytest
 from vigil.perception.detection import Detection
 from vigil.perception.temporal import TemporalConfig, track, vote
 
+pytestmark = pytest.mark.fast
+
 BOX = (10, 10, 30, 30)
 
 

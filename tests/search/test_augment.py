@@ -1,7 +1,10 @@
+import pytest
 import torch
 import torch.nn.functional as F
 
 from vigil.policies.augment import random_shift
+
+pytestmark = pytest.mark.fast
 
 
 def test_random_shift_is_a_replicate_padded_crop_with_one_offset_per_stack():

@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+import pytest
 import torch
 
 from vigil.policies.qnet import MentalMapQNet, QNetConfig, as_network_input
+
+pytestmark = pytest.mark.fast
 
 
 def test_converted_maps_give_the_same_q_values_as_uint8_maps():

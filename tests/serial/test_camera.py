@@ -13,6 +13,8 @@ from vigil.hal.serial.config import CameraSourceConfig
 from vigil.hal.serial.opencv_camera import OpenCVCamera
 from vigil.hal.serial.recording import write_sequence
 
+pytestmark = pytest.mark.fast
+
 CONFIG = CameraConfig(width=64, height=48, min_depth=0.2, max_depth=5.0)
 
 

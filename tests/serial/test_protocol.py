@@ -13,6 +13,8 @@ from vigil.hal.serial.endpoint import MavEndpoint, read_signing_key
 from vigil.hal.serial.faults import Fault, FaultyTransport, damage, split_frames
 from vigil.hal.serial.transport import Transport
 
+pytestmark = pytest.mark.fast
+
 
 class Pipe(Transport):
     """In-memory transport: what is written can be read back."""
