@@ -9,6 +9,7 @@ import torch
 from tensordict import TensorDictBase
 from torchrl.collectors import Collector, MultiSyncCollector
 from torchrl.envs import EnvBase
+from torchrl.weight_update import SharedMemWeightSyncScheme
 
 from vigil.config import ConfigError, from_dict, to_dict
 from vigil.envs.config import SearchEnvConfig
@@ -39,9 +40,11 @@ def make_collector(train: TrainConfig, env_config: SearchEnvConfig, env: EnvBase
     makers = [functools.partial(factory, first_seed + k) for k in range(train.workers)]
     if train.collector == "local":
         # torchrl sets this process to (its threads - workers) unless told: the learner's
-        # `train.threads` would fall to one without a word
+        # `train.threads` would fall to one without a word. Atomic sync: a worker's policy call
+        # reads one whole version of the weights, the one the learner last sent after a batch.
         return MultiSyncCollector(makers, policy, frames_per_batch=train.frames_per_batch, total_frames=total,
-                                  num_threads=train.threads or None)
+                                  num_threads=train.threads or None,
+                                  weight_sync_schemes={"policy": SharedMemWeightSyncScheme(atomic=True)})
     return RayCollection(makers, policy, train, total)
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import warnings
 
 import pytest
 import torch
@@ -83,9 +84,13 @@ def test_two_worker_processes_collect_for_training(tmp_path, monkeypatch):
         return learn(frames)
 
     monkeypatch.setattr(trainer, "_learn", counting_learn)
-    trainer.train(progress=False)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        trainer.train(progress=False)
     assert trainer.steps == 100 and len(trainer.replay) == 100 and trainer.updates > 0
     assert set(threads) == {config.train.threads}  # the collector leaves the learner its threads
+    # the workers' weights sync atomically: torchrl warns when they may read a half-written update
+    assert not [w for w in caught if "atomic" in str(w.message)]
 
 
 def test_ray_actors_collect_for_training_on_a_local_instance(tmp_path):
