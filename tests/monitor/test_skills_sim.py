@@ -10,6 +10,7 @@ import pytest
 from vigil.hal import load_robot_config, make_robot
 from vigil.hal.errors import DeviceTimeoutError
 from vigil.hal.geometry import Pose, wrap_angle
+from vigil.hal.language import FLOOR, ROBOT
 from vigil.hal.motions import look_at
 from vigil.hal.sim.ground_truth import ground_truth
 from vigil.hal.sim.objects import TOOLBOX_HANDLE, TOOLBOX_LID_HALF
@@ -17,9 +18,7 @@ from vigil.hal.sim.staging import seed_with
 from vigil.monitor.loop import SkillError
 from vigil.monitor.planner import Step
 from vigil.monitor.skills import HalSkills, OutOfReachError
-from vigil.monitor.tasks import ROBOT
 from vigil.perception.localisation import ObjectGeometry
-from vigil.perception.relations import FLOOR
 
 
 class GroundTruthGeometry:
@@ -103,9 +102,9 @@ def test_actions_without_a_skill_or_a_location_fail_clearly(setup, monkeypatch):
         skills.execute(_step("spin_start", "cup_0"))
     with pytest.raises(SkillError, match="where the lid of toolbox_0 hinges is not known"):
         skills.execute(_step("close_start", "toolbox_0"))
-    monkeypatch.setattr(skills, "world", type("Blind", (), {"geometry": staticmethod(lambda name: None)})())
+    blind = HalSkills(robot, type("Blind", (), {"geometry": staticmethod(lambda name: None)})())
     with pytest.raises(SkillError, match="brush_0 has not been located"):
-        skills.execute(_step("approach", "brush_0"))
+        blind.execute(_step("approach", "brush_0"))
 
 
 @pytest.fixture
@@ -123,14 +122,14 @@ def test_a_tool_lying_in_the_shelf_is_picked_with_a_pitched_hand(hammer_on_the_s
     robot = hammer_on_the_shelf
     skills = HalSkills(robot, GroundTruthGeometry(robot.world))
     skills.focus = "hammer_0"
-    g = skills.world.geometry("hammer_0")
-    assert not skills._upright(g) and skills._covered(g, "shelf_0")
+    g = skills.scene.geometry("hammer_0")
+    assert skills.grasp.planner.kinds(g, "shelf_0") == ("pitched", "top_down")  # lying under the board
     skills.execute(_step("approach", "shelf_0"))
-    grasp, before = skills._grasp_and_approach(g, skills._grasp_order("hammer_0", "shelf_0")[0])
-    approach = grasp.rotation[:, 2]
-    assert approach[2] == pytest.approx(-np.sin(np.deg2rad(skills.config.pitched_grasp_deg)), abs=1e-6)
+    grasp, before = skills.grasp._grasp_and_approach(g, skills.grasp._grasp_order("hammer_0", "shelf_0")[0])
+    approach, planning = grasp.rotation[:, 2], skills.config.grasp_planning
+    assert approach[2] == pytest.approx(-np.sin(np.deg2rad(planning.pitched_grasp_deg)), abs=1e-6)
     assert abs(float(grasp.rotation[:, 1] @ g.axis)) < 1e-6  # closing across the handle
-    tips = grasp.position + skills.config.finger_reach * approach
+    tips = grasp.position + planning.finger_reach * approach
     assert tips[2] >= g.low[2]  # the fingertips stay above the board
     for name in ("open_hand", "grasp_start", "grasp_end"):
         skills.execute(_step(name, *(("hammer_0", "shelf_0") if name != "open_hand" else ())))
@@ -153,7 +152,7 @@ def test_a_tool_lying_deep_on_the_lower_board_along_the_view_is_picked_pitched_u
         robot.world.step(60)
         skills = HalSkills(robot, GroundTruthGeometry(robot.world))
         skills.focus = "screwdriver_0"
-        assert skills._covered(skills.world.geometry("screwdriver_0"), "shelf_0")
+        assert skills.grasp.planner.covered(skills.scene.geometry("screwdriver_0"), "shelf_0")
         skills.execute(_step("approach", "shelf_0"))
         skills.execute(_step("open_hand"))
         for action in ("grasp_start", "grasp_end"):
@@ -183,9 +182,9 @@ def test_an_object_on_the_floor_under_a_shelf_board_is_picked_from_the_open_side
         robot.world.step(120)
         skills = HalSkills(robot, GroundTruthGeometry(robot.world))
         skills.focus = name
-        g = skills.world.geometry(name)
-        assert ground_truth(robot.world).support_of(name) == FLOOR and skills._covered(g, FLOOR)
-        assert skills._grasp_order(name, FLOOR)[0] == "pitched"
+        g = skills.scene.geometry(name)
+        assert ground_truth(robot.world).support_of(name) == FLOOR and skills.grasp.planner.covered(g, FLOOR)
+        assert skills.grasp._grasp_order(name, FLOOR)[0] == "pitched"
         for action, *args in [("approach", FLOOR), ("open_hand",), ("grasp_start", name, FLOOR),
                               ("grasp_end", name, FLOOR)]:
             skills.execute(_step(action, *args))
@@ -196,16 +195,16 @@ def test_an_object_on_the_floor_under_a_shelf_board_is_picked_from_the_open_side
 
 def _blocked_half_way_down(skills, monkeypatch) -> None:
     """Moves of the hand straight down stop half-way, as when what it holds meets something."""
-    slide = skills._slide_to
+    slide = skills.arm.slide_to
 
     def half_way(pose, max_jump=None):
-        start = skills._current_grasp().position
+        start = skills.arm.current_grasp().position
         if pose.position[2] < start[2] - 0.05:
             slide(Pose((start + pose.position) / 2, pose.quaternion), max_jump)
             raise DeviceTimeoutError("arm", "joint target not reached within 10.00 s")
         slide(pose, max_jump)
 
-    monkeypatch.setattr(skills, "_slide_to", half_way)
+    monkeypatch.setattr(skills.arm, "slide_to", half_way)
 
 
 @pytest.mark.parametrize("tool, blocked", [("hammer", False), ("screwdriver", False), ("spanner", True)])
@@ -265,16 +264,16 @@ def test_a_release_point_turned_since_the_hover_is_hovered_over_before_the_hand_
         world.turned.add("hammer_0")
         skills.execute(_step("dispose_start", "hammer_0", "toolbox_0"))
         world.turned.clear()  # over the toolbox, the hammer is seen whole
-        slide, turns = skills._slide_to, []
+        slide, turns = skills.arm.slide_to, []
 
         def recorded(pose, max_jump=None, turn=False):
-            turns.append(float(np.degrees(skills._current_grasp().distance_to(pose)[1])))
+            turns.append(float(np.degrees(skills.arm.current_grasp().distance_to(pose)[1])))
             slide(pose, max_jump, turn)
 
-        monkeypatch.setattr(skills, "_slide_to", recorded)
+        monkeypatch.setattr(skills.arm, "slide_to", recorded)
         skills.execute(_step("dispose_end", "hammer_0", "toolbox_0"))
         robot.world.step(60)
-        assert turns and turns[0] <= skills.config.rehover_deg  # the hand went down already turned
+        assert turns and turns[0] <= skills.config.place.rehover_deg  # the hand went down already turned
         assert ("inside", "hammer_0", "toolbox_0") in ground_truth(robot.world).relations
     finally:
         robot.close()
@@ -293,28 +292,29 @@ def test_a_leave_blocked_straight_out_goes_out_at_an_angle_and_fails_when_boxed_
     monkeypatch.setattr(skills.navigator, "in_room", lambda point: point)
     boxed_in = False
     skills.execute(_step("leave", "table_0"))
-    g = skills.world.geometry("table_0")
-    here = skills._base_pose().position[:2]
+    g = skills.scene.geometry("table_0")
+    here = skills.scene.base_pose().position[:2]
     nearest = np.clip(here, g.low[:2], g.high[:2])
     out = np.arctan2(*(here - nearest)[::-1])
     turns = [np.degrees(wrap_angle(np.arctan2(*(t - nearest)[::-1]) - out)) for t in tried]
     assert np.allclose(turns, [0.0, 45.0, -45.0], atol=1e-6)
-    assert np.allclose([np.linalg.norm(t - nearest) for t in tried], skills.config.leave_clearance)
+    assert np.allclose([np.linalg.norm(t - nearest) for t in tried], skills.config.approach.leave_clearance)
     tried.clear()
     boxed_in = True
     with pytest.raises(SkillError, match="blocked on the way"):
         skills.execute(_step("leave", "table_0"))
-    assert len(tried) == len(skills.config.leave_turns_deg)
+    assert len(tried) == len(skills.config.approach.leave_turns_deg)
 
 
 def test_a_leave_whose_way_straight_out_the_walls_cut_short_goes_out_another_way(setup, monkeypatch):
     robot, skills = setup
     tried = []
     monkeypatch.setattr(skills.navigator, "drive_to", lambda x, y: tried.append(np.array([x, y])))
-    g = skills.world.geometry("table_0")
-    here = skills._base_pose().position[:2]
+    g = skills.scene.geometry("table_0")
+    here = skills.scene.base_pose().position[:2]
     nearest = np.clip(here, g.low[:2], g.high[:2])
-    straight = nearest + skills.config.leave_clearance * (here - nearest) / np.linalg.norm(here - nearest)
+    out = (here - nearest) / np.linalg.norm(here - nearest)
+    straight = nearest + skills.config.approach.leave_clearance * out
 
     def in_room(point: np.ndarray) -> np.ndarray:  # a wall halfway out, straight ahead only
         return (point + nearest) / 2 if np.allclose(point, straight) else point
@@ -323,17 +323,17 @@ def test_a_leave_whose_way_straight_out_the_walls_cut_short_goes_out_another_way
     skills.execute(_step("leave", "table_0"))
     assert len(tried) == 1
     assert not np.allclose(tried[0], straight)
-    assert np.isclose(np.linalg.norm(tried[0] - nearest), skills.config.leave_clearance)
+    assert np.isclose(np.linalg.norm(tried[0] - nearest), skills.config.approach.leave_clearance)
 
 
 def test_looking_from_another_side_goes_to_a_side_not_looked_from_and_fails_when_none_is_left(
         setup, monkeypatch):
     robot, skills = setup
-    g = skills.world.geometry("table_0")
+    g = skills.scene.geometry("table_0")
     before = skills.navigator.side_of(g.low, g.high)
     skills.look_from_another_side("table_0")
     assert skills.navigator.side_of(g.low, g.high) != before
-    here = skills._base_pose()
+    here = skills.scene.base_pose()
     to_table = np.clip(here.position[:2], g.low[:2], g.high[:2]) - here.position[:2]
     assert float(here.rotation[:2, 0] @ to_table) > 0.9 * np.linalg.norm(to_table)  # facing it
     monkeypatch.setattr(skills.navigator, "stand_off", lambda *args, **kwargs: None)  # stays put
@@ -362,7 +362,7 @@ def test_a_grasp_tried_in_vain_gives_way_to_the_next_kind_next_time(hammer_on_th
     skills.execute(_step("approach", "shelf_0"))
     kinds = []
     for _ in range(3):
-        kinds.append(skills._grasp_order("hammer_0", "shelf_0")[0])
+        kinds.append(skills.grasp._grasp_order("hammer_0", "shelf_0")[0])
         with pytest.raises(SkillError, match="closed on nothing|blocked"):
             skills.execute(_step("grasp_start", "hammer_0", "shelf_0"))
     # under the board: pitched first, then from above; each tried in vain, the best again
@@ -377,9 +377,9 @@ def test_a_grasp_with_no_pose_within_reach_gives_way_to_the_next_kind_at_once(
     skills = HalSkills(robot, GroundTruthGeometry(robot.world))
     skills.focus = "hammer_0"
     skills.execute(_step("approach", "shelf_0"))
-    skills._failed_grasps["hammer_0"] = {"pitched"}  # tried in vain before: from above comes first
+    skills.memory.note_failed_grasp("hammer_0", "pitched")  # tried in vain before: from above comes first
     tried = []
-    reachable = skills._grasp_and_approach
+    reachable = skills.grasp._grasp_and_approach
 
     def grasp_and_approach(g, kind):
         tried.append(kind)
@@ -387,11 +387,11 @@ def test_a_grasp_with_no_pose_within_reach_gives_way_to_the_next_kind_at_once(
             raise OutOfReachError("no top-down grasp of the object is within reach")
         return reachable(g, kind)
 
-    monkeypatch.setattr(skills, "_grasp_and_approach", grasp_and_approach)
+    monkeypatch.setattr(skills.grasp, "_grasp_and_approach", grasp_and_approach)
     for name in ("open_hand", "grasp_start"):
         skills.execute(_step(name, *(("hammer_0", "shelf_0") if name != "open_hand" else ())))
     assert tried[0] == "top_down" and tried[-1] == "pitched"
-    assert skills._failed_grasps["hammer_0"] == {"pitched", "top_down"}
+    assert skills.memory.failed_grasps["hammer_0"] == {"pitched", "top_down"}
     assert robot.arm.gripper_state().holding
 
 
@@ -403,13 +403,13 @@ def test_a_lid_pushed_back_over_the_toolbox_hides_its_bottom_from_the_hinge_side
         robot.world.set_lid(1.5)  # short of upright: where an arm reaching over it leaves it
         box = robot.world.get("toolbox_0").pose
         back = box.rotation[:2, 1]  # the hinge runs along the lid's back edge, local +y
-        robot.arm.move_joints(skills.config.clear_view_joints)
+        robot.arm.move_joints(skills.config.container_view.clear_view_joints)
         seen_from = {}
         for side, sign in (("hinge", 1.0), ("front", -1.0)):
-            x, y = box.position[:2] + sign * skills.config.container_view_distance * back
+            x, y = box.position[:2] + sign * skills.config.container_view.view_distance * back
             robot.world.set_base_pose(x, y, float(np.arctan2(-sign * back[1], -sign * back[0])))
             robot.world.step(5)
-            seen_from[side] = not skills._interior_hidden("toolbox_0")
+            seen_from[side] = not skills.container_view.interior_hidden("toolbox_0")
         assert seen_from == {"hinge": False, "front": True}
     finally:
         robot.close()
@@ -430,14 +430,14 @@ def test_a_grasp_blocked_twice_is_tried_next_from_another_side(support, monkeypa
             robot.world.step(30)
         skills = HalSkills(robot, GroundTruthGeometry(robot.world))
         skills.focus = "spanner_0"
-        site = skills.world.geometry("spanner_0" if support == "floor_0" else support)
+        site = skills.scene.geometry("spanner_0" if support == "floor_0" else support)
         skills.execute(_step("approach", support))
         first = skills.navigator.side_of(site.low, site.high)
 
         def blocked(*args):
             raise DeviceTimeoutError("arm", "joint target not reached within 10.00 s")
 
-        monkeypatch.setattr(skills, "_reach", blocked)
+        monkeypatch.setattr(skills.grasp, "_reach", blocked)
         with pytest.raises(SkillError, match="hand was blocked"):
             skills.execute(_step("grasp_start", "spanner_0", support))
         skills.execute(_step("approach", support))
@@ -457,10 +457,10 @@ def test_fingers_stopped_short_of_open_still_release_unless_the_hand_holds_on(se
     monkeypatch.setattr(robot.arm, "open_gripper", stopped_short)
     monkeypatch.setattr(robot.arm, "gripper_state", lambda: dataclasses.replace(state, holding=not let_go))
     if let_go:
-        skills._release()
+        skills.arm.release()
     else:
         with pytest.raises(DeviceTimeoutError, match="gripper target"):
-            skills._release()
+            skills.arm.release()
 
 
 @pytest.mark.parametrize("from_hinge_side", [False, True])
@@ -470,11 +470,11 @@ def test_the_lid_is_swung_open_by_its_handle_and_shut_again(from_hinge_side):
         skills = HalSkills(robot, GroundTruthGeometry(robot.world))
         assert robot.world.lid_angle() == pytest.approx(0.0, abs=1e-3)
         toolbox = robot.world.objects["toolbox_0"].pose
-        g = skills._geometry("toolbox_0")
+        g = skills.scene.located("toolbox_0")
         axis = int(np.argmin(g.size[:2]))
         hinge_side = 1.0 if toolbox.rotation[axis, 1] > 0 else -1.0  # the hinge is along the lid's +y edge
         side = (axis, hinge_side if from_hinge_side else -hinge_side)
-        skills._long_sides = lambda container: [side]  # the only side it may stand at
+        skills.lid._long_sides = lambda container: [side]  # the only side it may stand at
         for name in ("approach", "open_start", "open_end"):
             skills.execute(_step(name, "toolbox_0"))
         assert np.degrees(robot.world.lid_angle()) > (75.0 if from_hinge_side else 95.0)
@@ -499,7 +499,7 @@ def test_a_lid_the_arm_swings_too_little_is_let_go_and_its_side_tried_last():
         with pytest.raises(SkillError, match="opened only"):
             skills.execute(_step("open_start", "toolbox_0"))
         assert ("hand_free", ROBOT) in skills.robot_state()  # let go, free for what comes next
-        assert skills._long_sides("toolbox_0")[-1] == skills._side_of("toolbox_0")
+        assert skills.lid._long_sides("toolbox_0")[-1] == skills.scene.side_of("toolbox_0")
     finally:
         robot.close()
 
@@ -508,7 +508,7 @@ def test_a_straight_line_that_would_swing_the_arm_round_is_refused_before_it_mov
     from vigil.hal.errors import UnreachablePoseError
 
     robot, skills = setup
-    robot.arm.move_joints(skills.config.carry_joints)
+    robot.arm.move_joints(skills.config.arm.carry_joints)
     start = robot.arm.joint_positions()
     solve, height = robot.arm.inverse_kinematics, robot.arm.end_effector_pose().position[2]
 
@@ -518,9 +518,10 @@ def test_a_straight_line_that_would_swing_the_arm_round_is_refused_before_it_mov
         return q
 
     monkeypatch.setattr(robot.arm, "inverse_kinematics", other_branch)
-    goal = Pose(skills._current_grasp().position + [0.0, 0.0, -0.06], skills._current_grasp().quaternion)
-    assert not skills._reachable_line(skills._current_grasp(), goal)
+    hand = skills.arm.current_grasp()
+    goal = Pose(hand.position + [0.0, 0.0, -0.06], hand.quaternion)
+    assert not skills.arm.reachable_line(hand, goal)
     with pytest.raises(UnreachablePoseError, match="swing the arm by 2.0 rad"):
-        skills._slide_to(goal, skills.config.slide_joint_jump)
+        skills.arm.slide_to(goal, skills.config.arm.slide_joint_jump)
     assert robot.arm.end_effector_pose().position[2] > height - 0.045  # it stopped before the swing
     assert abs(robot.arm.joint_positions()[0] - start[0]) < 0.3

@@ -153,7 +153,7 @@ def test_a_blocked_arm_makes_the_skill_back_the_base_off_and_try_again(skill_rob
     with pytest.raises(SkillError, match=r"rise_arm.*\[arm\] joint target not reached") as raised:
         skills.execute(RISE_ARM)
     assert isinstance(raised.value.__cause__, BlockedError)  # blocked on the second try too
-    back = skills.config.blocked_back_off
+    back = skills.config.arm.blocked_back_off
     assert emulators.base.body.x == pytest.approx(-back, abs=0.05)  # backed off in between
     assert skill_robot.state is DeviceState.ACTIVE
 
