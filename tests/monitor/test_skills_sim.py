@@ -61,19 +61,42 @@ def _step(name: str, *args: str) -> Step:
     return Step((name, ROBOT, *args), frozenset(), frozenset(), frozenset(), frozenset())
 
 
-@pytest.fixture(scope="module")
-def setup():
-    robot = make_robot(
-        load_robot_config("backend/sim", {"sim.seed": 11, "sim.layout.require": ["cup"]})
-    ).connect()
-    skills = HalSkills(robot, GroundTruthGeometry(robot.world))
+CUP_WORLD = {"sim.seed": 11, "sim.layout.require": ["cup"]}
+
+
+def _skills(robot, world=None) -> HalSkills:
+    skills = HalSkills(robot, world or GroundTruthGeometry(robot.world))
     skills.focus = "cup_0"
-    yield robot, skills
+    return skills
+
+
+@pytest.fixture
+def cup_world():
+    """A robot of its own in a world with a cup, for a test that moves it."""
+    robot = make_robot(load_robot_config("backend/sim", CUP_WORLD)).connect()
+    yield robot
     robot.close()
 
 
-def test_collect_actions_hand_the_cup_to_the_person(setup):
-    robot, skills = setup
+@pytest.fixture(scope="module")
+def shared_cup_world():
+    """One robot for all the tests on `still_cup_world`: building one takes seconds."""
+    robot = make_robot(load_robot_config("backend/sim", CUP_WORLD)).connect()
+    yield robot
+    robot.close()
+
+
+@pytest.fixture
+def still_cup_world(shared_cup_world):
+    """The world with a cup shared by the tests that stub out every motion (to keep the suite
+    fast); no simulated time passes in them, so none sees another's robot moved."""
+    start = shared_cup_world.world.time
+    yield shared_cup_world
+    assert shared_cup_world.world.time == start, "a test on the shared robot moved it"
+
+
+def test_collect_actions_hand_the_cup_to_the_person(cup_world):
+    robot, skills = cup_world, _skills(cup_world)
     support = next(p.support for p in robot.world.layout.movables if p.name == "cup_0")
     for name, *args in [
         ("approach", support),
@@ -96,13 +119,13 @@ def test_collect_actions_hand_the_cup_to_the_person(setup):
     assert ("hand_free", ROBOT) in skills.robot_state()
 
 
-def test_actions_without_a_skill_or_a_location_fail_clearly(setup, monkeypatch):
-    robot, skills = setup
+def test_actions_without_a_skill_or_a_location_fail_clearly(still_cup_world):
+    skills = _skills(still_cup_world)
     with pytest.raises(SkillError, match="no skill carries out 'spin_start'"):
         skills.execute(_step("spin_start", "cup_0"))
     with pytest.raises(SkillError, match="where the lid of toolbox_0 hinges is not known"):
         skills.execute(_step("close_start", "toolbox_0"))
-    blind = HalSkills(robot, type("Blind", (), {"geometry": staticmethod(lambda name: None)})())
+    blind = _skills(still_cup_world, type("Blind", (), {"geometry": staticmethod(lambda name: None)})())
     with pytest.raises(SkillError, match="brush_0 has not been located"):
         blind.execute(_step("approach", "brush_0"))
 
@@ -279,8 +302,9 @@ def test_a_release_point_turned_since_the_hover_is_hovered_over_before_the_hand_
         robot.close()
 
 
-def test_a_leave_blocked_straight_out_goes_out_at_an_angle_and_fails_when_boxed_in(setup, monkeypatch):
-    robot, skills = setup
+def test_a_leave_blocked_straight_out_goes_out_at_an_angle_and_fails_when_boxed_in(still_cup_world,
+                                                                                  monkeypatch):
+    skills = _skills(still_cup_world)
     tried = []
 
     def drive_to(x: float, y: float) -> None:
@@ -306,8 +330,9 @@ def test_a_leave_blocked_straight_out_goes_out_at_an_angle_and_fails_when_boxed_
     assert len(tried) == len(skills.config.approach.leave_turns_deg)
 
 
-def test_a_leave_whose_way_straight_out_the_walls_cut_short_goes_out_another_way(setup, monkeypatch):
-    robot, skills = setup
+def test_a_leave_whose_way_straight_out_the_walls_cut_short_goes_out_another_way(still_cup_world,
+                                                                                  monkeypatch):
+    skills = _skills(still_cup_world)
     tried = []
     monkeypatch.setattr(skills.navigator, "drive_to", lambda x, y: tried.append(np.array([x, y])))
     g = skills.scene.geometry("table_0")
@@ -327,8 +352,8 @@ def test_a_leave_whose_way_straight_out_the_walls_cut_short_goes_out_another_way
 
 
 def test_looking_from_another_side_goes_to_a_side_not_looked_from_and_fails_when_none_is_left(
-        setup, monkeypatch):
-    robot, skills = setup
+        cup_world, monkeypatch):
+    skills = _skills(cup_world)
     g = skills.scene.geometry("table_0")
     before = skills.navigator.side_of(g.low, g.high)
     skills.look_from_another_side("table_0")
@@ -447,20 +472,24 @@ def test_a_grasp_blocked_twice_is_tried_next_from_another_side(support, monkeypa
 
 
 @pytest.mark.parametrize("let_go", [True, False])
-def test_fingers_stopped_short_of_open_still_release_unless_the_hand_holds_on(setup, monkeypatch, let_go):
-    robot, skills = setup
-    state = robot.arm.gripper_state()
+def test_fingers_stopped_short_of_open_still_release_unless_the_hand_holds_on(still_cup_world, monkeypatch,
+                                                                             let_go):
+    robot, skills = still_cup_world, _skills(still_cup_world)
+    state, opened = robot.arm.gripper_state(), []
 
     def stopped_short(wait: bool = True):
+        opened.append(wait)
         raise DeviceTimeoutError("arm", "gripper target not reached within 3.00 s")
 
     monkeypatch.setattr(robot.arm, "open_gripper", stopped_short)
     monkeypatch.setattr(robot.arm, "gripper_state", lambda: dataclasses.replace(state, holding=not let_go))
     if let_go:
-        skills.arm.release()
+        skills.arm.release()  # the timeout stays here: the hand has let go
     else:
         with pytest.raises(DeviceTimeoutError, match="gripper target"):
             skills.arm.release()
+    assert opened == [True]  # commanded open once, not retried
+    assert (("hand_free", ROBOT) in skills.robot_state()) == let_go  # what the monitor reads next
 
 
 @pytest.mark.parametrize("from_hinge_side", [False, True])
@@ -504,10 +533,10 @@ def test_a_lid_the_arm_swings_too_little_is_let_go_and_its_side_tried_last():
         robot.close()
 
 
-def test_a_straight_line_that_would_swing_the_arm_round_is_refused_before_it_moves(setup, monkeypatch):
+def test_a_straight_line_that_would_swing_the_arm_round_is_refused_before_it_moves(cup_world, monkeypatch):
     from vigil.hal.errors import UnreachablePoseError
 
-    robot, skills = setup
+    robot, skills = cup_world, _skills(cup_world)
     robot.arm.move_joints(skills.config.arm.carry_joints)
     start = robot.arm.joint_positions()
     solve, height = robot.arm.inverse_kinematics, robot.arm.end_effector_pose().position[2]
