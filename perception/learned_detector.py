@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 import torch
+from torchvision.ops import nms
 
 from vigil.checkpoint import CheckpointError, load_checkpoint
 from vigil.config import check
@@ -42,6 +43,9 @@ class DetectorModelConfig:
     proposals_test: int = 150  # and while detecting
     sampled_rois: int = 128  # proposals per image the box head learns from
     score_threshold: float = 0.3  # weaker detections are not reported
+    # of two boxes of different classes overlapping by this IoU or more, the weaker is not
+    # reported (one object seen as two classes); 1.0: every box the per-class NMS keeps
+    cross_class_iou: float = 1.0
     threads: int = 2
     # backbone normalisation: "batch" (torchvision's) or "group", which trains from random
     # weights at small batches (Wu and He, 2018; He et al., "Rethinking ImageNet pre-training")
@@ -59,6 +63,7 @@ class DetectorModelConfig:
               "anchors_per_level: needs fpn_levels 4 (five FPN maps for the five anchor sizes)")
         check(self.fpn_channels > 0, f"fpn_channels: {self.fpn_channels} must be positive")
         check(0.0 <= self.score_threshold <= 1.0, f"score_threshold: {self.score_threshold} not in [0, 1]")
+        check(0.0 < self.cross_class_iou <= 1.0, f"cross_class_iou: {self.cross_class_iou} not in (0, 1]")
         check(self.norm in ("batch", "group"), f"norm: {self.norm!r} is neither 'batch' nor 'group'")
         check(self.norm_groups >= 1, f"norm_groups: {self.norm_groups} must be >= 1")
 
@@ -111,19 +116,18 @@ class LearnedDetector:
     needs_segmentation = False
 
     def __init__(self, weights: str | Path = DEFAULT_WEIGHTS, feature_frames: int = 10,
-                 score_threshold: float | None = None, threads: int | None = None) -> None:
+                 score_threshold: float | None = None, threads: int | None = None,
+                 cross_class_iou: float | None = None) -> None:
         """`feature_frames`: how many of the last frames keep their backbone features for
-        segmentation (a perception batch: 10 in the paper). `score_threshold`: report detections
-        from this score on instead of the threshold stored with the weights; `threads`: torch
-        threads instead of the weights' (1 where several processes share the cores)."""
+        segmentation (a perception batch: 10 in the paper). `score_threshold`, `threads` and
+        `cross_class_iou` replace the values stored with the weights (threads: 1 where several
+        processes share the cores)."""
         path = Path(weights)
         hint = "run `vigil train-detector` first, or name other weights (detector.weights)"
         saved = load_checkpoint(path, "detector weights", required=("model", "model_config"), hint=hint)
         self.config: DetectorModelConfig = saved["model_config"]
-        if score_threshold is not None:
-            self.config = replace(self.config, score_threshold=score_threshold)
-        if threads is not None:
-            self.config = replace(self.config, threads=threads)
+        chosen = {"score_threshold": score_threshold, "threads": threads, "cross_class_iou": cross_class_iou}
+        self.config = replace(self.config, **{k: v for k, v in chosen.items() if v is not None})
         self.classes = self.config.classes
         self.frame_size = (self.config.max_size, self.config.min_size)  # the renders it was trained on
         self.metrics: dict = saved.get("metrics", {})
@@ -149,6 +153,9 @@ class LearnedDetector:
         proposals, _ = self.model.rpn(images, features)
         found, _ = self.model.roi_heads(features, proposals, images.image_sizes)
         found = self.model.transform.postprocess(found, images.image_sizes, [tuple(image.shape[-2:])])[0]
+        if self.config.cross_class_iou < 1.0:
+            keep = nms(found["boxes"], found["scores"], self.config.cross_class_iou)  # across classes
+            found = {key: value[keep] for key, value in found.items()}
         finest = features["0"][0]
         unit = (finest / finest.norm(dim=0, keepdim=True).clamp_min(1e-6)).permute(1, 2, 0).numpy()
         # pixels -> cells: the transform's resize, then the stride over the padded batch tensor

@@ -186,3 +186,33 @@ def test_train_detector_refuses_init_with_resume_missing_weights_and_overwriting
     assert main(["train-detector", "--run-dir", str(run_dir)]) == 2
     assert "exists: pass --resume to continue it" in capsys.readouterr().out
     assert (run_dir / "checkpoint.pt").read_bytes() == b"an earlier run"
+
+
+def _iou(a: tuple[int, ...], b: tuple[int, ...]) -> float:
+    inter = max(0, min(a[2], b[2]) - max(a[0], b[0])) * max(0, min(a[3], b[3]) - max(a[1], b[1]))
+    area = (a[2] - a[0]) * (a[3] - a[1]) + (b[2] - b[0]) * (b[3] - b[1])
+    return inter / (area - inter)
+
+
+def test_cross_class_suppression_keeps_the_stronger_of_two_classes_on_one_object():
+    from vigil.benchmarks.perception import BenchConfig, stage_scene
+    from vigil.hal import load_robot_config, make_robot
+
+    robot = make_robot(load_robot_config("backend/sim", {"sim.seed": 30036})).connect()
+    everything = LearnedDetector(score_threshold=0.05)
+    suppressed = LearnedDetector(score_threshold=0.05, cross_class_iou=0.5)
+    rng, dropped = np.random.default_rng(0), 0
+    for seed in (30036, 30037):  # views of the lab where weak boxes of other classes lie on objects
+        stage_scene(robot, seed, BenchConfig(), rng)
+        frame = robot.camera.read()
+        full, kept = everything.detect(frame), suppressed.detect(frame)
+        assert set(kept) <= set(full)
+        # (IoU on the boxes rounded out to whole pixels: a little off the detector's own)
+        assert all(_iou(a.box, b.box) < 0.55 for a in kept for b in kept if a.label != b.label)
+        for gone in set(full) - set(kept):  # each dropped box lies under a stronger one kept
+            assert any(_iou(gone.box, k.box) >= 0.45 and k.score >= gone.score for k in kept)
+        dropped += len(full) - len(kept)
+    robot.close()
+    assert dropped > 0
+    with pytest.raises(ConfigError, match="cross_class_iou"):
+        DetectorConfig(cross_class_iou=0.0)
