@@ -19,6 +19,10 @@ def register(subparsers) -> None:
     parser.add_argument("--recognition-scenes", type=int, default=60,
                         help="scenes per condition of the recognition figure (an item held by the robot, "
                              "held by the person, free)")
+    parser.add_argument("--first-seed", type=int, default=None,
+                        help="seed of the first scene (default 20000, the benchmark's unseen scenes; "
+                             "tuning runs use 30000, which neither the benchmark nor the detector's "
+                             "renders reach)")
     parser.add_argument("--detector", choices=("sim", "learned"), default=None,
                         help="the detector scored (default: the config's detector.backend); both are timed "
                              "when the learned detector's weights exist")
@@ -49,6 +53,10 @@ def run(args: argparse.Namespace) -> int:
     if args.recognition_scenes < 1:
         raise ConfigError(f"--recognition-scenes: {args.recognition_scenes} must be >= 1")
     bench = perception.BenchConfig(scenes=args.scenes, recognition_scenes=args.recognition_scenes)
+    if args.first_seed is not None:
+        if args.first_seed < 0:
+            raise ConfigError(f"--first-seed: {args.first_seed} must be >= 0")
+        bench = replace(bench, first_seed=args.first_seed)
     if args.rgb_noise is not None:
         if not 0.0 <= args.rgb_noise <= 64.0:
             raise ConfigError(f"--rgb-noise: {args.rgb_noise} grey levels is outside [0, 64]")
