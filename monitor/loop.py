@@ -199,7 +199,8 @@ class ExecutionMonitor:
             state = self._find_goal_objects(goal, state)
             template = self.selector.select(goal, state)
             try:
-                plan = self.planner.solve(*template.problem(goal, state))
+                objects, init, wanted = template.problem(goal, state)
+                plan = self.planner.solve(objects, self.planner.well_typed(objects, init), wanted)
             except PlanningError as exc:  # what is perceived leaves no way to the goal: look again
                 names = _objects_of(goal)
                 self.log.emit("no_plan", subgoal=index, attempt=attempt, template=template.name,

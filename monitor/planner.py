@@ -70,14 +70,45 @@ def problem_text(objects: dict[str, str], init: set[Atom], goal: set[Atom], name
     )
 
 
-def _check_objects(objects: dict[str, str], atoms: set[Atom], where: str) -> None:
-    for atom in atoms:
-        unknown = [a for a in atom[1:] if a not in objects]
-        if unknown:
-            raise PlanningError(
-                f"{where}: {_atom_text(atom)} names unknown object(s) {', '.join(unknown)}; "
-                f"objects: {', '.join(sorted(objects))}"
-            )
+def _one_line(exc: Exception) -> str:
+    """A parser's message, which may span lines, on one line."""
+    return " ".join(str(exc).split())
+
+
+def _goal_text(goal: set[Atom]) -> str:
+    return " ".join(map(_atom_text, sorted(goal))) or "(and)"
+
+
+def _type_error(domain, objects: dict[str, str], atom: Atom) -> str | None:
+    """Why `atom` cannot be stated over `objects` in `domain` (None when it can)."""
+    unknown = [a for a in atom[1:] if a not in objects]
+    if unknown:
+        return f"names unknown object(s) {', '.join(unknown)}; objects: {', '.join(sorted(objects))}"
+    if not domain.has_fluent(atom[0]):
+        return (f"unknown predicate {atom[0]!r}; the domain's predicates: "
+                f"{', '.join(sorted(f.name for f in domain.fluents))}")
+    parameters = domain.fluent(atom[0]).signature
+    if len(parameters) != len(atom) - 1:
+        return f"{atom[0]} takes {len(parameters)} argument(s), got {len(atom) - 1}"
+    for index, (parameter, name) in enumerate(zip(parameters, atom[1:], strict=True), 1):
+        if not domain.user_type(objects[name]).is_subtype(parameter.type):
+            return (f"argument {index} of {atom[0]} must be of type {parameter.type.name}, "
+                    f"{name} is of type {objects[name]}")
+    return None
+
+
+def check_problem(domain, objects: dict[str, str], init: set[Atom], goal: set[Atom]) -> None:
+    """Raise a PlanningError naming the first object of an unknown type, or the first atom of
+    the initial state or goal with an unknown object or predicate, a wrong arity or type."""
+    types = {t.name for t in domain.user_types}
+    for name, kind in sorted(objects.items()):
+        if kind not in types:
+            raise PlanningError(f"object {name}: unknown type {kind!r}; types: {', '.join(sorted(types))}")
+    for where, atoms in (("initial state", init), ("goal", goal)):
+        for atom in sorted(atoms):
+            error = _type_error(domain, objects, atom)
+            if error:
+                raise PlanningError(f"{where}: {_atom_text(atom)} {error}")
 
 
 def _up():
@@ -97,7 +128,7 @@ def parse_domain(text: str):
     try:
         return reader().parse_problem_string(text)
     except Exception as exc:  # UP raises SyntaxError, UPException and pyparsing errors
-        raise PlanningError(f"malformed PDDL domain: {exc}") from None
+        raise PlanningError(f"malformed PDDL domain: {_one_line(exc)}") from None
 
 
 class Planner:
@@ -114,7 +145,10 @@ class Planner:
         self.domain_text = self.domain_path.read_text()
         self.engine = engine
         self.cache_size = cache_size
-        self.domain = parse_domain(self.domain_text)
+        try:
+            self.domain = parse_domain(self.domain_text)
+        except PlanningError as exc:
+            raise PlanningError(f"{self.domain_path}: {exc}") from None
         self._solutions: dict[str, tuple[GroundAction, ...]] = {}
 
     def parse(self, problem: str):
@@ -122,8 +156,15 @@ class Planner:
         reader, _ = _up()
         try:
             return reader().parse_problem_string(self.domain_text, problem)
+        except KeyError as exc:  # UP's reader looks types and objects up in dicts
+            raise PlanningError(f"malformed PDDL problem: unknown type or object {exc}") from None
         except Exception as exc:
-            raise PlanningError(f"malformed PDDL: {exc}") from None
+            raise PlanningError(f"malformed PDDL problem: {_one_line(exc)}") from None
+
+    def well_typed(self, objects: dict[str, str], atoms: set[Atom]) -> set[Atom]:
+        """The atoms the domain can state over `objects`: perception also relates what the
+        domain does not (the toolbox on the table), which no action reads."""
+        return {a for a in atoms if _type_error(self.domain, objects, a) is None}
 
     def build(self, objects: dict[str, str], init: set[Atom], goal: set[Atom]):
         """The UP problem of `objects`, `init` and `goal` over the domain."""
@@ -146,16 +187,15 @@ class Planner:
         return problem
 
     def solve(self, objects: dict[str, str], init: set[Atom], goal: set[Atom]) -> Plan:
-        _check_objects(objects, init, "initial state")
-        _check_objects(objects, goal, "goal")
+        check_problem(self.domain, objects, init, goal)
         start = time.perf_counter()
         key = problem_text(objects, init, goal)
         actions = self._solutions.get(key)
         if actions is None:
             if self.engine == "downward":
-                actions = self._plan(key)
+                actions = self._plan(key, goal)
             else:
-                actions = self._plan_up(self.build(objects, init, goal))
+                actions = self._plan_up(self.build(objects, init, goal), goal)
             if self.cache_size > 0:
                 if len(self._solutions) >= self.cache_size:
                     self._solutions.pop(next(iter(self._solutions)))
@@ -169,7 +209,7 @@ class Planner:
             )
         return Plan(frozenset(init), steps, states, 1000.0 * (time.perf_counter() - start))
 
-    def _plan(self, problem: str) -> tuple[GroundAction, ...]:
+    def _plan(self, problem: str, goal: set[Atom]) -> tuple[GroundAction, ...]:
         """Solve the PDDL text with Fast Downward; the plan is then checked by progression."""
         try:
             actions = FastDownward().solve(self.domain_path, problem)
@@ -178,16 +218,17 @@ class Planner:
         except Exception as exc:  # the translator's parser on a malformed problem
             raise PlanningError(f"malformed problem: {exc}") from None
         if actions is None:
-            raise PlanningError("no plan reaches the goal from this state (unsolvable)")
+            raise PlanningError(f"no plan reaches the goal {_goal_text(goal)} from this state (unsolvable)")
         return actions
 
-    def _plan_up(self, problem) -> tuple[GroundAction, ...]:
+    def _plan_up(self, problem, goal: set[Atom]) -> tuple[GroundAction, ...]:
         """Solve with the UP engine; the plan is then checked by progression against the goal."""
         _, oneshot = _up()
         with oneshot(name=self.engine) as planner:
             result = planner.solve(problem)
         if result.plan is None:
-            raise PlanningError(f"no plan reaches the goal from this state ({result.status.name.lower()})")
+            raise PlanningError(f"no plan reaches the goal {_goal_text(goal)} from this state "
+                                f"({result.status.name.lower()})")
         return tuple((a.action.name, *(str(p) for p in a.actual_parameters)) for a in result.plan.actions)
 
 

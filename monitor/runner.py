@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from vigil.config import from_dict, load_yaml, replace, resolve_config_path
+from vigil.config import load_config, replace, resolve_config_path
 from vigil.envs.config import SearchEnvConfig
 from vigil.envs.scene import StaticScene
 from vigil.envs.visual_search import VisualSearchEnv
@@ -59,7 +59,7 @@ class RunConfig:
 
 
 def load_run_config(name_or_path: str = "tasks/default", overrides: dict | None = None) -> RunConfig:
-    config = from_dict(RunConfig, load_yaml(resolve_config_path(name_or_path)), "run")
+    config = load_config(RunConfig, resolve_config_path(name_or_path), "run")
     return replace(config, overrides) if overrides else config
 
 

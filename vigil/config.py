@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import re
 import types
 import typing
 from collections.abc import Mapping
@@ -27,13 +28,51 @@ def load_yaml(path: str | Path) -> dict[str, Any]:
     try:
         data = yaml.safe_load(path.read_text())
     except yaml.YAMLError as exc:
-        raise ConfigError(f"{path}: not valid YAML ({exc})") from None
+        mark = getattr(exc, "problem_mark", None)
+        where = f"{path}, line {mark.line + 1}, column {mark.column + 1}" if mark else str(path)
+        problem = getattr(exc, "problem", None) or str(exc)
+        context = getattr(exc, "context", None)
+        context = f" ({context})" if context else ""
+        raise ConfigError(f"{where}: not valid YAML: {problem}{context}") from None
     if data is None:
         raise ConfigError(f"{path}: the file is empty; write the settings to change "
                           "(or '{}' for the defaults)")
     if not isinstance(data, dict):
         raise ConfigError(f"{path}: expected a mapping at the top level, got {type(data).__name__}")
     return data
+
+
+def load_config(cls: type[T], path: Path, where: str = "") -> T:
+    """Dataclass `cls` from the YAML file `path`; an invalid value's error names the file and
+    the line of its key."""
+    data = load_yaml(path)
+    try:
+        return from_dict(cls, data, where)
+    except ConfigError as exc:
+        line = _line_of(path, str(exc), where)
+        raise ConfigError(f"{path}, line {line}: {exc}" if line else f"{path}: {exc}") from None
+
+
+def _line_of(path: Path, message: str, where: str) -> int | None:
+    """The line of the YAML key an error `message` starts with (an unknown key's own line)."""
+    match = re.match(r"([A-Za-z_][\w.\[\]]*): ", message)
+    if not match:
+        return None
+    keys = [k for k in re.split(r"[.\[\]]+", match[1].removeprefix(where).lstrip(".")) if k]
+    unknown = re.search(r"unknown key\(s\) '([^']+)'", message)
+    keys += [unknown[1]] if unknown else []
+    node, line = yaml.compose(path.read_text()), None
+    for key in keys:
+        if isinstance(node, yaml.MappingNode):
+            found = next(((k, v) for k, v in node.value if k.value == key), None)
+        elif isinstance(node, yaml.SequenceNode) and key.isdigit() and int(key) < len(node.value):
+            found = (node.value[int(key)], node.value[int(key)])
+        else:
+            found = None
+        if found is None:
+            break
+        line, node = found[0].start_mark.line + 1, found[1]
+    return line
 
 
 def builtin_config_path(name: str) -> Path:
