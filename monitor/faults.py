@@ -10,6 +10,7 @@ import numpy as np
 
 from vigil.config import check
 from vigil.hal import Robot
+from vigil.hal.language import TOOLBOX
 from vigil.hal.types import Frame
 from vigil.perception.detection import Detection, Detector
 
@@ -18,7 +19,7 @@ from .planner import Atom, Step
 from .skills import HalSkills
 from .world_model import PerceivedWorld
 
-FAULTS = ("drop", "grasp_miss", "displace", "person_moves", "detector_miss")
+FAULTS = ("drop", "grasp_miss", "displace", "person_moves", "detector_miss", "disturb")
 
 
 @dataclass(frozen=True)
@@ -29,6 +30,9 @@ class FaultConfig:
     displace_distance: float = 0.12  # m the object is pushed just before the first grasp
     person_distance: float = 1.2  # m the person walks while the robot fetches
     detector_miss_rate: float = 0.5  # share of detections lost during the first search
+    # disturb: during one action, what a later step needs changes: the lid falls shut as the
+    # robot moves off from the opened toolbox to fetch the tool, or the person walks
+    # `person_distance` away as the robot leaves with the item to hand it over
 
     def __post_init__(self) -> None:
         unknown = sorted(set(self.inject) - set(FAULTS))
@@ -75,6 +79,8 @@ class FaultInjector:
         if self.pending:
             self._inject(step)
         self.skills.execute(step)
+        if "disturb" in self.pending and step.name in ("leave", "approach"):
+            self._disturb(step)
 
     def robot_state(self) -> frozenset[Atom]:
         return self.skills.robot_state()
@@ -106,6 +112,22 @@ class FaultInjector:
             self._injected("displace", step, item=step.action[2], shift=shift[:2].round(3).tolist())
         elif step.name in ("grasp_start", "grasp_from_inside_start") and self._take("grasp_miss"):
             self._mislocate(step, step.action[2])
+
+    def _disturb(self, step: Step) -> None:
+        """At the end of a move away from the opened toolbox with the hand free, shut its lid;
+        at the end of a `leave` with the item held, walk the person away (once)."""
+        from vigil.hal.sim.faults import move_person
+
+        world = self.robot.world
+        away = step.name == "leave" or step.action[2] != TOOLBOX
+        if away and world.grasp.held is None and world.lid_angle() > 0.5:
+            self._take("disturb")
+            world.set_lid(0.0)
+            self._injected("disturb", step, what="lid_shut")
+        elif step.name == "leave" and world.grasp.held is not None:
+            self._take("disturb")
+            pose = move_person(world, self.config.person_distance, self.rng)
+            self._injected("disturb", step, what="person_leaves", to=pose.position[:2].round(2).tolist())
 
     def _mislocate(self, step: Step, item: str) -> None:
         """Shift the remembered position of `item`, as a localisation error would."""

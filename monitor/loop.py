@@ -7,7 +7,7 @@ perceived; give up after a bounded number of retries and leave the robot stopped
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Protocol
+from typing import Literal, Protocol
 
 from vigil.config import check
 from vigil.hal.errors import HardwareError
@@ -15,7 +15,8 @@ from vigil.hal.language import FLOOR, PERSON, ROBOT, kind_of
 
 from .belief import belief, source_of
 from .events import EventLog
-from .planner import Atom, Planner, PlanningError, Step
+from .planner import Atom, Plan, Planner, PlanningError, Step
+from .prediction import expectation
 from .selection import PlanSelector
 from .tasks import Task
 
@@ -72,6 +73,10 @@ class MonitorConfig:
     # actions whose failure has the robot approach their last object again (from another side:
     # the skills' choice) rather than retry from where it stands
     approach_again_after: tuple[str, ...] = ("hand_over_end",)
+    # after each action, compare what is perceived with the plan's predicted state on the atoms
+    # the remaining steps (and the task's later sub-goals) need (state_sequence), or check each
+    # step's own preconditions and effects only (step_local)
+    monitoring: Literal["state_sequence", "step_local"] = "state_sequence"
 
     def __post_init__(self) -> None:
         check(self.max_replans >= 0, "max_replans must be >= 0")
@@ -82,7 +87,7 @@ class MonitorConfig:
 class Failure:
     action: tuple[str, ...]
     item: str | None
-    phase: str  # "precondition", "skill" or "postcondition"
+    phase: str  # "precondition", "skill", "postcondition" or "prediction" (a later step's need)
     expected: frozenset[Atom]
     perceived: frozenset[Atom]
     recovered: bool = False
@@ -156,6 +161,8 @@ class ExecutionMonitor:
         # CloseTo atoms a failed action showed wrong to stand by (the person did not take what
         # was held out from there): not believed, whatever fails next, until the robot approaches
         self.stood_wrong: frozenset[Atom] = frozenset()
+        # atoms an earlier sub-goal reached that a failure found broken: that sub-goal is redone
+        self.broken: frozenset[Atom] = frozenset()
 
     def belief(self, distrusted: frozenset[Atom] = frozenset()) -> frozenset[Atom]:
         return belief(self.perception.perceive(), self.skills.robot_state(), self.in_progress, ROBOT,
@@ -174,14 +181,22 @@ class ExecutionMonitor:
         result = MonitorResult(success=False)
         self.log.emit("task", kind=task.kind, item=task.item, subgoals=[sorted(g) for g in task.subgoals])
         first = (task.source,) if task.source else ()
-        self.doubted = self.stood_wrong = frozenset()
+        self.doubted = self.stood_wrong = self.broken = frozenset()
         self.places = first + tuple(p for p in self.config.item_places if p not in first)
+        index, rewinds = 0, 0
         try:
-            for index, goal in enumerate(task.subgoals):
-                if not self._achieve(index, goal, result):
+            while index < len(task.subgoals):
+                if self._achieve(index, task.subgoals[index], task.keeps[index], result):
+                    index += 1
+                    continue
+                if not self.broken or rewinds >= self.config.max_replans:
                     self.skills.stop()
                     self.log.emit("give_up", subgoal=index, reason=result.reason)
                     return result
+                rewinds += 1
+                back = next(j for j in range(index) if task.subgoals[j] & self.broken)
+                self.log.emit("rewind", subgoal=index, to=back, broken=sorted(self.broken))
+                self.broken, index = frozenset(), back
         except (PlanningError, HardwareError) as exc:  # nothing left to plan with, or a device fault
             self.skills.stop()
             result.reason = str(exc)
@@ -191,7 +206,10 @@ class ExecutionMonitor:
         self.log.emit("done", failures=len(result.failures))
         return result
 
-    def _achieve(self, index: int, goal: frozenset[Atom], result: MonitorResult) -> bool:
+    def _achieve(self, index: int, goal: frozenset[Atom], keeps: frozenset[Atom],
+                 result: MonitorResult) -> bool:
+        """Plan and execute until `goal` is reached; False when retries run out or a failure
+        broke one of `keeps`, what earlier sub-goals reached for this one and later ones."""
         for attempt in range(self.config.max_replans + 1):
             state = self._planning_state()
             if goal <= state:
@@ -219,7 +237,7 @@ class ExecutionMonitor:
                 actions=[list(a) for a in plan.actions],
                 planning_ms=round(plan.planning_ms, 2),
             )
-            failure = self._execute(plan.steps)
+            failure = self._execute(plan, keeps)
             if failure is None:
                 self.doubted = frozenset()
                 return self._reached(index, attempt, result)
@@ -227,6 +245,10 @@ class ExecutionMonitor:
             self.stood_wrong |= self._wrong_stand(failure)
             result.failures.append(failure)
             self._recover(failure)
+            self.broken = keeps & (failure.expected - failure.perceived)
+            if self.broken:
+                result.reason = f"{', '.join(map(str, sorted(self.broken)))} no longer hold"
+                return False
         if goal <= self.belief():  # the last recovery may have shown the goal reached after all
             return self._reached(index, self.config.max_replans + 1, result)
         result.reason = f"sub-goal {index} not reached after {self.config.max_replans} re-plans" + (
@@ -260,8 +282,8 @@ class ExecutionMonitor:
             self._search(name, "subgoal")
         return self._planning_state() if missing else state
 
-    def _execute(self, steps: tuple[Step, ...]) -> Failure | None:
-        for step in steps:
+    def _execute(self, plan: Plan, keeps: frozenset[Atom]) -> Failure | None:
+        for done, step in enumerate(plan.steps, 1):
             if self._already_done(step):
                 self.log.emit("skip", action=list(step.action), reason="its effects already hold")
                 continue
@@ -277,7 +299,8 @@ class ExecutionMonitor:
             self.log.emit("action", action=list(step.action))
             if step.name == "localize":  # finding an object is the visual search's job
                 self._search(step.action[2], "localize")
-                failure = self._check(step, step.adds, "postcondition", search=False)
+                failure = (self._check(step, step.adds, "postcondition", search=False)
+                           or self._check_ahead(plan, done, keeps))
                 if failure:
                     return failure
                 continue
@@ -295,10 +318,38 @@ class ExecutionMonitor:
             self.stood_wrong -= step.adds
             planned = {a for a in step.adds if source_of(a) == "plan"}
             self.in_progress = frozenset((self.in_progress - step.deletes) | planned)
-            failure = self._check(step, step.adds, "postcondition", search=False, absent=step.deletes)
+            failure = (self._check(step, step.adds, "postcondition", search=False, absent=step.deletes)
+                       or self._check_ahead(plan, done, keeps))
             if failure:
                 return failure
         return None
+
+    def _check_ahead(self, plan: Plan, done: int, keeps: frozenset[Atom]) -> Failure | None:
+        """State-sequence monitoring: after the first `done` steps, look at what the remaining
+        steps need of the predicted state S_done (and at `keeps`) and compare; a change that
+        breaks a later step is caught now, not when that step begins."""
+        if self.config.monitoring != "state_sequence":
+            return None
+        expected = expectation(plan, done)
+        atoms = expected.atoms | keeps
+        if not atoms:
+            return None
+        step = plan.steps[done - 1]
+        views = [(name,) for name in _searchable(_objects_of(atoms))]
+        perceived = self._perceive_for(step, views or None)
+        broken = expected.broken(perceived)
+        broken |= {a: step for a in keeps - perceived if a not in broken}
+        self.log.emit("prediction_check", after=list(step.action), expected=sorted(atoms),
+                      broken=sorted(broken))
+        if not broken:
+            return None
+        first = min(broken.values(), key=plan.steps.index)
+        item = next((a for a in _primary_objects(first) if kind_of(a) == "item"), None)
+        self.log.emit("failure", action=list(first.action), after=list(step.action), phase="prediction",
+                      item=item, expected=sorted(atoms),
+                      missing=sorted(a for a in broken if a not in perceived),
+                      lingering=sorted(a for a in broken if a in perceived), perceived=sorted(perceived))
+        return Failure(first.action, item, "prediction", frozenset(expected.hold) | keeps, perceived)
 
     def _already_done(self, step: Step) -> bool:
         """An ecological action whose perceived effects hold already (a `leave` from something

@@ -34,6 +34,13 @@ class Task:
     item: str  # the instance handled, e.g. "cup_0"
     source: str | None
     subgoals: tuple[frozenset[Atom], ...]
+    # per sub-goal, atoms earlier sub-goals reached that it, or a later one, still needs (the
+    # lid stays open while the tool is fetched): watched after every action, redone if broken
+    keeps: tuple[frozenset[Atom], ...] = ()
+
+    def __post_init__(self) -> None:
+        if not self.keeps:
+            object.__setattr__(self, "keeps", (frozenset(),) * len(self.subgoals))
 
 
 def _label(words: str) -> str:
@@ -60,9 +67,6 @@ def _build(kind: str, label: str, source: str | None) -> Task:
             raise TaskError(f"unknown place {source!r}; valid: {', '.join(SOURCES)}")
         goals = (frozenset({("holding", ROBOT, item)}), frozenset({("holding", PERSON, item)}))
         return Task(kind, item, instance(source), goals)
-    goals = (
-        frozenset({("lid_open", TOOLBOX)}),
-        frozenset({("holding", ROBOT, item)}),
-        frozenset({("inside", item, TOOLBOX)}),
-    )
-    return Task(kind, item, None, goals)
+    lid = frozenset({("lid_open", TOOLBOX)})
+    goals = (lid, frozenset({("holding", ROBOT, item)}), frozenset({("inside", item, TOOLBOX)}))
+    return Task(kind, item, None, goals, (frozenset(), lid, frozenset()))

@@ -317,3 +317,43 @@ def test_with_no_plan_from_what_is_seen_the_items_place_is_looked_at_from_anothe
     assert result.success, result.reason
     assert log.of("no_plan") and world.looked_from == ["table_0"]
     assert [e["reason"] for e in log.of("search") if e["object"] == CUP][-1] == "no_plan around table_0"
+
+
+class LidShuttingWorld(ScriptedWorld):
+    """The toolbox lid falls shut, once, while the robot leaves the toolbox to fetch the tool."""
+
+    shut = False
+
+    def execute(self, step):
+        super().execute(step)
+        if step.name == "leave" and ("lid_open", TOOLBOX) in self.atoms and not self.shut:
+            self.atoms.discard(("lid_open", TOOLBOX))
+            self.shut = True
+
+
+def _actions_until_caught(log) -> int:
+    """Actions begun after the first `leave` (the lid shut during it) before a failure or a
+    sub-goal left with no plan showed it."""
+    events = [e for e in log.events if e["event"] in ("action", "failure", "no_plan")]
+    left = next(i for i, e in enumerate(events) if e["event"] == "action" and e["action"][0] == "leave")
+    caught = next(i for i, e in enumerate(events) if i > left and e["event"] != "action")
+    return sum(e["event"] == "action" for e in events[left + 1:caught])
+
+
+@pytest.mark.parametrize("monitoring, delay, success",
+                         [("state_sequence", 0, True), ("step_local", 3, False)])
+def test_a_lid_shut_while_fetching_is_caught_when_it_happens_against_the_state_sequence(
+        tmp_path, monitoring, delay, success):
+    world = LidShuttingWorld({("hand_free", ROBOT), ("hand_open", ROBOT), ("on", "hammer_0", "shelf_0"),
+                              ("free", ROBOT, "hammer_0")})
+    selector, _ = trained_selector()
+    log = EventLog()
+    config = MonitorConfig(max_replans=2, monitoring=monitoring)
+    result = ExecutionMonitor(Planner(), selector, world, world, world, log, config).run(
+        parse_task("put away the hammer in the toolbox"))
+    assert world.shut
+    assert _actions_until_caught(log) == delay
+    assert result.success is success
+    if success:
+        assert log.of("rewind")[0]["to"] == 0 and ("inside", "hammer_0", TOOLBOX) in world.atoms
+        assert [f.phase for f in result.failures] == ["prediction"]

@@ -1,5 +1,6 @@
-"""`vigil bench hal-sim`, `search-env`, `search-physics`, `planning` and `detector-scores`:
-throughput, timing and physics-rate benchmarks, and the detectors' scores side by side."""
+"""`vigil bench hal-sim`, `search-env`, `search-physics`, `planning`, `detector-scores` and
+`disturb`: throughput, timing and physics-rate benchmarks, the detectors' scores side by side,
+and the monitor's detection of a disturbance under both monitoring modes."""
 
 from __future__ import annotations
 
@@ -16,6 +17,8 @@ BENCHMARKS = {
     "planning": ("planning", "planning time per sub-goal, Fast Downward direct and through UP"),
     "detector-scores": ("detector_scores", "the learned detector's scores beside the simulated one's, "
                                            "per class and distance, on search frames"),
+    "disturb": ("disturb", "the disturb fault's detection delay and recovery, state-sequence monitoring "
+                           "against step-local checks"),
 }
 
 
