@@ -2,8 +2,9 @@
 changes (the lid falls shut as the robot moves off to fetch the tool, the person walks away as
 the item is brought); the same seeded trials run with state-sequence monitoring and with
 step-local checks. Reports the detection delay in actions (actions begun after the disturbed
-one before a failure, or a sub-goal left with no plan, showed it) and the recovery rate (runs
-that still succeed, by ground truth).
+one before a failure naming what was disturbed, the toolbox or the person, or a sub-goal left
+with no plan naming it, showed it) and the recovery rate (disturbed runs that still succeed,
+by ground truth).
 `vigil bench disturb --runs 6 --workers 2`; per-run rows and event logs go under
 outputs/experiments/disturb/."""
 
@@ -28,16 +29,26 @@ TASKS = (  # the lid: a put-away's; the person: a collect's
     "collect the spray bottle from the table and hand it to the person",
 )
 RUNS_DIR = Path("outputs/experiments/disturb")
+DISTURBED = {"lid_shut": "toolbox_0", "person_leaves": "person_0"}  # what each disturbance changes
+
+
+def _names(event: dict[str, Any], name: str) -> bool:
+    """The failure's missing or lingering atoms, or the no-plan error, name `name`."""
+    if event["event"] == "no_plan":
+        return name in event.get("error", "")
+    return any(name in atom for atom in event.get("missing", []) + event.get("lingering", []))
 
 
 def detection_delay(events: list[dict[str, Any]]) -> int | None:
-    """Actions begun after the disturbed one before a failure or a sub-goal with no plan
-    showed the change; None when the run had no disturbance or nothing showed it."""
+    """Actions begun after the disturbed one before a failure, or a sub-goal with no plan,
+    named what was disturbed; None when the run had no disturbance or nothing showed it."""
     kept = [e for e in events if e["event"] in ("action", "fault", "failure", "no_plan")]
     fault = next((i for i, e in enumerate(kept) if e["event"] == "fault" and e["fault"] == "disturb"), None)
     if fault is None:
         return None
-    caught = next((i for i, e in enumerate(kept) if i > fault and e["event"] in ("failure", "no_plan")), None)
+    name = DISTURBED[kept[fault]["what"]]
+    caught = next((i for i, e in enumerate(kept)
+                   if i > fault and e["event"] in ("failure", "no_plan") and _names(e, name)), None)
     return None if caught is None else sum(e["event"] == "action" for e in kept[fault + 1:caught])
 
 

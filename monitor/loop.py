@@ -16,7 +16,7 @@ from vigil.hal.language import FLOOR, PERSON, ROBOT, kind_of
 from .belief import belief, source_of
 from .events import EventLog
 from .planner import Atom, Plan, Planner, PlanningError, Step
-from .prediction import expectation
+from .prediction import Expectation, expectation
 from .selection import PlanSelector
 from .tasks import Task
 
@@ -283,6 +283,9 @@ class ExecutionMonitor:
         return self._planning_state() if missing else state
 
     def _execute(self, plan: Plan, keeps: frozenset[Atom]) -> Failure | None:
+        failure = self._check_ahead(plan, 0, keeps)  # the keeps, before the plan begins
+        if failure:
+            return failure
         for done, step in enumerate(plan.steps, 1):
             if self._already_done(step):
                 self.log.emit("skip", action=list(step.action), reason="its effects already hold")
@@ -327,25 +330,26 @@ class ExecutionMonitor:
     def _check_ahead(self, plan: Plan, done: int, keeps: frozenset[Atom]) -> Failure | None:
         """State-sequence monitoring: after the first `done` steps, look at what the remaining
         steps need of the predicted state S_done (and at `keeps`) and compare; a change that
-        breaks a later step is caught now, not when that step begins."""
-        if self.config.monitoring != "state_sequence":
+        breaks a later step is caught now, not when that step begins. Before the first step
+        (`done` 0, the plan just made from what is perceived) only the keeps are looked at."""
+        if self.config.monitoring != "state_sequence" or not plan.steps:
             return None
-        expected = expectation(plan, done)
+        expected = expectation(plan, done) if done else Expectation({}, {})
         atoms = expected.atoms | keeps
         if not atoms:
             return None
-        step = plan.steps[done - 1]
+        step = plan.steps[max(done - 1, 0)]
+        after = list(step.action) if done else []
         views = [(name,) for name in _searchable(_objects_of(atoms))]
         perceived = self._perceive_for(step, views or None)
         broken = expected.broken(perceived)
         broken |= {a: step for a in keeps - perceived if a not in broken}
-        self.log.emit("prediction_check", after=list(step.action), expected=sorted(atoms),
-                      broken=sorted(broken))
+        self.log.emit("prediction_check", after=after, expected=sorted(atoms), broken=sorted(broken))
         if not broken:
             return None
         first = min(broken.values(), key=plan.steps.index)
         item = next((a for a in _primary_objects(first) if kind_of(a) == "item"), None)
-        self.log.emit("failure", action=list(first.action), after=list(step.action), phase="prediction",
+        self.log.emit("failure", action=list(first.action), after=after, phase="prediction",
                       item=item, expected=sorted(atoms),
                       missing=sorted(a for a in broken if a not in perceived),
                       lingering=sorted(a for a in broken if a in perceived), perceived=sorted(perceived))

@@ -9,14 +9,22 @@ from vigil.benchmarks.disturb import detection_delay, summarise
 pytestmark = pytest.mark.fast
 
 
+LID = [["lid_open", "toolbox_0"]]
+
+
 def _events(*names):
-    return [{"event": n, "fault": "disturb"} if n == "fault" else {"event": n} for n in names]
+    made = {"fault": {"event": "fault", "fault": "disturb", "what": "lid_shut"},
+            "failure": {"event": "failure", "missing": LID, "lingering": []},
+            "other_failure": {"event": "failure", "missing": [["holding", "robot_0", "cup_0"]],
+                              "lingering": []},
+            "no_plan": {"event": "no_plan", "error": "no plan reaches the goal (inside cup_0 toolbox_0)"}}
+    return [made.get(n, {"event": n}) for n in names]
 
 
 def test_the_delay_counts_the_actions_begun_after_the_disturbed_one_before_it_showed():
     assert detection_delay(_events("action", "fault", "failure", "action")) == 0
-    assert detection_delay(_events("action", "fault", "action", "action", "no_plan")) == 2
-    assert detection_delay(_events("action", "fault", "action")) is None  # never shown
+    assert detection_delay(_events("action", "fault", "action", "other_failure", "action", "no_plan")) == 2
+    assert detection_delay(_events("action", "fault", "action", "other_failure")) is None  # never shown
     assert detection_delay(_events("action", "failure")) is None  # never disturbed
 
 
