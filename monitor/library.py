@@ -1,8 +1,14 @@
-"""The plan library: one PDDL problem template per kind of sub-goal, with example states.
+"""The plan library: one plan skeleton per kind of sub-goal, with example states.
 
-A template names the goal it achieves and builds the planning problem for a sub-goal from the
-perceived state, keeping only the objects the plan can touch, so each plan introduces at most
-one primary object and one transformation action (the paper's plan library).
+A template is the transformation its plans hold (a start and an end action; for putting
+inside, either of the domain's two) with its parameters' roles: the goal's item, the support or
+container it rests on, the person. Selected for a sub-goal, it binds the roles from the goal
+and the perceived state, keeps only the objects they name and where the robot stands, and
+plans over the domain's ecological actions and its transformation: each template plan holds
+exactly one (the paper's plan library). A template that does not apply, or whose problem has
+no plan, leaves the sub-goal to planning from scratch over the whole domain and everything
+perceived (`scratch_problem`), whose plans may hold more than one transformation: recovering a
+tool dropped by the toolbox, or fetching one from a shut toolbox, takes two.
 """
 
 from __future__ import annotations
@@ -11,50 +17,84 @@ import itertools
 from collections.abc import Iterator
 from dataclasses import dataclass
 
-from vigil.hal.language import MOVABLE_CLASSES, PERSON, ROBOT, TOOLBOX, instance, type_of
+from vigil.hal.language import MOVABLE_CLASSES, PERSON, ROBOT, TOOLBOX, instance, kind_of, type_of
 
 from .planner import Atom
 from .tasks import SOURCES
 
 SURFACES = tuple(instance(label) for label in SOURCES)
 ITEMS = tuple(instance(label) for label in MOVABLE_CLASSES)
+ECOLOGICAL = frozenset({"localize", "approach", "leave", "look_up", "look_down", "look_left", "look_right",
+                        "move_forward", "move_backward", "turn_left", "turn_right", "rise_arm",
+                        "lower_arm", "open_hand", "close_hand"})
 
 
 @dataclass(frozen=True)
 class PlanTemplate:
     name: str
-    goal_predicate: str
+    goal: tuple[str, ...]  # the goal atom's pattern over roles, each a kind: ("holding", "robot", "item")
+    # the durable actions one of which its plans hold: "grasp" -> grasp_start, grasp_end
+    transformations: tuple[str, ...]
+    rests: str | None  # the item's relation in the state that binds "place" ("on", "inside")
     description: str
 
-    def objects(self, goal: frozenset[Atom], state: frozenset[Atom]) -> dict[str, str]:
-        """The robot, the person, the toolbox, the goal's objects and whatever they rest on."""
-        names = {ROBOT, PERSON, TOOLBOX} | {a for atom in goal for a in atom[1:]}
-        primary = {a for atom in goal for a in atom[1:]}
-        for atom in state:
-            if atom[0] in ("on", "inside") and atom[1] in primary:
-                names.add(atom[2])
-            if atom[0] == "close_to" and atom[1] == ROBOT:  # where the robot stands now
-                names.add(atom[2])
-        return {n: type_of(n) for n in sorted(names)}
+    @property
+    def actions(self) -> frozenset[str]:
+        """The domain actions its plans may hold."""
+        return ECOLOGICAL | {f"{t}_{end}" for t in self.transformations for end in ("start", "end")}
+
+    def roles(self, goal: frozenset[Atom], state: frozenset[Atom]) -> dict[str, str] | None:
+        """The roles bound from the one-atom `goal` and `state`; None when it does not apply."""
+        if len(goal) != 1:
+            return None
+        (atom,) = goal
+        if atom[0] != self.goal[0] or len(atom) != len(self.goal):
+            return None
+        roles = {"robot": ROBOT}
+        for role, name in zip(self.goal[1:], atom[1:], strict=True):
+            if kind_of(name) != role or roles.setdefault(role, name) != name:
+                return None
+        if self.rests:
+            places = sorted(a[2] for a in state if a[0] == self.rests and a[1] == roles["item"])
+            if not places:
+                return None
+            roles["place"] = places[0]
+        return roles
 
     def problem(self, goal: frozenset[Atom], state: frozenset[Atom]):
-        """(objects, init, goal) for the planner: state atoms over the template's objects."""
-        objects = self.objects(goal, state)
-        init = {atom for atom in state if all(a in objects for a in atom[1:])}
-        return objects, init, set(goal)
+        """(objects, init, goal) for the template's planner: the roles' objects and where the
+        robot stands; None when the template does not apply."""
+        roles = self.roles(goal, state)
+        if roles is None:
+            return None
+        names = set(roles.values()) | {a[2] for a in state if a[0] == "close_to" and a[1] == ROBOT}
+        objects = {n: type_of(n) for n in sorted(names)}
+        return objects, {a for a in state if all(x in objects for x in a[1:])}, set(goal)
 
 
 TEMPLATES: dict[str, PlanTemplate] = {
     t.name: t
     for t in (
-        PlanTemplate("fetch_from_surface", "holding", "grasp an object resting on a surface"),
-        PlanTemplate("fetch_from_container", "holding", "grasp an object inside a container"),
-        PlanTemplate("hand_over", "holding", "give the held object to the person"),
-        PlanTemplate("open_container", "lid_open", "open the toolbox lid"),
-        PlanTemplate("put_inside", "inside", "put the held object inside a container"),
-        PlanTemplate("place_on", "on", "place the held object on a surface"),
+        PlanTemplate("fetch_from_surface", ("holding", "robot", "item"), ("grasp",), "on",
+                     "grasp an object resting on a surface"),
+        PlanTemplate("fetch_from_container", ("holding", "robot", "item"), ("grasp_from_inside",), "inside",
+                     "grasp an object inside a container"),
+        PlanTemplate("hand_over", ("holding", "person", "item"), ("hand_over",), None,
+                     "give the held object to the person"),
+        PlanTemplate("open_container", ("lid_open", "container"), ("open",), None, "open the toolbox lid"),
+        PlanTemplate("put_inside", ("inside", "item", "container"), ("put_inside", "dispose"), None,
+                     "put the held object inside a container"),
+        PlanTemplate("place_on", ("on", "item", "surface"), ("place",), None,
+                     "place the held object on a surface"),
     )
 }
+
+
+def scratch_problem(goal: frozenset[Atom], state: frozenset[Atom]):
+    """(objects, init, goal) of planning from scratch: every object perceived or in the goal."""
+    names = {ROBOT, PERSON, TOOLBOX} | {a for atom in goal | state for a in atom[1:]}
+    objects = {n: type_of(n) for n in sorted(names)}
+    return objects, set(state), set(goal)
 
 
 def _robot_states(holding: str | None) -> Iterator[set[Atom]]:

@@ -15,6 +15,7 @@ from vigil.hal.language import FLOOR, PERSON, ROBOT, kind_of
 
 from .belief import belief, source_of
 from .events import EventLog
+from .library import PlanTemplate, scratch_problem
 from .planner import Atom, Plan, Planner, PlanningError, Step
 from .prediction import Expectation, expectation
 from .selection import PlanSelector
@@ -163,6 +164,7 @@ class ExecutionMonitor:
         self.stood_wrong: frozenset[Atom] = frozenset()
         # atoms an earlier sub-goal reached that a failure found broken: that sub-goal is redone
         self.broken: frozenset[Atom] = frozenset()
+        self._template_planners: dict[str, Planner] = {}  # each over its template's actions
 
     def belief(self, distrusted: frozenset[Atom] = frozenset()) -> frozenset[Atom]:
         return belief(self.perception.perceive(), self.skills.robot_state(), self.in_progress, ROBOT,
@@ -217,23 +219,24 @@ class ExecutionMonitor:
             state = self._find_goal_objects(goal, state)
             template = self.selector.select(goal, state)
             try:
-                objects, init, wanted = template.problem(goal, state)
-                plan = self.planner.solve(objects, self.planner.well_typed(objects, init), wanted)
+                plan, how = self._plan(template, goal, state)
             except PlanningError as exc:  # what is perceived leaves no way to the goal: look again
                 names = _objects_of(goal)
-                self.log.emit("no_plan", subgoal=index, attempt=attempt, template=template.name,
+                self.log.emit("no_plan", subgoal=index, attempt=attempt, template="scratch",
                               error=str(exc),
                               state=sorted(a for a in state if names & set(a[1:])))
                 result.reason = str(exc)
                 self.doubted = frozenset()  # planning without them found no way either
                 self._search_goal_objects(goal, state)
                 continue
-            result.plans.append((template.name, plan.actions))
+            result.plans.append((how, plan.actions))
             self.log.emit(
                 "plan",
                 subgoal=index,
                 attempt=attempt,
-                template=template.name,
+                template=how,
+                goal=sorted(goal),
+                state=sorted(state),  # what it was planned from: the selector learns from it
                 actions=[list(a) for a in plan.actions],
                 planning_ms=round(plan.planning_ms, 2),
             )
@@ -254,6 +257,22 @@ class ExecutionMonitor:
         result.reason = f"sub-goal {index} not reached after {self.config.max_replans} re-plans" + (
             f" (last: {result.reason})" if result.reason else "")
         return False
+
+    def _plan(self, template: PlanTemplate | None, goal: frozenset[Atom],
+              state: frozenset[Atom]) -> tuple[Plan, str]:
+        """The template's plan (its objects, its one transformation), and its name; from
+        scratch, "scratch", when no template applies or the chosen one finds no plan."""
+        if template is not None:
+            objects, init, wanted = template.problem(goal, state)
+            planner = self._template_planners.get(template.name)
+            if planner is None:
+                planner = self._template_planners[template.name] = self.planner.restricted(template.actions)
+            try:
+                return planner.solve(objects, self.planner.well_typed(objects, init), wanted), template.name
+            except PlanningError as exc:
+                self.log.emit("template_failed", template=template.name, error=str(exc))
+        objects, init, wanted = scratch_problem(goal, state)
+        return self.planner.solve(objects, self.planner.well_typed(objects, init), wanted), "scratch"
 
     def _wrong_stand(self, failure: Failure) -> frozenset[Atom]:
         """CloseTo the failed action's last object, when that action is one of

@@ -5,11 +5,16 @@ and validation that they reach the goal."""
 from __future__ import annotations
 
 import functools
+import hashlib
 import itertools
+import re
+import tempfile
 import time
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
+
+from vigil.io import write_bytes_atomic
 
 from .fast_downward import FastDownward, FastDownwardError
 
@@ -131,6 +136,26 @@ def parse_domain(text: str):
         raise PlanningError(f"malformed PDDL domain: {_one_line(exc)}") from None
 
 
+def restricted_domain(text: str, keep: frozenset[str]) -> str:
+    """The domain text with only the actions named in `keep`."""
+    out, index = [], 0
+    for match in re.finditer(r"\(:action\s+([\w-]+)", text):
+        start = match.start()
+        depth, end = 0, start
+        for end in range(start, len(text)):
+            depth += {"(": 1, ")": -1}.get(text[end], 0)
+            if depth == 0:
+                break
+        out.append(text[index:start])
+        if match[1] in keep:
+            out.append(text[start:end + 1])
+        index = end + 1
+    unknown = keep - set(re.findall(r"\(:action\s+([\w-]+)", text))
+    if unknown:
+        raise PlanningError(f"unknown action(s) {', '.join(sorted(unknown))} in the domain")
+    return "".join(out) + text[index:]
+
+
 class Planner:
     """A PDDL planner for sub-goals. `engine` "downward" (the default) calls Fast Downward
     directly; any other name is a Unified Planning engine ("fast-downward", "pyperplan", ...),
@@ -150,6 +175,16 @@ class Planner:
         except PlanningError as exc:
             raise PlanningError(f"{self.domain_path}: {exc}") from None
         self._solutions: dict[str, tuple[GroundAction, ...]] = {}
+
+    def restricted(self, actions: frozenset[str]) -> Planner:
+        """A planner over this domain with only `actions` (a template's ecological actions and
+        its transformation), sharing nothing but the domain file's text."""
+        text = restricted_domain(self.domain_text, actions)
+        digest = hashlib.sha1(text.encode()).hexdigest()[:12]
+        path = Path(tempfile.gettempdir()) / f"vigil-domain-{digest}.pddl"
+        if not path.is_file():
+            write_bytes_atomic(path, text.encode())
+        return Planner(path, self.engine, self.cache_size)
 
     def parse(self, problem: str):
         """A PDDL problem text for this domain, parsed (for problems written by hand)."""

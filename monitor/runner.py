@@ -33,7 +33,7 @@ from .judge import Judgement, judge
 from .loop import ExecutionMonitor, MonitorConfig, MonitorResult
 from .planner import Planner
 from .search_guard import SearchGuard
-from .selection import trained_selector
+from .selection import load_selector, trained_selector
 from .skills import HalSkills, SkillConfig
 from .tasks import Task, parse_task
 from .world_model import PerceivedWorld, WorldModelConfig
@@ -56,6 +56,7 @@ class RunConfig:
     search_clearance: float = 0.05  # m a search's base moves keep from what is perceived
     robot_overrides: dict[str, Any] = field(default_factory=dict)  # dotted keys for the robot config
     detector_threads: int | None = None  # torch threads of a learned detector (None: the weights')
+    selector: str = ""  # plan selector model file (`vigil train-selector`); empty: the library's examples
 
 
 def load_run_config(name_or_path: str = "tasks/default", overrides: dict | None = None) -> RunConfig:
@@ -124,8 +125,12 @@ def run_task(text: str, config: RunConfig, events_path: Path | None = None) -> R
         log = EventLog(events_path)
         injector = FaultInjector(config.faults, robot, world, skills, [perception.detector, env.detector],
                                  log, seed)
-        selector, accuracy = trained_selector()
-        log.emit("selector", held_out_accuracy=accuracy)
+        if config.selector:
+            selector, trained_on = load_selector(Path(config.selector))
+            log.emit("selector", model=config.selector, trained_on=trained_on)
+        else:
+            selector, accuracy = trained_selector()
+            log.emit("selector", held_out_accuracy=accuracy)
         senses = RecordingSenses(world, searcher, env)
         monitor = ExecutionMonitor(Planner(), selector, senses, senses, injector, log, config.monitor)
         start = time.perf_counter()

@@ -13,6 +13,7 @@ COMMAND_MODULES = (
     "vigil.commands.sim_check",
     "vigil.commands.run_task",
     "vigil.commands.experiment",
+    "vigil.commands.train_selector",
     "vigil.commands.emulate",
     "vigil.commands.bench_hil",
     "vigil.commands.train_search",

@@ -1,6 +1,7 @@
-"""`vigil bench hal-sim`, `search-env`, `search-physics`, `planning`, `detector-scores` and
-`disturb`: throughput, timing and physics-rate benchmarks, the detectors' scores side by side,
-and the monitor's detection of a disturbance under both monitoring modes."""
+"""`vigil bench hal-sim`, `search-env`, `search-physics`, `planning`, `detector-scores`,
+`plan-selection` and `disturb`: throughput, timing and physics-rate benchmarks, the detectors'
+scores side by side, plans from templates against plans from scratch, and the monitor's
+detection of a disturbance under both monitoring modes."""
 
 from __future__ import annotations
 
@@ -17,6 +18,8 @@ BENCHMARKS = {
     "planning": ("planning", "planning time per sub-goal, Fast Downward direct and through UP"),
     "detector-scores": ("detector_scores", "the learned detector's scores beside the simulated one's, "
                                            "per class and distance, on search frames"),
+    "plan-selection": ("plan_selection", "planning time and sub-goals reached by the library's templates "
+                                         "against planning from scratch"),
     "disturb": ("disturb", "the disturb fault's detection delay and recovery, state-sequence monitoring "
                            "against step-local checks"),
 }
