@@ -18,6 +18,7 @@ from vigil.perception.detector_training import DetectorTrainer, load_detector_co
 from vigil.perception.learned_detector import DetectorModelConfig, LearnedDetector
 from vigil.perception.pipeline import Perception, load_perception_config
 from vigil.perception.sim_detector import SimDetector
+from vigil.perception.temporal import box_iou
 
 # a few renders and steps of the shipped recipe (configs/perception/detector.yaml)
 TINY = {"renders.layouts": 2, "renders.views_per_layout": 2, "holdout.layouts": 1,
@@ -188,12 +189,6 @@ def test_train_detector_refuses_init_with_resume_missing_weights_and_overwriting
     assert (run_dir / "checkpoint.pt").read_bytes() == b"an earlier run"
 
 
-def _iou(a: tuple[int, ...], b: tuple[int, ...]) -> float:
-    inter = max(0, min(a[2], b[2]) - max(a[0], b[0])) * max(0, min(a[3], b[3]) - max(a[1], b[1]))
-    area = (a[2] - a[0]) * (a[3] - a[1]) + (b[2] - b[0]) * (b[3] - b[1])
-    return inter / (area - inter)
-
-
 def test_cross_class_suppression_keeps_the_stronger_of_two_classes_on_one_object():
     from vigil.benchmarks.perception import BenchConfig, stage_scene
     from vigil.hal import load_robot_config, make_robot
@@ -208,9 +203,9 @@ def test_cross_class_suppression_keeps_the_stronger_of_two_classes_on_one_object
         full, kept = everything.detect(frame), suppressed.detect(frame)
         assert set(kept) <= set(full)
         # (IoU on the boxes rounded out to whole pixels: a little off the detector's own)
-        assert all(_iou(a.box, b.box) < 0.55 for a in kept for b in kept if a.label != b.label)
+        assert all(box_iou(a.box, b.box) < 0.55 for a in kept for b in kept if a.label != b.label)
         for gone in set(full) - set(kept):  # each dropped box lies under a stronger one kept
-            assert any(_iou(gone.box, k.box) >= 0.45 and k.score >= gone.score for k in kept)
+            assert any(box_iou(gone.box, k.box) >= 0.45 and k.score >= gone.score for k in kept)
         dropped += len(full) - len(kept)
     robot.close()
     assert dropped > 0
