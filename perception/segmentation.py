@@ -16,6 +16,7 @@ from typing import Literal
 import numpy as np
 
 from vigil.config import check
+from vigil.hal.language import MOVABLE_CLASSES
 from vigil.hal.types import Frame
 
 from .detection import Detection, box_area
@@ -50,6 +51,14 @@ class SegmentationConfig:
     # keep them, as the background a box around a held tool mostly shows
     exclude_body: bool = True
     floor_height: float = 0.015  # m; pixels whose world point lies lower are floor, not object
+    # an item's support: where a horizontal plane holds this share of the box's pixels at the
+    # item's depth, pixels less than `support_gap` (m) above it are the support's, not the
+    # item's (a flat tool's box shows mostly the shelf it lies on), unless that would leave
+    # less than `support_kept` of the mask; support_gap 0: off
+    support_gap: float = 0.005
+    support_share: float = 0.15
+    support_kept: float = 0.1
+    supported_classes: tuple[str, ...] = MOVABLE_CLASSES  # what rests on a support
     seed: int = 0
 
     def __post_init__(self) -> None:
@@ -64,6 +73,9 @@ class SegmentationConfig:
               f"depth_quantiles: {self.depth_quantiles} is not a range in [0, 1]")
         check(self.depth_margin >= 0.0, f"depth_margin: {self.depth_margin} must be >= 0")
         check(self.max_pixels >= 100, f"max_pixels: {self.max_pixels} must be >= 100")
+        check(0.0 <= self.support_gap <= 0.1, f"support_gap: {self.support_gap} m is outside [0, 0.1]")
+        check(0.0 < self.support_share <= 1.0, f"support_share: {self.support_share} is outside (0, 1]")
+        check(0.0 <= self.support_kept < 1.0, f"support_kept: {self.support_kept} is outside [0, 1)")
 
 
 def box_mask(box: tuple[int, int, int, int], shape: tuple[int, int]) -> np.ndarray:
@@ -106,7 +118,8 @@ class BoxSegmenter:
         if not detections:
             return []
         context = detections if context is None else context
-        return [self._segment_box(frame, d.box, self._claimed(d, context, shape), kept) for d in detections]
+        return [self._segment_box(frame, d.box, self._claimed(d, context, shape), kept,
+                                  d.label in self.config.supported_classes) for d in detections]
 
     def _claimed(self, detection: Detection, context: list[Detection], shape: tuple[int, int]) -> np.ndarray:
         """Pixels of the boxes of other, much smaller detections."""
@@ -119,8 +132,9 @@ class BoxSegmenter:
 
     # -- the paper's segmentation ----------------------------------------------------------
     def _segment_box(self, frame: Frame, box: tuple[int, int, int, int], claimed: np.ndarray,
-                     kept: np.ndarray) -> np.ndarray:
-        """The box's mask, within the pixels `kept` (all but the robot's)."""
+                     kept: np.ndarray, supported: bool = False) -> np.ndarray:
+        """The box's mask, within the pixels `kept` (all but the robot's); a `supported` object
+        (an item) loses its support's pixels."""
         c = self.config
         height, width = frame.depth.shape
         x0, y0, x1, y1 = box
@@ -135,7 +149,7 @@ class BoxSegmenter:
         free = ~claimed[grid_v, grid_u]
         if (inside | ~free).all() or not (inside & free).any():  # no ring left, or nothing to segment
             whole = box_mask(box, (height, width)) & ~claimed & kept
-            return self._depth_gate(frame, whole, box) if c.mode == "full" else whole
+            return self._depth_gate(frame, whole, box, supported) if c.mode == "full" else whole
         flat = self.source.sample(frame, grid_v[free], grid_u[free]).astype(np.float32, copy=False)
         # drawn afresh for each box: a mask depends on its frame and box, not on what came before
         rng = np.random.default_rng([c.seed, ex0, ey0, ex1, ey1])
@@ -150,7 +164,7 @@ class BoxSegmenter:
         block = np.kron(coarse, np.ones((stride, stride), dtype=bool))
         mask[ey0:ey1, ex0:ex1] = block[:ey1 - ey0, :ex1 - ex0]
         mask &= box_mask(box, (height, width)) & ~claimed & kept
-        return self._depth_gate(frame, mask, box) if c.mode == "full" else mask
+        return self._depth_gate(frame, mask, box, supported) if c.mode == "full" else mask
 
     def _cluster_probability(self, flat: np.ndarray, inside: np.ndarray,
                              rng: np.random.Generator) -> np.ndarray:
@@ -205,18 +219,19 @@ class BoxSegmenter:
         refined[unsure] = votes[nearest].mean(axis=1)
         return refined
 
-    def _depth_gate(self, frame: Frame, mask: np.ndarray, box: tuple[int, int, int, int]) -> np.ndarray:
+    def _depth_gate(self, frame: Frame, mask: np.ndarray, box: tuple[int, int, int, int],
+                    supported: bool) -> np.ndarray:
         """Drop pixels on the floor plane, keep those with depth within the object's depth range
-        (quantiles of its mask's main run of depths, widened by a margin), then, if configured,
-        its largest part."""
+        (quantiles of its mask's main run of depths, widened by a margin), drop a `supported`
+        object's support plane, then, if configured, keep its largest part."""
         window = _window(box, mask.shape)
         y0, y1, x0, x1 = window
         gated = np.zeros(mask.shape, dtype=bool)  # `mask` lies in the box: work on its window only
-        gated[y0:y1, x0:x1] = self._gate_window(frame, mask[y0:y1, x0:x1], window, box[2] - box[0])
+        gated[y0:y1, x0:x1] = self._gate_window(frame, mask[y0:y1, x0:x1], window, box[2] - box[0], supported)
         return gated
 
     def _gate_window(self, frame: Frame, mask: np.ndarray, window: tuple[int, int, int, int],
-                     box_width: int) -> np.ndarray:
+                     box_width: int, supported: bool) -> np.ndarray:
         """`_depth_gate` of `mask`, the frame's `window` (y0, y1, x0, x1) of the box."""
         import cv2
 
@@ -233,7 +248,11 @@ class BoxSegmenter:
         margin = max(c.depth_margin, c.depth_margin_factor * box_width * float(np.median(depths))
                      / frame.intrinsics.fx)
         near, far = np.quantile(_dominant_run(depths, margin), c.depth_quantiles)
-        gated = valid & (depth >= near - margin) & (depth <= far + margin)
+        at_depth = (depth >= near - margin) & (depth <= far + margin)
+        gated = valid & at_depth
+        if supported and c.support_gap > 0:
+            scene = depth > 0 if frame.body is None else (depth > 0) & ~frame.body[y0:y1, x0:x1]
+            gated = _off_support(frame, window, gated, at_depth & scene, c)
         if not c.largest_part:
             return gated
         edges = gated & _depth_edges_in(frame.depth, window, *c.depth_jump)
@@ -247,6 +266,33 @@ class BoxSegmenter:
         kept = large[parts]
         grown = cv2.dilate(kept.astype(np.uint8), np.ones((3, 3), np.uint8)).astype(bool)
         return kept | (edges & grown)  # with the rims of the kept parts
+
+
+def _off_support(frame: Frame, window: tuple[int, int, int, int], mask: np.ndarray, region: np.ndarray,
+                 config: SegmentationConfig) -> np.ndarray:
+    """`mask` less the pixels within `support_gap` (m) above its support: the lowest horizontal
+    plane (a height bin `support_gap` wide) that holds `support_share` or more of the
+    `region`'s pixels (the window's scene pixels at the object's depth). Unchanged where there
+    is no such plane, or where less than `support_kept` of the mask would be left (the plane is
+    the object's own top seen from above)."""
+    y0, _, x0, _ = window
+    rows, cols = np.nonzero(region)
+    in_mask = mask[rows, cols]
+    if not in_mask.any():
+        return mask
+    gap = config.support_gap
+    heights = _heights(frame, rows + y0, cols + x0)
+    bins = np.floor((heights - heights.min()) / gap).astype(int)
+    dense = np.flatnonzero(np.bincount(bins) >= config.support_share * heights.size)
+    if dense.size == 0:
+        return mask
+    plane = float(np.median(heights[np.abs(bins - dense[0]) <= 1]))
+    low = in_mask & (heights < plane + gap)
+    if not low.any() or in_mask.sum() - low.sum() < config.support_kept * in_mask.sum():
+        return mask
+    kept = mask.copy()
+    kept[rows[low], cols[low]] = False
+    return kept
 
 
 def _dominant_run(depths: np.ndarray, gap: float) -> np.ndarray:

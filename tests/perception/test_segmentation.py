@@ -147,3 +147,36 @@ def test_a_mask_depends_on_its_frame_and_box_not_on_the_boxes_segmented_before()
         assert np.array_equal(segmenter.segment(noisy, [LOOSE])[0], first)
     fresh = BoxSegmenter(SegmentationConfig(), ColorFeatures())
     assert np.array_equal(fresh.segment(noisy, [LOOSE])[0], first)
+
+
+def _tool_on_a_shelf():
+    """A flat brown tool, 8 mm tall, on a shelf board of its colour that fills its box; the
+    floor around the box, as its ring, is grey: colour alone puts the board into the tool."""
+    frame = square_frame(box=(60, 40, 100, 80), top=0.6, color=(150, 100, 60))
+    depth, segmentation = frame.depth.copy(), frame.segmentation.copy()
+    depth[52:68, 68:92] = 0.592
+    segmentation[segmentation == 2] = 3
+    segmentation[52:68, 68:92] = 2
+    return dataclasses.replace(frame, depth=depth, segmentation=segmentation,
+                               labels={1: "floor", 2: "spanner", 3: "shelf"},
+                               names={1: "floor", 2: "spanner_0", 3: "shelf_0"})
+
+
+def test_an_item_loses_the_pixels_of_the_plane_it_lies_on():
+    frame = _tool_on_a_shelf()
+    tool = frame.segmentation == 2
+
+    def mask(label: str, config: SegmentationConfig) -> np.ndarray:
+        detection = Detection(label, 0.9, (60, 40, 100, 80))
+        return BoxSegmenter(config, ColorFeatures()).segment(frame, [detection])[0]
+
+    assert iou(mask("spanner", SegmentationConfig()), tool) > 0.9
+    assert iou(mask("spanner", SegmentationConfig(support_gap=0.0)), tool) < 0.3  # the board bleeds in
+    assert mask("shelf", SegmentationConfig())[40:52, 60:100].all()  # furniture keeps its own top
+
+
+def test_an_item_seen_from_above_keeps_its_top():
+    """The block's top is the only plane in its box: nothing of it is a support."""
+    frame = square_frame()
+    mask = BoxSegmenter(SegmentationConfig(), ColorFeatures()).segment(frame, [LOOSE])[0]
+    assert iou(mask, frame.segmentation == 2) > 0.9
