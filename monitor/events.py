@@ -4,14 +4,19 @@ from __future__ import annotations
 
 import json
 import time
+from collections.abc import Callable, Iterable
 from pathlib import Path
 from typing import Any
 
+Listener = Callable[[dict[str, Any]], None]
+
 
 class EventLog:
-    def __init__(self, path: str | Path | None = None) -> None:
+    def __init__(self, path: str | Path | None = None, listeners: Iterable[Listener] = ()) -> None:
+        """`listeners` are called with every event as it is emitted (a run's Rerun recording)."""
         self.path = Path(path) if path else None
         self.events: list[dict[str, Any]] = []
+        self.listeners = list(listeners)
         if self.path:
             self.path.parent.mkdir(parents=True, exist_ok=True)
             self.path.write_text("")
@@ -22,6 +27,8 @@ class EventLog:
         if self.path:
             with self.path.open("a") as handle:
                 handle.write(json.dumps(record, default=_plain) + "\n")
+        for listener in self.listeners:
+            listener(record)
         return record
 
     def of(self, event: str) -> list[dict[str, Any]]:

@@ -32,6 +32,7 @@ from .faults import FaultConfig, FaultInjector, MissableDetector
 from .judge import Judgement, judge
 from .loop import ExecutionMonitor, MonitorConfig, MonitorResult
 from .planner import Planner
+from .recording import RunRecorder, true_base_pose
 from .search_guard import SearchGuard
 from .selection import load_selector, trained_selector
 from .skills import HalSkills, SkillConfig
@@ -101,8 +102,10 @@ def search_service(robot: Robot, config: RunConfig, skills: HalSkills | None = N
                          retrace=config.search_retrace, guard=guard), env
 
 
-def run_task(text: str, config: RunConfig, events_path: Path | None = None) -> RunRecord:
-    """Parse `text`, lay the world out (simulation), run the monitor; the robot is left stopped."""
+def run_task(text: str, config: RunConfig, events_path: Path | None = None,
+             recorder: RunRecorder | None = None) -> RunRecord:
+    """Parse `text`, lay the world out (simulation), run the monitor; the robot is left stopped.
+    With `recorder`, every perceived batch and event also goes to its Rerun recording."""
     task = parse_task(text)
     robot_config = load_robot_config(config.robot_config, config.robot_overrides)
     seed = config.seed
@@ -122,7 +125,7 @@ def run_task(text: str, config: RunConfig, events_path: Path | None = None) -> R
         skills = HalSkills(robot, world, config.skills)
         searcher, env = search_service(robot, config, skills, perception_config.detector)
         skills.focus = task.item
-        log = EventLog(events_path)
+        log = EventLog(events_path, [recorder.event] if recorder else [])
         injector = FaultInjector(config.faults, robot, world, skills, [perception.detector, env.detector],
                                  log, seed)
         if config.selector:
@@ -131,7 +134,7 @@ def run_task(text: str, config: RunConfig, events_path: Path | None = None) -> R
         else:
             selector, accuracy = trained_selector()
             log.emit("selector", held_out_accuracy=accuracy)
-        senses = RecordingSenses(world, searcher, env)
+        senses = RecordingSenses(world, searcher, env, recorder)
         monitor = ExecutionMonitor(Planner(), selector, senses, senses, injector, log, config.monitor)
         start = time.perf_counter()
         result = monitor.run(task)
@@ -147,10 +150,12 @@ def run_task(text: str, config: RunConfig, events_path: Path | None = None) -> R
 
 class RecordingSenses:
     """The monitor's perception and visual search, keeping what each showed for the run
-    report: the frame every perception decision ended on, the mental map of every search."""
+    report: the frame every perception decision ended on, the mental map of every search; with
+    `recorder`, each batch also goes to the run's Rerun recording."""
 
-    def __init__(self, world: PerceivedWorld, service: SearchService, env: VisualSearchEnv) -> None:
-        self.world, self.service, self.env = world, service, env
+    def __init__(self, world: PerceivedWorld, service: SearchService, env: VisualSearchEnv,
+                 recorder: RunRecorder | None = None) -> None:
+        self.world, self.service, self.env, self.recorder = world, service, env, recorder
         self.snapshots: list[dict] = []
 
     def perceive(self, attend: tuple[str, ...] = ()):
@@ -159,6 +164,10 @@ class RecordingSenses:
         self.snapshots.append({"kind": "view", "rgb": view.frame.rgb.copy(), "attend": list(attend),
                                "objects": [o.name for o in view.scene.objects],
                                "forgotten": list(view.forgotten)})
+        if self.recorder is not None:
+            robot = self.world.robot
+            self.recorder.view(view.frame, view.scene.objects, self.world.memory,
+                               robot.base.odometry().pose(), true_base_pose(robot))
         return atoms
 
     def search(self, name: str) -> bool:
