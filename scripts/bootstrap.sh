@@ -26,7 +26,7 @@ ensure_venv() {
     log "installing pinned packages (first run takes a few minutes)"
     # -qq: errors only (pip and setuptools warn about index locations and editable installs)
     "$VENV/bin/python" -m pip install -qq --upgrade pip
-    "$VENV/bin/python" -m pip install -qq -e "$ROOT[dev,distributed]"
+    "$VENV/bin/python" -m pip install -qq -e "$ROOT[dev,distributed,rerun]"
     want_stamp > "$STAMP"
     DID+=("packages installed")
   fi
