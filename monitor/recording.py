@@ -16,6 +16,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from .events import describe
+
 if TYPE_CHECKING:  # the command checks for rerun-sdk before anything slow is imported
     from vigil.hal import Robot
     from vigil.hal.geometry import Pose
@@ -25,7 +27,6 @@ if TYPE_CHECKING:  # the command checks for rerun-sdk before anything slow is im
 
 INSTALL_HINT = "pip install 'vigil[rerun]'"
 WARNINGS = ("fault", "failure", "skill_error", "give_up", "no_plan", "template_failed")  # logged as WARN
-HIDDEN_FIELDS = ("t", "event", "state", "perceived")  # too long for a log line (in events.jsonl)
 
 
 class RecordingUnavailable(RuntimeError):
@@ -36,26 +37,6 @@ def true_base_pose(robot: Robot) -> Pose | None:
     """The base's pose in the simulated world; None without a simulator behind the robot."""
     world = getattr(robot, "world", None)
     return None if world is None else world.base_pose()
-
-
-def describe(record: Mapping[str, Any]) -> str:
-    """One monitor event in words: its kind, then its fields (atoms as PDDL)."""
-    kind = record["event"]
-    if kind == "plan":
-        steps = "; ".join(" ".join(a) for a in record["actions"])
-        return (f"plan for sub-goal {record['subgoal']} (attempt {record['attempt']}, "
-                f"{record['template']}, {record['planning_ms']} ms): {steps}")
-    fields = ", ".join(f"{k} {_words(v)}" for k, v in record.items() if k not in HIDDEN_FIELDS)
-    return f"{kind.replace('_', ' ')}: {fields}" if fields else kind.replace("_", " ")
-
-
-def _words(value: Any) -> str:
-    if isinstance(value, list | tuple | set | frozenset):
-        items = list(value)
-        if items and all(isinstance(v, str) for v in items):
-            return "(" + " ".join(items) + ")"
-        return "[" + ", ".join(_words(v) for v in items) + "]" if items else "-"
-    return str(value)
 
 
 class RunRecorder:

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import base64
 import html
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -13,20 +14,105 @@ import numpy as np
 
 from vigil.io import write_bytes_atomic
 
+from .events import describe
+
+RGB = tuple[int, int, int]
+FAULTS = ("fault", "failure", "skill_error", "give_up")  # rows shaded as faults
+
+
+@dataclass(frozen=True)
+class ReportConfig:
+    """How the report draws: frame width, the detections over frames, the top-down map."""
+
+    max_images: int = 60  # views and searches shown
+    frame_width: int = 240  # px, each view as shown
+    box_colour: RGB = (255, 0, 255)  # detection outline and label
+    box_thickness: int = 2
+    mask_alpha: float = 0.35  # tint of a detection's mask over the frame
+    map_size: int = 360  # px, the top-down map's longer side
+    map_margin_m: float = 0.3  # around the path and the extents
+    estimated_colour: RGB = (0, 90, 220)
+    true_colour: RGB = (220, 60, 0)
+    memory_colour: RGB = (150, 150, 150)
+
 STYLE = """body{font-family:sans-serif;margin:2em;max-width:70em}table{border-collapse:collapse}
 td,th{border:1px solid #ccc;padding:.2em .5em;vertical-align:top;font-size:90%}
 .ok{color:#070}.bad{color:#b00}.fault{background:#fee}img{margin:2px;border:1px solid #999}
 code{font-size:90%}"""
 
 
+def _resized(image: np.ndarray, width: int) -> np.ndarray:
+    """`image` scaled to `width` pixels wide."""
+    height = max(1, round(image.shape[0] * width / image.shape[1]))
+    return cv2.resize(image, (width, height), interpolation=cv2.INTER_AREA)
+
+
 def _png(image: np.ndarray, width: int) -> str:
     """An <img> of `image` (RGB or grey), `width` pixels wide, as a data URI."""
-    scale = width / image.shape[1]
-    small = cv2.resize(image, (width, max(1, int(image.shape[0] * scale))), interpolation=cv2.INTER_AREA)
+    small = _resized(image, width) if image.shape[1] != width else image
     if small.ndim == 3:
         small = cv2.cvtColor(small, cv2.COLOR_RGB2BGR)
     ok, data = cv2.imencode(".png", small)
     return f'<img src="data:image/png;base64,{base64.b64encode(data.tobytes()).decode()}">' if ok else ""
+
+
+def _overlay(rgb: np.ndarray, detections: list[dict[str, Any]], config: ReportConfig) -> np.ndarray:
+    """The frame at the report's width with each detection's mask tinted and its box outlined
+    and labelled "name class score"."""
+    scale = config.frame_width / rgb.shape[1]
+    out = _resized(rgb, config.frame_width).astype(np.float32)
+    colour = np.array(config.box_colour, np.float32)
+    for d in detections:
+        mask = np.unpackbits(d["mask"], count=rgb.shape[0] * rgb.shape[1]).reshape(rgb.shape[:2])
+        small = cv2.resize(mask, out.shape[1::-1], interpolation=cv2.INTER_NEAREST).astype(bool)
+        out[small] = (1 - config.mask_alpha) * out[small] + config.mask_alpha * colour
+    out = np.ascontiguousarray(out.round().astype(np.uint8))
+    for d in detections:
+        x0, y0, x1, y1 = (round(v * scale) for v in d["box"])
+        cv2.rectangle(out, (x0, y0), (x1, y1), config.box_colour, config.box_thickness)
+        cv2.putText(out, f"{d['name']} {d['label']} {d['score']:.2f}", (x0 + 2, max(y0 - 3, 9)),
+                    cv2.FONT_HERSHEY_SIMPLEX, 0.3, config.box_colour, 1, cv2.LINE_AA)
+    return out
+
+
+def _path_map(views: list[dict[str, Any]], config: ReportConfig) -> np.ndarray | None:
+    """A top-down RGB map (x right, y up) of the base's estimated and true path over the views,
+    with the remembered objects' extents of the last view; None without a view."""
+    if not views:
+        return None
+    estimated = np.array([v["estimated"] for v in views], float)
+    true = np.array([v["true"] for v in views if v["true"] is not None], float).reshape(-1, 2)
+    memory = views[-1]["memory"]
+    corners = np.concatenate([estimated, true, *(np.array(e) for e in memory.values())])
+    low, high = corners.min(axis=0) - config.map_margin_m, corners.max(axis=0) + config.map_margin_m
+    extent = np.maximum(high - low, (high - low).max() / 2)  # no side under half the other (legend)
+    low = (low + high - extent) / 2
+    scale = config.map_size / extent.max()
+    width, height = (np.ceil(extent * scale).astype(int) + 1).tolist()
+    entries = [("estimated path", config.estimated_colour)]
+    entries += [("true path", config.true_colour)] if len(true) else []
+    entries += [("remembered objects", config.memory_colour)] if memory else []
+    image = np.full((height + 12 * len(entries) + 6, width, 3), 255, np.uint8)
+
+    def px(points: np.ndarray) -> np.ndarray:
+        p = (np.asarray(points, float).reshape(-1, 2) - low) * scale
+        return np.stack([p[:, 0], height - 1 - p[:, 1]], axis=1).round().astype(np.int32)
+
+    for name, (lo, hi) in memory.items():
+        (x0, y1), (x1, y0) = px(np.array([lo, hi]))
+        cv2.rectangle(image, (x0, y0), (x1, y1), config.memory_colour, 1)
+        cv2.putText(image, name, (x0 + 2, y0 + 10), cv2.FONT_HERSHEY_SIMPLEX, 0.3,
+                    config.memory_colour, 1, cv2.LINE_AA)
+    # the true path wider, under the estimate: where the two agree it edges the estimate
+    for points, colour, thickness in ((true, config.true_colour, 6), (estimated, config.estimated_colour, 2)):
+        if len(points):
+            cv2.polylines(image, [px(points)], False, colour, thickness, cv2.LINE_AA)
+            cv2.circle(image, tuple(px(points)[-1].tolist()), thickness + 2, colour, -1)
+    for row, (text, colour) in enumerate(entries):
+        y = height + 10 + 12 * row
+        cv2.line(image, (6, y), (26, y), colour, 2)
+        cv2.putText(image, text, (32, y + 4), cv2.FONT_HERSHEY_SIMPLEX, 0.35, (0, 0, 0), 1, cv2.LINE_AA)
+    return image
 
 
 def _atoms(atoms: list) -> str:
@@ -49,25 +135,23 @@ def _event_rows(events: list[dict[str, Any]]) -> list[str]:
                 detail += f"<br>missing: {_atoms(e['missing'])}<br>still holding: {_atoms(e['lingering'])}"
             rows.append(f"<tr><td>{kind.split('_')[0]}</td><td>{html.escape(' '.join(e['action']))} "
                         f"{verdict}</td><td>{detail}</td></tr>")
-        elif kind in ("fault", "failure", "skill_error", "give_up"):
-            text = {k: v for k, v in e.items() if k not in ("t", "event", "perceived")}
-            rows.append(f'<tr class="fault"><td>{kind}</td>'
-                        f'<td colspan="2">{html.escape(str(text))}</td></tr>')
-        elif kind in ("search", "subgoal_reached", "done"):
-            text = {k: v for k, v in e.items() if k not in ("t", "event")}
-            rows.append(f"<tr><td>{kind}</td><td colspan='2'>{html.escape(str(text))}</td></tr>")
+        elif kind in FAULTS + ("search", "subgoal_reached", "done"):
+            style = ' class="fault"' if kind in FAULTS else ""
+            rows.append(f'<tr{style}><td>{kind}</td><td colspan="2">{html.escape(describe(e))}</td></tr>')
     return rows
 
 
-def _snapshots(snapshots: list[dict[str, Any]], limit: int) -> list[str]:
-    parts = []
+def _snapshots(snapshots: list[dict[str, Any]], config: ReportConfig) -> list[str]:
+    parts, limit = [], config.max_images
     for snap in snapshots[:limit]:
         if snap["kind"] == "view":
             caption = (f"looking at {', '.join(snap['attend']) or 'ahead'}; "
                        f"saw {', '.join(snap['objects']) or '-'}")
             if snap["forgotten"]:
                 caption += f"; no longer there: {', '.join(snap['forgotten'])}"
-            parts.append(f"<div>{_png(snap['rgb'], 240)}<br><small>{html.escape(caption)}</small></div>")
+            frame = _overlay(snap["rgb"], snap["detections"], config)
+            parts.append(f"<div>{_png(frame, config.frame_width)}<br>"
+                         f"<small>{html.escape(caption)}</small></div>")
         else:
             stack = snap["mental_map"]
             frames = [stack[i] for i in range(max(0, stack.shape[0] - 5), stack.shape[0])]
@@ -80,7 +164,7 @@ def _snapshots(snapshots: list[dict[str, Any]], limit: int) -> list[str]:
     return parts
 
 
-def write_report(path: Path, record, max_images: int = 60) -> Path:
+def write_report(path: Path, record, config: ReportConfig = ReportConfig()) -> Path:
     """Write the HTML report of one run (a `RunRecord`)."""
     task, result = record.task, record.result
     outcome = ('<span class="ok">succeeded</span>' if result.success
@@ -98,6 +182,10 @@ def write_report(path: Path, record, max_images: int = 60) -> Path:
     )
     title = f"vigil run: {html.escape(task.kind)} {task.item}"
     no_failures = "<tr><td colspan=5>none</td></tr>"
+    drawn = _path_map([snap for snap in record.snapshots if snap["kind"] == "view"], config)
+    path_map = ("<p>No view was perceived.</p>" if drawn is None else
+                f"{_png(drawn, drawn.shape[1])}<br><small>Seen from above, x to the right, y up; "
+                f"a dot where each path ends.</small>")
     page = f"""<!doctype html><html><head><meta charset="utf-8"><title>{title}</title>
 <style>{STYLE}</style></head><body>
 <h1>{html.escape(task.kind.replace('_', ' '))} {html.escape(task.item)}</h1>
@@ -107,7 +195,8 @@ def write_report(path: Path, record, max_images: int = 60) -> Path:
 <table><tr><th>action</th><th>phase</th><th>object</th><th>expected</th><th>recovered</th></tr>
 {failures or no_failures}</table>
 <h2>Execution</h2><table><tr><th>what</th><th>step</th><th>atoms</th></tr>{''.join(_event_rows(record.log.events))}</table>
-<h2>What the robot saw</h2>{''.join(_snapshots(record.snapshots, max_images))}
+<h2>Where the robot went</h2>{path_map}
+<h2>What the robot saw</h2>{''.join(_snapshots(record.snapshots, config))}
 </body></html>"""
     write_bytes_atomic(path, page.encode())
     return path

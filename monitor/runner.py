@@ -14,6 +14,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from vigil.config import load_config, replace, resolve_config_path
 from vigil.envs.config import SearchEnvConfig
 from vigil.envs.scene import StaticScene
@@ -150,8 +152,9 @@ def run_task(text: str, config: RunConfig, events_path: Path | None = None,
 
 class RecordingSenses:
     """The monitor's perception and visual search, keeping what each showed for the run
-    report: the frame every perception decision ended on, the mental map of every search; with
-    `recorder`, each batch also goes to the run's Rerun recording."""
+    report: the frame every perception decision ended on with its detections (masks bit-packed),
+    the base's estimated and true position and the remembered extents (x, y) then, the mental
+    map of every search; with `recorder`, each batch also goes to the run's Rerun recording."""
 
     def __init__(self, world: PerceivedWorld, service: SearchService, env: VisualSearchEnv,
                  recorder: RunRecorder | None = None) -> None:
@@ -160,14 +163,20 @@ class RecordingSenses:
 
     def perceive(self, attend: tuple[str, ...] = ()):
         atoms = self.world.perceive(attend)
-        view = self.world.last_view
-        self.snapshots.append({"kind": "view", "rgb": view.frame.rgb.copy(), "attend": list(attend),
-                               "objects": [o.name for o in view.scene.objects],
-                               "forgotten": list(view.forgotten)})
+        view, robot = self.world.last_view, self.world.robot
+        estimated, true = robot.base.odometry().pose(), true_base_pose(robot)
+        objects = view.scene.objects
+        self.snapshots.append({
+            "kind": "view", "rgb": view.frame.rgb.copy(), "attend": list(attend),
+            "objects": [o.name for o in objects], "forgotten": list(view.forgotten),
+            "detections": [{"name": o.name, "label": o.label, "score": float(o.detection.score),
+                            "box": tuple(map(float, o.detection.box)), "mask": np.packbits(o.mask)}
+                           for o in objects],
+            "estimated": estimated.position[:2].copy(),
+            "true": None if true is None else true.position[:2].copy(),
+            "memory": {n: (g.low[:2].copy(), g.high[:2].copy()) for n, g in self.world.memory.items()}})
         if self.recorder is not None:
-            robot = self.world.robot
-            self.recorder.view(view.frame, view.scene.objects, self.world.memory,
-                               robot.base.odometry().pose(), true_base_pose(robot))
+            self.recorder.view(view.frame, objects, self.world.memory, estimated, true)
         return atoms
 
     def search(self, name: str) -> bool:

@@ -26,7 +26,7 @@ def test_main_job_recovers_from_the_drop_and_writes_its_report(tmp_path, capsys)
     assert any(e["event"] == "search" and e["object"] == "spray_bottle_0" for e in events[dropped:])
     assert kinds[-2:] == ["done", "judged"]
     page = (tmp_path / "report.html").read_text()
-    assert "spray_bottle_0" in page and "data:image/png;base64," in page
+    assert "spray_bottle_0" in page and "data:image/png;base64," in page and "Where the robot went" in page
     assert "succeeded" in capsys.readouterr().out
 
 
