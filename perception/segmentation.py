@@ -132,7 +132,7 @@ class BoxSegmenter:
 
     # -- the paper's segmentation ----------------------------------------------------------
     def _segment_box(self, frame: Frame, box: tuple[int, int, int, int], claimed: np.ndarray,
-                     kept: np.ndarray, supported: bool = False) -> np.ndarray:
+                     kept: np.ndarray, supported: bool) -> np.ndarray:
         """The box's mask, within the pixels `kept` (all but the robot's); a `supported` object
         (an item) loses its support's pixels."""
         c = self.config
@@ -251,7 +251,7 @@ class BoxSegmenter:
         at_depth = (depth >= near - margin) & (depth <= far + margin)
         gated = valid & at_depth
         if supported and c.support_gap > 0:
-            scene = depth > 0 if frame.body is None else (depth > 0) & ~frame.body[y0:y1, x0:x1]
+            scene = (depth > 0) & frame.scene_pixels()[y0:y1, x0:x1]
             gated = _off_support(frame, window, gated, at_depth & scene, c)
         if not c.largest_part:
             return gated
