@@ -1,18 +1,25 @@
 """Which remembered object each perceived object is: perception names a batch's objects by
 confidence (the likeliest cup is cup_0), so across batches a second box of a cup, or a cup seen
 where none is, would take the name and the memory of the real one. Association matches by class
-and place instead, as a semantic map's tracks do."""
+and place instead, as a semantic map's tracks do. A view of furniture standing mostly inside
+remembered furniture of another class (part of a table, seen at close range as a shelf) is that
+furniture under a second label, and dropped: two pieces of furniture cannot share the floor."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 from typing import Literal
 
+import numpy as np
+
 from vigil.config import check
-from vigil.hal.language import instance, type_of
+from vigil.hal.language import instance, kind_of, type_of
 from vigil.perception.localisation import ObjectGeometry
 from vigil.perception.pipeline import PerceivedObject
 from vigil.perception.relations import gap
+
+# furniture that stays where it is: each view, often of a part of it, adds to its extent
+STILL_KINDS = ("surface", "fixture")
 
 
 @dataclass(frozen=True)
@@ -25,12 +32,15 @@ class AssociationConfig:
     # ... to start the instance the task handles (its item): the task says it is there, so a weak
     # view of its class (a small tool's) more likely shows it than a stray box
     expected_confidence: float = 0.5
+    # share of a furniture view's footprint inside remembered furniture of another class above
+    # which it is a view of that furniture
+    inside_furniture: float = 0.5
 
     def __post_init__(self) -> None:
         check(self.mode in ("name", "nearest"),
               f"association.mode: {self.mode!r} is neither name nor nearest")
         check(self.match_distance >= 0, "association.match_distance must be >= 0")
-        for name in ("new_confidence", "expected_confidence"):
+        for name in ("new_confidence", "expected_confidence", "inside_furniture"):
             value = getattr(self, name)
             check(0.0 <= value <= 1.0, f"association.{name}: {value} must be in [0, 1]")
 
@@ -42,12 +52,14 @@ def associate(seen: list[PerceivedObject], memory: dict[str, ObjectGeometry],
     seen earlier in this batch; one already taken in this batch makes it a second view of that
     object, dropped. Beyond that distance a view confident enough starts a new instance
     (`expected_confidence` where that instance is one of `expected`, the task's item); a
-    weaker one (a stray box) is dropped."""
+    weaker one (a stray box) is dropped, as is furniture inside other furniture."""
     if config.mode == "name":
         return {o.name: o.name for o in seen}
     places = dict(memory)
     names: dict[str, str] = {}
     for obj in sorted(seen, key=lambda o: -o.confidence):
+        if _inside_other_furniture(obj, places, config.inside_furniture):
+            continue
         near = min(((gap(obj.geometry, g), n) for n, g in places.items() if type_of(n) == obj.label),
                    default=(float("inf"), ""))
         if near[0] <= config.match_distance:
@@ -60,6 +72,24 @@ def associate(seen: list[PerceivedObject], memory: dict[str, ObjectGeometry],
                 names[obj.name] = name
                 places[name] = obj.geometry
     return names
+
+
+def _inside_other_furniture(obj: PerceivedObject, places: dict[str, ObjectGeometry],
+                            share: float) -> bool:
+    """`obj` is still furniture whose footprint lies more than `share` inside the footprint of
+    remembered still furniture of another class."""
+    if kind_of(obj.label) not in STILL_KINDS:
+        return False
+    low, high = obj.geometry.low, obj.geometry.high
+    area = _footprint_area(low, high)
+    return area > 0 and any(
+        _footprint_area(np.maximum(low, g.low), np.minimum(high, g.high)) > share * area
+        for n, g in places.items() if kind_of(n) in STILL_KINDS and type_of(n) != obj.label)
+
+
+def _footprint_area(low: np.ndarray, high: np.ndarray) -> float:
+    """Area of the rectangle from `low` to `high` in the floor plane (0 when empty)."""
+    return float(np.prod(np.clip(high[:2] - low[:2], 0.0, None)))
 
 
 def _new_name(label: str, used: set[str]) -> str:

@@ -27,7 +27,7 @@ from vigil.perception.pipeline import PerceivedObject, PerceivedScene, Perceptio
 from vigil.perception.relations import RelationScene, SceneObject, Viewpoint, gap
 from vigil.perception.state import perceived_state
 
-from .association import AssociationConfig, associate
+from .association import STILL_KINDS, AssociationConfig, associate
 from .planner import Atom
 
 # predicates of L (perception's names) -> PDDL predicates; the robot is the agent of unary ones
@@ -35,8 +35,6 @@ BINARY_NAMES = {"On": "on", "Inside": "inside", "InFront": "in_front", "Behind":
                 "Left": "left_of", "Right": "right_of", "Under": "under"}
 RESTS = {("item", "surface"), ("item", "container")}  # what On and Inside relate in the domain
 UNARY_NAMES = {"Holding": "holding", "Free": "free", "Clear": "clear", "Empty": "empty"}
-# furniture that stays where it is: each view, often of a part of it, adds to its extent
-STILL_KINDS = ("surface", "fixture")
 
 
 @dataclass(frozen=True)

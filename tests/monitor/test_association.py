@@ -57,3 +57,15 @@ def test_a_weak_view_starts_an_instance_the_task_names_but_not_a_second_one():
     assert associate(far, {"hammer_0": box(1.0, 1.0)}, config, frozenset({"hammer_0"})) == {}
     with pytest.raises(ConfigError, match="expected_confidence"):
         AssociationConfig(expected_confidence=1.5)
+
+
+def test_part_of_a_table_seen_as_a_shelf_is_the_table_but_a_shelf_beside_it_is_a_shelf():
+    memory = {"table_0": box(1.0, 1.0, 0.8)}
+    corner = [seen("shelf_0", 0.9, 1.2, 1.2)]  # a 0.1 m view inside the table's footprint
+    assert associate(corner, memory, NEAREST) == {}
+    beside = [seen("shelf_0", 0.9, 1.42, 1.0)]  # a third of it over the table's edge
+    assert associate(beside, memory, NEAREST) == {"shelf_0": "shelf_0"}
+    on_table = [seen("hammer_0", 0.9, 1.2, 1.2)]  # an item on the table is not furniture
+    assert associate(on_table, memory, NEAREST) == {"hammer_0": "hammer_0"}
+    with pytest.raises(ConfigError, match="inside_furniture"):
+        AssociationConfig(inside_furniture=2.0)
