@@ -6,8 +6,9 @@ segmentation:
   mode: full          # full | bb | gt_masks | no_depth
   clusters: 8
   depth_margin: 0.08  # m beyond the depth range of the mask still kept
-aliases:            # a movable's box mostly inside another movable's at its depth: one object twice
+aliases:            # a movable's box or mask mostly inside another movable's at its depth: one object twice
   inside: 0.75
+  mask_inside: 0.5
   depth_margin: 0.1
 temporal:
   batch: 10

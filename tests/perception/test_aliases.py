@@ -21,9 +21,14 @@ pytestmark = pytest.mark.fast
 MOVABLES = ("hammer", "brush", "cup")
 
 
-def seen(name: str, label: str, box: tuple[int, int, int, int]) -> PerceivedObject:
+def seen(name: str, label: str, box: tuple[int, int, int, int],
+         mask_box: tuple[int, int, int, int] | None = None) -> PerceivedObject:
+    """A view boxed at `box` whose mask fills `mask_box` (default: the box)."""
+    x0, y0, x1, y1 = mask_box or box
+    mask = np.zeros(square_frame().depth.shape, bool)
+    mask[y0:y1, x0:x1] = True
     point = np.zeros(3)
-    return PerceivedObject(name, label, 0.5, Detection(label, 0.5, box), 0, np.zeros((1, 1), bool),
+    return PerceivedObject(name, label, 0.5, Detection(label, 0.5, box), 0, mask,
                            ObjectGeometry(point, point, point))
 
 
@@ -35,6 +40,15 @@ def test_a_box_inside_another_at_its_depth_is_the_same_object_both_ways():
     aliases = same_objects([HAMMER, AS_BRUSH], square_frame(), MOVABLES, AliasConfig())
     assert aliases == {"hammer_0": frozenset({"brush_0"}), "brush_0": frozenset({"hammer_0"})}
     assert same_objects([HAMMER, AS_BRUSH], square_frame(), MOVABLES, AliasConfig(enabled=False)) == {}
+
+
+def test_a_box_overlapping_little_whose_mask_lies_in_the_others_is_the_same_object():
+    # a tool at an angle: the second box sticks far out of the first, its mask is the block's
+    sideways = seen("brush_0", "brush", (80, 20, 140, 70), mask_box=(80, 40, 100, 70))
+    assert same_objects([HAMMER, sideways], square_frame(), MOVABLES, AliasConfig()) == {
+        "hammer_0": frozenset({"brush_0"}), "brush_0": frozenset({"hammer_0"})}
+    left_half = seen("hammer_0", "hammer", HAMMER.detection.box, mask_box=(60, 40, 80, 80))
+    assert same_objects([left_half, sideways], square_frame(), MOVABLES, AliasConfig()) == {}
 
 
 def test_other_depths_edges_and_furniture_are_not_aliases():
@@ -52,5 +66,7 @@ def test_other_depths_edges_and_furniture_are_not_aliases():
 def test_bad_thresholds_are_clear_errors():
     with pytest.raises(ConfigError, match="inside"):
         AliasConfig(inside=0.0)
+    with pytest.raises(ConfigError, match="mask_inside"):
+        AliasConfig(mask_inside=1.5)
     with pytest.raises(ConfigError, match="depth_margin"):
         AliasConfig(depth_margin=-0.1)
