@@ -371,7 +371,7 @@ def run(detectors: dict[str, Detector], scored: str, perception_config: Percepti
         "settings": settings or {},
     }
     write_result(out.stem, result, out.parent)
-    result = json.loads(out.read_text())
+    result = json.loads(out.with_suffix(".json").read_text())  # as written: "--out runs/a" writes runs/a.json
     write_bytes_atomic(out.with_suffix(".md"), markdown(result).encode())
     chart(result, out.with_suffix(".png"))
     return result
