@@ -29,7 +29,7 @@ def make_search_env(
     except ConfigError:
         robot.close()
         raise
-    scene = SimScene(robot) if hasattr(robot, "world") else StaticScene(config.targets)
+    scene = SimScene(robot) if robot.world is not None else StaticScene(config.targets)
     env = VisualSearchEnv(robot, detector, scene, config)
     if seed is not None:
         env.set_seed(seed)

@@ -41,7 +41,7 @@ class SimScene:
     LID_OPEN = 0.5  # rad; objects in a toolbox whose lid is open less than this cannot be seen
 
     def __init__(self, robot: Robot) -> None:
-        if not hasattr(robot, "world"):
+        if robot.world is None:
             raise ValueError("SimScene needs a simulated robot (backend: sim)")
         self.world = robot.world
 

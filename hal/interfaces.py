@@ -20,6 +20,7 @@ from abc import ABC, abstractmethod
 from collections.abc import Callable
 from dataclasses import replace
 from enum import StrEnum
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -35,6 +36,9 @@ from .errors import (
 )
 from .geometry import Pose
 from .types import Frame, GripperState, Intrinsics, Odometry
+
+if TYPE_CHECKING:
+    from .sim.world import SimWorld
 
 
 class Clock(ABC):
@@ -474,6 +478,9 @@ class PanTilt(Device):
 
 class Robot:
     """A mobile manipulator: base, arm with gripper, RGB-D camera on a pan-tilt unit."""
+
+    # the simulator behind the robot (ground truth, fault injection); None on hardware
+    world: SimWorld | None = None
 
     def __init__(self, base: DifferentialBase, arm: Arm, camera: RGBDCamera, pan_tilt: PanTilt,
                  clock: Clock) -> None:

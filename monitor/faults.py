@@ -63,7 +63,7 @@ class FaultInjector:
 
     def __init__(self, config: FaultConfig, robot: Robot, world: PerceivedWorld, skills: HalSkills,
                  detectors: list[MissableDetector], log: EventLog, seed: int) -> None:
-        if config.inject and not hasattr(robot, "world"):
+        if config.inject and robot.world is None:
             raise ValueError("fault injection needs a simulated robot (backend: sim)")
         self.config, self.robot, self.world, self.skills = config, robot, world, skills
         self.detectors, self.log = detectors, log

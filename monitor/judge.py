@@ -23,7 +23,7 @@ class Judgement:
 def judge(robot: Robot, task: Task) -> Judgement | None:
     """Whether every atom of the task's last sub-goal holds in the simulated world; None when the
     robot has no simulator behind it."""
-    world = getattr(robot, "world", None)
+    world = robot.world
     if world is None:
         return None
     from vigil.hal.sim.ground_truth import ground_truth

@@ -35,8 +35,7 @@ class RecordingUnavailable(RuntimeError):
 
 def true_base_pose(robot: Robot) -> Pose | None:
     """The base's pose in the simulated world; None without a simulator behind the robot."""
-    world = getattr(robot, "world", None)
-    return None if world is None else world.base_pose()
+    return None if robot.world is None else robot.world.base_pose()
 
 
 class RunRecorder:

@@ -6,6 +6,7 @@ from __future__ import annotations
 import pytest
 
 from vigil.config import ConfigError
+from vigil.hal import load_robot_config, make_robot
 from vigil.monitor.events import EventLog
 from vigil.monitor.faults import FaultConfig, FaultInjector, MissableDetector
 from vigil.monitor.planner import Step
@@ -41,13 +42,14 @@ def test_unknown_faults_are_named_with_the_valid_ones():
 
 def test_faults_need_a_simulated_robot():
     with pytest.raises(ValueError, match="needs a simulated robot"):
-        FaultInjector(FaultConfig(inject=("drop",)), object(), None, Skills(), [], EventLog(), 0)
+        FaultInjector(FaultConfig(inject=("drop",)), make_robot(load_robot_config("backend/serial")), None,
+                      Skills(), [], EventLog(), 0)
 
 
 def test_the_detector_misses_more_until_the_robot_first_acts():
     detectors = [MissableDetector(Detector(), 0), MissableDetector(Detector(), 1)]
     log, skills = EventLog(), Skills()
-    robot = type("SimRobot", (), {"world": None})()
+    robot = type("SimRobot", (), {"world": object()})()  # the detector's fault never touches the world
     injector = FaultInjector(FaultConfig(inject=("detector_miss",), detector_miss_rate=0.6), robot, None,
                              skills, detectors, log, 0)
     assert log.of("fault") and detectors[0].classes == ("cup",)

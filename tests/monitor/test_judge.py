@@ -32,4 +32,5 @@ def test_a_put_away_task_is_not_done_while_the_tool_lies_elsewhere(robot):
 
 
 def test_without_a_simulator_there_is_no_judgement():
-    assert judge(object(), parse_task("put away the hammer in the toolbox")) is None
+    robot = make_robot(load_robot_config("backend/serial"))  # built, never connected
+    assert judge(robot, parse_task("put away the hammer in the toolbox")) is None
