@@ -23,6 +23,7 @@ from .sim_views import (
     ViewConfig,
     hand_to_person,
     hold_in_view,
+    place_floor_view,
     place_item_view,
     place_view,
     set_random_lid,
@@ -48,6 +49,9 @@ class RandomisationConfig:
         check(0.0 <= self.min_visible <= 1.0, f"min_visible: {self.min_visible} is outside [0, 1]")
 
 
+FRACTIONS = ("held_fraction", "item_fraction", "handed_fraction", "floor_fraction")  # of a render set's views
+
+
 @dataclass(frozen=True)
 class RenderConfig:
     first_seed: int = 1000  # layouts first_seed .. first_seed + layouts - 1
@@ -56,6 +60,7 @@ class RenderConfig:
     held_fraction: float = 0.1  # views with an object held up in front of the camera
     item_fraction: float = 0.0  # views aimed at a movable item from near it (ViewConfig.item_distance)
     handed_fraction: float = 0.0  # views of a movable item in the person's hand, from near it
+    floor_fraction: float = 0.0  # views of a movable item dropped on the floor (ViewConfig.floor_distance)
     min_pixels: int = 30  # smaller instances (at 320x240) are not labelled
     randomise: bool = True
     randomisation: RandomisationConfig = field(default_factory=RandomisationConfig)
@@ -63,11 +68,10 @@ class RenderConfig:
 
     def __post_init__(self) -> None:
         check(self.layouts >= 1 and self.views_per_layout >= 1, "need layouts >= 1 and views_per_layout >= 1")
-        for name in ("held_fraction", "item_fraction", "handed_fraction"):
+        for name in FRACTIONS:
             value = getattr(self, name)
             check(0.0 <= value <= 1.0, f"{name}: {value} is outside [0, 1]")
-        check(self.held_fraction + self.item_fraction + self.handed_fraction <= 1.0,
-              "held_fraction + item_fraction + handed_fraction must be <= 1")
+        check(sum(getattr(self, name) for name in FRACTIONS) <= 1.0, f"{' + '.join(FRACTIONS)} must be <= 1")
 
 
 @dataclass
@@ -170,30 +174,31 @@ def _paint(image: np.ndarray, rng: np.random.Generator, width: int, height: int)
     return shape
 
 
-def _place(world, layout: Layout, rng: np.random.Generator, config: RenderConfig) -> bool:
+def _place(world, layout: Layout, rng: np.random.Generator, config: RenderConfig) -> tuple[bool, str | None]:
     """Set up one view: by one uniform draw, an item held up to the camera, a close view of an
-    item (on its support or in the person's hand), or a view of furniture; False when no free
-    spot was found."""
+    item (on its support, in the person's hand or dropped on the floor), or a view of furniture.
+    Whether a free spot was found, and the item moved off its support, to be put back."""
     draw = rng.random()
-    held, item, handed = config.held_fraction, config.item_fraction, config.handed_fraction
-    if draw < held + item + handed and layout.movables:
+    held, item, handed, floor = (getattr(config, name) for name in FRACTIONS)
+    if draw < held + item + handed + floor and layout.movables:
         placement = layout.movables[int(rng.integers(len(layout.movables)))]
+        name, support = placement.name, placement.support
         if draw < held:
-            hold_in_view(world, placement.name)
-            return True
+            hold_in_view(world, name)
+            return True, None
         if draw < held + item:
-            return place_item_view(world, placement.name, placement.support, rng, config.view)
-        hand_to_person(world, placement.name)
-        return place_item_view(world, placement.name, PERSON, rng, config.view)
-    return place_view(world, str(rng.choice(TARGETS)), rng, config.view)
+            return place_item_view(world, name, support, rng, config.view), None
+        if draw < held + item + handed:
+            hand_to_person(world, name)
+            return place_item_view(world, name, PERSON, rng, config.view), name
+        return place_floor_view(world, name, rng, config.view), name
+    return place_view(world, str(rng.choice(TARGETS)), rng, config.view), None
 
 
-def _take_back(world, layout: Layout) -> None:
-    """Put an item the person was handed back where the layout placed it."""
-    obj = world.person_holds
-    if obj is None:
-        return
-    placement = next(p for p in layout.movables if p.name == obj.name)
+def _take_back(world, layout: Layout, name: str) -> None:
+    """Put an item handed to the person or dropped on the floor back where the layout placed it."""
+    obj = world.objects[name]
+    placement = next(p for p in layout.movables if p.name == name)
     world.person_holds = None
     obj.body.kinematic = False
     obj.set_pose(placement.pose)
@@ -212,11 +217,13 @@ def render_set(robot, classes: tuple[str, ...], config: RenderConfig, seed_offse
         layout = world.reset(seed)
         set_random_lid(world, rng, config.view)
         for _ in range(config.views_per_layout):
-            if not _place(world, layout, rng, config):
-                continue
-            frame = robot.camera.read()
+            placed, moved = _place(world, layout, rng, config)
+            frame = robot.camera.read() if placed else None
             world.grasp.release()  # a held object drops when the robot looks elsewhere
-            _take_back(world, layout)
+            if moved is not None:
+                _take_back(world, layout, moved)
+            if frame is None:
+                continue
             if config.randomise:
                 image, covered = randomise(frame, rng, config.randomisation)
                 found = instance_boxes(frame, classes, config.min_pixels, covered,

@@ -36,14 +36,18 @@ class ViewConfig:
     # m from a movable item to the base, in views of the item itself (where a grasp or a check
     # of it looks from) and of the item in the person's hand
     item_distance: tuple[float, float] = (0.6, 1.4)
+    # m from an item lying on the floor (as a slip from the hand leaves it) to the base, in views
+    # of it: a search for a dropped item sees it from across the floor
+    floor_distance: tuple[float, float] = (0.6, 2.5)
 
     def __post_init__(self) -> None:
         check(0.3 <= self.distance[0] < self.distance[1],
               f"distance: {self.distance}: need 0.3 <= min < max")
         check(0.0 <= self.lid_open <= 1.0, f"lid_open: {self.lid_open} is outside [0, 1]")
         check(self.tries >= 1, "tries must be >= 1")
-        check(0.3 <= self.item_distance[0] < self.item_distance[1],
-              f"item_distance: {self.item_distance}: need 0.3 <= min < max")
+        for name in ("item_distance", "floor_distance"):
+            low, high = getattr(self, name)
+            check(0.3 <= low < high, f"{name}: {(low, high)}: need 0.3 <= min < max")
 
 
 def _clear(world: SimWorld, x: float, y: float) -> bool:
@@ -77,6 +81,31 @@ def place_item_view(world: SimWorld, item: str, support: str, rng: np.random.Gen
     """Park the base near `item`, on the side its `support` faces, and point the head at the
     item: the close view a grasp or a postcondition check of it has."""
     return _view_from(world, support, target_point(world, item), rng, config, config.item_distance)
+
+
+def drop_on_floor(world: SimWorld, item: str, rng: np.random.Generator, config: ViewConfig) -> bool:
+    """Let `item` fall onto a clear spot of the floor at a random heading, upright or on its
+    side, and settle there, as a slip from the hand leaves it; False when no clear spot was found."""
+    obj = world.objects[item]
+    low, high = obj.spec.bounds()
+    half = world.config.sim.layout.room_size / 2
+    for _ in range(config.tries):
+        x, y = rng.uniform(-half, half, 2)
+        if not _clear(world, float(x), float(y)):
+            continue
+        roll = float(rng.choice([0.0, np.pi / 2]))
+        world.grasp.release()
+        obj.set_pose(Pose.from_xyz_rpy([x, y, float(np.max(high - low)) / 2 + 0.01],
+                                       (roll, 0.0, rng.uniform(-np.pi, np.pi))) @ Pose(-(low + high) / 2))
+        world.step(int(0.5 / world.dt))
+        return True
+    return False
+
+
+def place_floor_view(world: SimWorld, item: str, rng: np.random.Generator, config: ViewConfig) -> bool:
+    """Drop `item` on the floor and park the base `floor_distance` from it, the head on it."""
+    return (drop_on_floor(world, item, rng, config)
+            and _view_from(world, item, target_point(world, item), rng, config, config.floor_distance))
 
 
 def hand_to_person(world: SimWorld, item: str) -> None:

@@ -15,6 +15,7 @@ from vigil.perception.sim_views import (
     ViewConfig,
     fill_toolbox,
     hand_to_person,
+    place_floor_view,
     place_item_view,
     tools_outside,
 )
@@ -63,9 +64,26 @@ def test_an_item_view_shows_the_item_and_a_handed_item_is_held_by_the_person(rob
     assert ("holding", "person_0", placement.name) in ground_truth(world).relations
 
 
-def test_renders_of_handed_items_put_every_item_back_where_the_layout_placed_it(robot):
-    config = RenderConfig(first_seed=3, layouts=1, views_per_layout=3, held_fraction=0.0, handed_fraction=1.0,
-                          randomise=False)
+def test_a_floor_view_shows_the_item_lying_on_the_floor_from_its_distance(robot):
+    world = robot.world
+    layout = world.reset(3)
+    placement = next(p for p in layout.movables if p.support != TOOLBOX)
+    config = ViewConfig(floor_distance=(1.0, 1.5))
+    assert place_floor_view(world, placement.name, np.random.default_rng(0), config)
+    assert ground_truth(world).support_of(placement.name) == "floor_0"
+    item, base = world.objects[placement.name].pose.position, world.base_pose().position
+    assert 1.0 - 0.05 <= np.linalg.norm(item[:2] - base[:2]) <= 1.5 + 0.05
+    classes = tuple(sorted({p.label for p in layout.movables}))
+    _, labels = instance_boxes(robot.camera.read(), classes, min_pixels=30)
+    assert classes.index(placement.label) in labels
+    with pytest.raises(ConfigError, match="floor_distance"):
+        ViewConfig(floor_distance=(2.0, 1.0))
+
+
+@pytest.mark.parametrize("fraction", ["handed_fraction", "floor_fraction"])
+def test_renders_of_handed_and_dropped_items_put_every_item_back_where_the_layout_placed_it(robot, fraction):
+    config = RenderConfig(first_seed=3, layouts=1, views_per_layout=3, held_fraction=0.0, randomise=False,
+                          **{fraction: 1.0})
     classes = ("person", "cup", "hammer", "spanner", "screwdriver", "brush", "spray_bottle")
     renders = render_set(robot, classes, config, progress=False)
     assert len(renders) == 3 and robot.world.person_holds is None
@@ -73,3 +91,5 @@ def test_renders_of_handed_items_put_every_item_back_where_the_layout_placed_it(
     assert {n: ground_truth(robot.world).support_of(n) for n in supports} == supports
     with pytest.raises(ConfigError, match="must be <= 1"):
         RenderConfig(held_fraction=0.5, item_fraction=0.4, handed_fraction=0.2)
+    with pytest.raises(ConfigError, match="must be <= 1"):
+        RenderConfig(held_fraction=0.5, floor_fraction=0.6)
