@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import json
 
+import pytest
+
 from vigil.cli import main
 
 
@@ -34,3 +36,18 @@ def test_search_physics_benchmark_runs_the_shipped_policy_at_both_rates(tmp_path
         assert 0.0 <= row["policy"]["success_rate"] <= 1.0 and row["policy"]["steps"] >= 20
         assert sum(a["count"] for a in row["actions"].values()) == 16
     assert "30 Hz" in capsys.readouterr().out
+
+
+def test_floor_items_benchmark_gives_the_same_weights_the_same_rates_and_names_a_missing_file(tmp_path):
+    from vigil.perception.learned_detector import DEFAULT_WEIGHTS
+
+    args = ["bench", "floor-items", "--layouts", "1", "--out", str(tmp_path)]
+    assert main([*args, "--weights", str(DEFAULT_WEIGHTS)]) == 0
+    result = json.loads((tmp_path / "floor_items.json").read_text())
+    assert result["detectors"] == ["shipped", "candidate"] and result["all"]["views"] >= 10
+    assert result["all"]["shipped"] == result["all"]["candidate"]
+    assert set(result["by_distance"]) == {"0.8", "1.2", "1.6", "2.2", "3.0"}
+    assert result["weights"]["shipped"] == "perception/weights/detector.pt"
+    assert (tmp_path / "floor_items.md").read_text().startswith("# Items dropped on the floor")
+    with pytest.raises(SystemExit, match="is not a file"):
+        main([*args, "--weights", str(tmp_path / "missing.pt")])

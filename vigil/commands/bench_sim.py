@@ -1,6 +1,7 @@
 """`vigil bench hal-sim`, `search-env`, `search-physics`, `planning`, `detector-scores`,
-`plan-selection` and `disturb`: throughput, timing and physics-rate benchmarks, the detectors'
-scores side by side, plans from templates against plans from scratch, and the monitor's
+`floor-items`, `plan-selection` and `disturb`: throughput, timing and physics-rate benchmarks,
+the detectors' scores side by side (on search frames, on items dropped on the floor), plans
+from templates against plans from scratch, and the monitor's
 detection of a disturbance under both monitoring modes."""
 
 from __future__ import annotations
@@ -20,6 +21,8 @@ BENCHMARKS = {
                                            "per class and distance, on search frames"),
     "plan-selection": ("plan_selection", "planning time and sub-goals reached by the library's templates "
                                          "against planning from scratch"),
+    "floor-items": ("floor_items", "items dropped on the floor seen from 0.8-3 m: reported by the shipped "
+                                   "detector and a candidate's, side by side"),
     "disturb": ("disturb", "the disturb fault's detection delay and recovery, state-sequence monitoring "
                            "against step-local checks"),
 }
