@@ -84,11 +84,12 @@ class RunRecord:
 
 
 def search_service(robot: Robot, config: RunConfig, skills: HalSkills | None = None,
-                   detector: DetectorConfig | None = None) -> tuple[SearchService, VisualSearchEnv]:
+                   detector: DetectorConfig | None = None,
+                   world: PerceivedWorld | None = None) -> tuple[SearchService, VisualSearchEnv]:
     """The visual search the policy was trained for, over this robot, on `detector`'s backend
     and weights (None: the policy's own); with `search_fallback`, a pan-tilt sweep takes over
     when the policy spends its budget; with `skills`, base moves into what they perceive are
-    refused."""
+    refused; with `world`, the base is re-localised after each of its moves."""
     state, trained = load_policy(config.policy or None)
     env_config: SearchEnvConfig = replace(trained.env, {"mode": "eval"})
     if detector is not None:
@@ -101,7 +102,8 @@ def search_service(robot: Robot, config: RunConfig, skills: HalSkills | None = N
                         config.search_clearance) if skills else None
     sweep = [SweepSearcher(config.sweep_tilts_deg)] if config.search_fallback else []
     return SearchService(env, [QSearcher(trained_actor(env, state)), *sweep], config.search_steps,
-                         retrace=config.search_retrace, guard=guard), env
+                         retrace=config.search_retrace, guard=guard,
+                         after_move=world.relocalise if world else None), env
 
 
 def run_task(text: str, config: RunConfig, events_path: Path | None = None,
@@ -125,7 +127,7 @@ def run_task(text: str, config: RunConfig, events_path: Path | None = None,
         perception = Perception(MissableDetector(detector, seed), perception_config)
         world = PerceivedWorld(robot, perception, config.world, frozenset({task.item}))
         skills = HalSkills(robot, world, config.skills)
-        searcher, env = search_service(robot, config, skills, perception_config.detector)
+        searcher, env = search_service(robot, config, skills, perception_config.detector, world)
         skills.focus = task.item
         log = EventLog(events_path, [recorder.event] if recorder else [])
         injector = FaultInjector(config.faults, robot, world, skills, [perception.detector, env.detector],

@@ -184,6 +184,12 @@ class PerceivedWorld:
             self._held = None
         return frozenset(atoms)
 
+    def relocalise(self) -> None:
+        """Correct the base's pose by the walls in view now, between batches (after a search's
+        moves); nothing without a floor plan."""
+        if self.config.floor_plan.walls:
+            self._relocalise([self.robot.camera.read()])
+
     # -- helpers -----------------------------------------------------------------------------------
     def _relocalise(self, frames: list[Frame]) -> list[Frame]:
         """Correct the base's pose by the walls the last frame shows, and the frames' poses with

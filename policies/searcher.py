@@ -24,15 +24,19 @@ class SearchService:
     came, to where the search began: its moves may have taken the base where the monitor's
     navigation would not have gone (a corner between furniture it cannot plan out of). A
     `guard` refuses actions (False: not from here); each step takes the searcher's best choice
-    the guard allows, and a step with none allowed is spent standing still."""
+    the guard allows, and a step with none allowed is spent standing still. `after_move` runs
+    after each of the search's base moves (the world model re-localising the drifting base:
+    a search turns on the spot dozens of times between two perceived batches)."""
 
     def __init__(self, env: VisualSearchEnv, searchers: list[Searcher], max_steps: int = 50,
                  confirm_frames: int = 3, retrace: bool = False,
-                 guard: Callable[[SearchAction], bool] | None = None) -> None:
+                 guard: Callable[[SearchAction], bool] | None = None,
+                 after_move: Callable[[], None] | None = None) -> None:
         if not searchers:
             raise ValueError("SearchService needs at least one searcher")
         self.env, self.searchers, self.max_steps = env, searchers, max_steps
         self.confirm_frames, self.retrace, self.guard = confirm_frames, retrace, guard
+        self.after_move = after_move
         self.last_steps = 0
         self.last_searcher = ""
         self._trail: list[tuple[SearchAction, Odometry, Odometry]] = []  # base moves: before, after
@@ -72,6 +76,8 @@ class SearchService:
             observation = self.env.step(observation)["next"]
             if moves_base:
                 self._trail.append((SearchAction(int(action)), before, self.env.robot.base.odometry()))
+                if self.after_move is not None:
+                    self.after_move()
         return False, self.max_steps
 
     def _choice(self, searcher: Searcher, observation) -> SearchAction | None:

@@ -314,3 +314,28 @@ def test_a_new_view_takes_the_name_of_its_class_forgotten_in_the_same_batch():
     by_name = PerceivedWorld(None, None, WorldModelConfig())
     by_name.memory = {"person_1": here}
     assert by_name._take_forgotten_names({"person_1"}, ["person_0"]) == {}
+
+
+def test_relocalising_between_batches_takes_a_wrong_pose_back_to_the_true_one_by_the_walls(fresh_scene):
+    from vigil.perception.floor_plan import FloorPlanConfig
+
+    robot, world = fresh_scene
+    half = robot.world.config.sim.layout.room_size / 2
+    true = robot.world.base_pose()
+    corner = max(((sx * half, sy * half) for sx in (-1, 1) for sy in (-1, 1)),
+                 key=lambda c: np.hypot(c[0] - true.position[0], c[1] - true.position[1]))
+    look_at(robot, np.array([*corner, 1.0]))  # two walls in view
+
+    def error() -> tuple[float, float]:
+        o, t = robot.base.odometry(), robot.world.base_pose()
+        yaw = np.arctan2(t.rotation[1, 0], t.rotation[0, 0])
+        return float(np.hypot(o.x - t.position[0], o.y - t.position[1])), float(abs(o.yaw - yaw))
+
+    o = robot.base.odometry()
+    robot.base.relocalise(o.x + 0.15, o.y - 0.1, o.yaw + 0.05)  # odometry gone wrong
+    world.relocalise()  # no floor plan: nothing to correct by
+    assert error() == pytest.approx((np.hypot(0.15, 0.1), 0.05), abs=0.01)
+    world.config = replace(world.config, floor_plan=FloorPlanConfig.square_room(2 * half))
+    world.relocalise()
+    shift, turn = error()
+    assert shift < 0.05 and turn < 0.01

@@ -152,6 +152,24 @@ def test_a_search_that_finds_nothing_drives_the_base_back_the_way_it_came(retrac
     env.robot.close()
 
 
+def test_after_each_base_move_of_a_search_the_hook_runs_and_after_head_moves_it_does_not():
+    from vigil.policies.searcher import SearchService
+
+    config = replace(from_dict(SearchEnvConfig, SMALL), {"mode": "eval"})
+    env = make_search_env(config, seed=0)
+    env.reset(env.reset_input(eval_seed(5)))
+    a = SearchAction
+    moves = [a.MOVE_FORWARD, a.TURN_LEFT, a.LOOK_UP, a.LOOK_DOWN, a.TURN_RIGHT]
+    poses = []
+    service = SearchService(env, [ScriptedSearcher(moves)], max_steps=len(moves),
+                            after_move=lambda: poses.append(env.robot.base.odometry()))
+    service._confirmed = lambda label: False  # nothing is ever seen
+    assert not service.search("cup_0")
+    assert len(poses) == 3  # forward, left, right; the looks move the head only
+    assert poses[1].yaw > poses[0].yaw and poses[2].yaw < poses[1].yaw  # each run after its move
+    env.robot.close()
+
+
 class RankingSearcher(ScriptedSearcher):
     """Prefers driving forward every step, looking left second."""
 
