@@ -206,4 +206,13 @@ def summary(record: RunRecord) -> dict[str, Any]:
         "planning_ms": [p["planning_ms"] for p in plans],
         "searches": [{"object": s["object"], "found": s["found"], "by": s["by"], "steps": s["steps"]}
                      for s in record.snapshots if s["kind"] == "search"],
+        "base_position_error_m": position_error(record.snapshots),
     }
+
+
+def position_error(snapshots: list[dict]) -> dict[str, float] | None:
+    """How far the base's estimated position lay from the true one over the perceived batches
+    (m, largest and last); None without a simulator."""
+    errors = [float(np.linalg.norm(s["estimated"] - s["true"])) for s in snapshots
+              if s["kind"] == "view" and s["true"] is not None]
+    return {"max": round(max(errors), 3), "last": round(errors[-1], 3)} if errors else None

@@ -83,3 +83,14 @@ def test_a_bad_run_config_names_its_file_and_line(tmp_path, text, message):
     path.write_text(text)
     with pytest.raises(ConfigError, match=f"{path}, {message}"):
         load_run_config(str(path))
+
+
+@pytest.mark.parametrize("name", ["tasks/default", "tasks/main", "tasks/learned", "tasks/drift"])
+def test_every_shipped_run_config_loads_and_the_drift_config_has_walls_to_relocalise_by(name):
+    from vigil.hal import load_robot_config
+
+    config = load_run_config(name)
+    robot = load_robot_config(config.robot_config, config.robot_overrides)
+    drifts = robot.sim.odometry_drift.enabled
+    assert drifts == (name == "tasks/drift")
+    assert bool(config.world.floor_plan.walls) == drifts  # drift without walls would go uncorrected

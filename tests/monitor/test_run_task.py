@@ -16,6 +16,7 @@ def test_main_job_recovers_from_the_drop_and_writes_its_report(tmp_path, capsys)
     assert summary["success"] and summary["faults"] == ["drop"]
     assert summary["true_success"] and summary["believed_success"]
     assert summary["item_is"] == "held by person_0"
+    assert summary["base_position_error_m"]["max"] < 0.01  # no drift here: the odometry is the truth
     assert summary["failures"] and all(f["recovered"] for f in summary["failures"])
     events = [json.loads(line) for line in (tmp_path / "events.jsonl").read_text().splitlines()]
     kinds = [e["event"] for e in events]
