@@ -57,6 +57,7 @@ class RunConfig:
     sweep_tilts_deg: tuple[float, ...] = (-40.0, -20.0, 0.0)  # the sweep's passes, lowest first (drops)
     search_retrace: bool = True  # a search that does not find its object drives the base back
     search_clearance: float = 0.05  # m a search's base moves keep from what is perceived
+    search_relocalise: bool = True  # re-localise the base after each of a search's moves (a floor plan's)
     robot_overrides: dict[str, Any] = field(default_factory=dict)  # dotted keys for the robot config
     detector_threads: int | None = None  # torch threads of a learned detector (None: the weights')
     selector: str = ""  # plan selector model file (`vigil train-selector`); empty: the library's examples
@@ -103,7 +104,7 @@ def search_service(robot: Robot, config: RunConfig, skills: HalSkills | None = N
     sweep = [SweepSearcher(config.sweep_tilts_deg)] if config.search_fallback else []
     return SearchService(env, [QSearcher(trained_actor(env, state)), *sweep], config.search_steps,
                          retrace=config.search_retrace, guard=guard,
-                         after_move=world.relocalise if world else None), env
+                         after_move=world.relocalise if world and config.search_relocalise else None), env
 
 
 def run_task(text: str, config: RunConfig, events_path: Path | None = None,
