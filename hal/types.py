@@ -65,6 +65,15 @@ class Frame:
         """Pixels that are not the robot's own body (all of them where no self filter runs)."""
         return np.ones(self.depth.shape, dtype=bool) if self.body is None else ~self.body
 
+    def median_depth(self, mask: np.ndarray, scene_only: bool = False) -> float | None:
+        """Median depth (m) of the mask's pixels with a depth reading (leaving out the robot's
+        own with `scene_only`); None where none has one."""
+        if scene_only:
+            mask = mask & self.scene_pixels()
+        depth = self.depth[mask]
+        valid = depth[depth > 0]
+        return float(np.median(valid)) if valid.size else None
+
     def project(self, points_world: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Pixels (..., 2) of world points and their depth along the optical axis."""
         camera_points = self.pose.inverse().apply(points_world)

@@ -10,8 +10,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Literal
 
-import numpy as np
-
 from vigil.config import check
 from vigil.hal.language import instance, kind_of, type_of
 from vigil.perception.localisation import ObjectGeometry
@@ -80,16 +78,10 @@ def _inside_other_furniture(obj: PerceivedObject, places: dict[str, ObjectGeomet
     remembered still furniture of another class."""
     if kind_of(obj.label) not in STILL_KINDS:
         return False
-    low, high = obj.geometry.low, obj.geometry.high
-    area = _footprint_area(low, high)
-    return area > 0 and any(
-        _footprint_area(np.maximum(low, g.low), np.minimum(high, g.high)) > share * area
+    seen = obj.geometry
+    return seen.footprint_area > 0 and any(
+        seen.footprint_overlap(g) > share * seen.footprint_area
         for n, g in places.items() if kind_of(n) in STILL_KINDS and type_of(n) != obj.label)
-
-
-def _footprint_area(low: np.ndarray, high: np.ndarray) -> float:
-    """Area of the rectangle from `low` to `high` in the floor plane (0 when empty)."""
-    return float(np.prod(np.clip(high[:2] - low[:2], 0.0, None)))
 
 
 def _new_name(label: str, used: set[str]) -> str:

@@ -297,7 +297,7 @@ class PerceivedWorld:
                      or not self._should_see(_near_side(known, frame), frame))):
             return known.merged(seen.geometry)
         if (kind in c.fixed_kinds and known.contains(seen.geometry, c.part_margin)
-                and _footprint_area(seen.geometry) < c.part_cover * _footprint_area(known)):
+                and seen.geometry.footprint_area < c.part_cover * known.footprint_area):
             return known
         return seen.geometry
 
@@ -367,10 +367,6 @@ class PerceivedWorld:
 def _resting(atoms: set[Atom]) -> set[str]:
     """What rests on or inside something, by the atoms."""
     return {a[1] for a in atoms if a[0] in ("on", "inside")}
-
-
-def _footprint_area(g: ObjectGeometry) -> float:
-    return float(np.prod(g.size[:2]))
 
 
 def _near_side(g: ObjectGeometry, frame: Frame) -> np.ndarray:

@@ -43,7 +43,7 @@ def same_objects(objects: list[PerceivedObject], frame: Frame, movables: tuple[s
     if not config.enabled:
         return {}
     moving = [o for o in objects if o.label in movables]
-    depth = {o.name: _median_depth(frame, o.mask) for o in moving}
+    depth = {o.name: frame.median_depth(o.mask, scene_only=True) for o in moving}
     aliases: dict[str, set[str]] = {}
     for i, a in enumerate(moving):
         for b in moving[i + 1:]:
@@ -67,8 +67,3 @@ def _smaller_mask_inside(a: np.ndarray, b: np.ndarray) -> float:
     smaller = min(int(a.sum()), int(b.sum()))
     return int(np.logical_and(a, b).sum()) / smaller if smaller > 0 else 0.0
 
-
-def _median_depth(frame: Frame, mask: np.ndarray) -> float | None:
-    """Median depth over the mask, without the robot's own pixels."""
-    valid = frame.depth[mask & (frame.depth > 0) & frame.scene_pixels()]
-    return float(np.median(valid)) if valid.size else None

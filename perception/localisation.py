@@ -47,6 +47,16 @@ class ObjectGeometry:
     def size(self) -> np.ndarray:
         return self.high - self.low
 
+    @cached_property
+    def footprint_area(self) -> float:
+        """Area (m^2) of the extent's rectangle in the floor plane."""
+        return float(np.prod(self.size[:2]))
+
+    def footprint_overlap(self, other: ObjectGeometry) -> float:
+        """Area (m^2) the two extents' floor-plane rectangles share (0 when apart)."""
+        sides = np.minimum(self.high[:2], other.high[:2]) - np.maximum(self.low[:2], other.low[:2])
+        return float(np.prod(np.clip(sides, 0.0, None)))
+
     @classmethod
     def from_points(cls, points: np.ndarray) -> ObjectGeometry:
         return cls(points.mean(axis=0), points.min(axis=0), points.max(axis=0), principal_axis(points))

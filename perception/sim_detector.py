@@ -33,12 +33,6 @@ def object_masks(frame: Frame) -> dict[str, tuple[str, np.ndarray]]:
     return {name: (frame.labels[group[0]], np.isin(frame.segmentation, group)) for name, group in ids.items()}
 
 
-def mask_distance(frame: Frame, mask: np.ndarray) -> float:
-    """Median depth (m) of the mask's pixels with a depth reading; inf where none has one."""
-    depth = frame.depth[mask]
-    return float(np.median(depth[depth > 0])) if np.any(depth > 0) else np.inf
-
-
 @dataclass(frozen=True)
 class ObjectView:
     """How an object shows in a frame: its box, visible pixels, median depth and whether the
@@ -55,7 +49,8 @@ class ObjectView:
         box = (int(cols.min()), int(rows.min()), int(cols.max()) + 1, int(rows.max()) + 1)
         height, width = mask.shape
         truncated = box[0] == 0 or box[1] == 0 or box[2] == width or box[3] == height
-        return cls(box, int(mask.sum()), mask_distance(frame, mask), truncated)
+        distance = frame.median_depth(mask)
+        return cls(box, int(mask.sum()), np.inf if distance is None else distance, truncated)
 
     def reference_pixels(self, image_pixels: int) -> float:
         """Visible pixels scaled to a 320x240 image."""

@@ -7,7 +7,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from vigil.perception.localisation import LocalisationConfig, localise, require_depth
+from vigil.perception.localisation import LocalisationConfig, ObjectGeometry, localise, require_depth
 
 from .conftest import INTRINSICS, square_frame
 
@@ -72,3 +72,27 @@ def test_a_large_cloud_is_subsampled_evenly_over_the_valid_pixels():
     assert len(sampled) <= 1000 < len(every)
     assert np.array_equal(sampled, every[::step])
     assert np.array_equal(frame.points_world(max_points=len(every)), every)
+
+
+def test_footprints_share_the_area_where_their_floor_rectangles_meet():
+    a = ObjectGeometry(np.zeros(3), np.array([0.0, 0.0, 0.0]), np.array([2.0, 1.0, 5.0]))
+    b = ObjectGeometry(np.zeros(3), np.array([1.5, 0.5, 9.0]), np.array([3.0, 3.0, 10.0]))
+    apart = b.shifted(np.array([5.0, 0.0, 0.0]))
+    assert a.footprint_area == pytest.approx(2.0)  # heights play no part
+    assert a.footprint_overlap(b) == pytest.approx(0.25) == pytest.approx(b.footprint_overlap(a))
+    assert a.footprint_overlap(apart) == 0.0
+
+
+def test_median_depth_reads_valid_pixels_and_can_leave_out_the_robot():
+    frame = square_frame()
+    block = frame.segmentation == 2
+    depth = frame.depth.copy()
+    depth[40:50, 60:100] = 0.0  # no reading on a quarter of the block
+    depth[50:60, 60:100] = 0.3  # the arm in front of another quarter
+    body = np.zeros_like(block)
+    body[50:60, 60:100] = True
+    frame = dataclasses.replace(frame, depth=depth, body=body)
+    assert frame.median_depth(block) == pytest.approx(0.8)
+    assert frame.median_depth(block & (depth < 0.5)) == pytest.approx(0.3)
+    assert frame.median_depth(block & body, scene_only=True) is None
+    assert frame.median_depth(block, scene_only=True) == pytest.approx(0.8)
