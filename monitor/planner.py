@@ -156,35 +156,91 @@ def restricted_domain(text: str, keep: frozenset[str]) -> str:
     return "".join(out) + text[index:]
 
 
+@dataclass(frozen=True)
+class Schema:
+    """An action's parameters (name, type name), positive preconditions and positive effects,
+    over its parameters' names: what delete-relaxed reachability reads."""
+
+    name: str
+    parameters: tuple[tuple[str, str], ...]
+    requires: tuple[Atom, ...]
+    adds: tuple[Atom, ...]
+
+    @classmethod
+    def of(cls, action) -> Schema:
+        requires = [atom for pre in action.preconditions for positive, atom in _literals(pre, {}) if positive]
+        adds = [atom for e in action.effects if not e.forall and e.value.is_true()
+                for _, atom in _literals(e.fluent, {})]
+        parameters = tuple((p.name, p.type.name) for p in action.parameters)
+        return cls(action.name, parameters, tuple(requires), tuple(adds))
+
+
+def supertypes(domain) -> dict[str, frozenset[str]]:
+    """Per type name of the domain, the names of the types it is (itself among them)."""
+    kinds = domain.user_types
+    return {t.name: frozenset(k.name for k in kinds if t.is_subtype(k)) for t in kinds}
+
+
+def relaxed_reachable(schemas: tuple[Schema, ...], types: dict[str, frozenset[str]],
+                      objects: dict[str, str], init: set[Atom], goal: set[Atom]) -> bool:
+    """Whether `goal` can be reached from `init` when no action deletes anything: false proves
+    the problem unsolvable without searching (a template's planner whose actions cannot open a
+    shut toolbox, asked for a tool inside it)."""
+    ground = []
+    for schema in schemas:
+        choices = [[n for n, t in objects.items() if kind in types[t]]
+                   for _, kind in schema.parameters]
+        for args in itertools.product(*choices):
+            bind = dict(zip((n for n, _ in schema.parameters), args, strict=True))
+            ground.append(({(a[0], *(bind.get(x, x) for x in a[1:])) for a in schema.requires},
+                           {(a[0], *(bind.get(x, x) for x in a[1:])) for a in schema.adds}))
+    reached, grew = set(init), True
+    while grew and not goal <= reached:
+        size = len(reached)
+        for requires, adds in ground:
+            if requires <= reached:
+                reached |= adds
+        grew = len(reached) > size
+    return goal <= reached
+
+
 class Planner:
     """A PDDL planner for sub-goals. `engine` "downward" (the default) calls Fast Downward
     directly; any other name is a Unified Planning engine ("fast-downward", "pyperplan", ...),
     to which each problem is given built through UP's API on the domain parsed once. Each
     distinct problem is solved once. The domain is parsed when the planner is made (once per
-    process and domain text), so a malformed one fails early and no plan pays for it."""
+    process and domain text), so a malformed one fails early and no plan pays for it. With
+    `relaxed_check`, a goal unreachable even if no action deleted anything fails before the
+    search."""
 
-    def __init__(self, domain: Path = DOMAIN, engine: str = "downward", cache_size: int = 256) -> None:
+    def __init__(self, domain: Path = DOMAIN, engine: str = "downward", cache_size: int = 256,
+                 relaxed_check: bool = False) -> None:
         if not Path(domain).is_file():
             raise PlanningError(f"PDDL domain not found: {domain}")
         self.domain_path = Path(domain)
         self.domain_text = self.domain_path.read_text()
         self.engine = engine
         self.cache_size = cache_size
+        self.relaxed_check = relaxed_check
         try:
             self.domain = parse_domain(self.domain_text)
         except PlanningError as exc:
             raise PlanningError(f"{self.domain_path}: {exc}") from None
         self._solutions: dict[str, tuple[GroundAction, ...]] = {}
+        self.schemas = tuple(Schema.of(a) for a in self.domain.actions)
+        self.types = supertypes(self.domain)
 
     def restricted(self, actions: frozenset[str]) -> Planner:
         """A planner over this domain with only `actions` (a template's ecological actions and
-        its transformation), sharing nothing but the domain file's text."""
+        its transformation), sharing nothing but the domain file's text. Its problems are a
+        handful of objects, so it first checks the goal is reachable ignoring deletes (under a
+        millisecond): a template that cannot apply fails at once, not after a search."""
         text = restricted_domain(self.domain_text, actions)
         digest = hashlib.sha1(text.encode()).hexdigest()[:12]
         path = Path(tempfile.gettempdir()) / f"vigil-domain-{digest}.pddl"
         if not path.is_file():
             write_bytes_atomic(path, text.encode())
-        return Planner(path, self.engine, self.cache_size)
+        return Planner(path, self.engine, self.cache_size, relaxed_check=True)
 
     def parse(self, problem: str):
         """A PDDL problem text for this domain, parsed (for problems written by hand)."""
@@ -227,6 +283,9 @@ class Planner:
         key = problem_text(objects, init, goal)
         actions = self._solutions.get(key)
         if actions is None:
+            if self.relaxed_check and not relaxed_reachable(self.schemas, self.types, objects, init, goal):
+                raise PlanningError(f"no plan reaches the goal {_goal_text(goal)} from this state "
+                                    "(unreachable even if no action deleted anything)")
             if self.engine == "downward":
                 actions = self._plan(key, goal)
             else:

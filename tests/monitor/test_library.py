@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from vigil.monitor.library import TEMPLATES, example_states, scratch_problem
-from vigil.monitor.planner import Planner
+from vigil.monitor.planner import Planner, PlanningError
 from vigil.monitor.selection import trained_selector
 from vigil.monitor.tasks import PERSON, ROBOT, TOOLBOX
 
@@ -85,3 +85,27 @@ def test_the_selector_picks_only_templates_that_apply():
     for _, goal, state in list(example_states())[::7]:
         chosen = selector.select(goal, state)
         assert chosen is not None and chosen.roles(goal, state) is not None
+
+
+def test_a_template_that_cannot_apply_fails_before_the_search(planner, monkeypatch):
+    """Fetching a tool from the shut toolbox needs `open`, which the template's actions lack:
+    its planner proves that ignoring deletes, without calling Fast Downward; from scratch it
+    plans (open, then grasp from inside)."""
+    from vigil.monitor import fast_downward
+
+    template = TEMPLATES["fetch_from_container"]
+    goal, state = next((g, s) for name, g, s in example_states()
+                       if name == template.name and ("lid_open", TOOLBOX) not in s)
+    restricted = planner.restricted(template.actions)
+    opened = state | {("lid_open", TOOLBOX)}
+    assert restricted.solve(*template.problem(goal, opened)).steps  # it applies once the lid is open
+    searched = []
+    original = fast_downward.FastDownward.solve
+    monkeypatch.setattr(fast_downward.FastDownward, "solve",
+                        lambda self, *a: searched.append(a) or original(self, *a))
+    with pytest.raises(PlanningError, match="unreachable even if no action deleted anything"):
+        restricted.solve(*template.problem(goal, state))
+    assert searched == []
+    plan = planner.solve(*scratch_problem(goal, state))
+    assert {"open_start", "grasp_from_inside_start"} <= {s.name for s in plan.steps}
+    assert len(searched) == 1  # the full planner searches: it holds no relaxed check
