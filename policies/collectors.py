@@ -64,11 +64,19 @@ class RayCollection:
         self._ray, self._owns_ray = ray, not ray.is_initialized()
         if self._owns_ray:
             ray.init(**init, log_to_driver=False)
+        # SPREAD: on a cluster, the actors go to as many nodes as have a CPU free
         self.collector = RayCollector(
             makers, policy, collector_class=Collector, frames_per_batch=train.frames_per_batch,
-            total_frames=total, sync=True, remote_configs={"num_cpus": 1, "num_gpus": 0})
+            total_frames=total, sync=True,
+            remote_configs={"num_cpus": 1, "num_gpus": 0, "scheduling_strategy": "SPREAD"})
         self.policy = policy
+        self.nodes = self._actor_nodes()
         self.update_policy_weights_()
+
+    def _actor_nodes(self) -> list[str]:
+        """The Ray node id each collector actor runs on."""
+        actors = self.collector.remote_collectors
+        return self._ray.get([actor.__ray_call__.remote(_node_id) for actor in actors])
 
     def __iter__(self):
         for batch in self.collector:
@@ -91,3 +99,10 @@ class RayCollection:
         self.collector.shutdown()
         if self._owns_ray:
             self._ray.shutdown()
+
+
+def _node_id(_actor) -> str:
+    """The Ray node the calling actor runs on (called inside the actor)."""
+    import ray
+
+    return ray.get_runtime_context().get_node_id()

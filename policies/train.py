@@ -24,7 +24,7 @@ from vigil.envs.factory import make_search_env
 
 from .actor import build_actor, vector_keys
 from .augment import random_shift
-from .collectors import collects_elsewhere, make_collector
+from .collectors import RayCollection, collects_elsewhere, make_collector
 from .config import SearchConfig, load_policy
 from .qnet import as_network_input
 from .replay import COLLECTOR_TRAJ, FrameStackReplay
@@ -130,6 +130,8 @@ class SearchTrainer:
         self.steps = 0
         self.updates = 0
         self.history: list[dict[str, float]] = []
+        self.learn_s = 0.0  # s spent in gradient updates in this process (not kept over resumes)
+        self.collector_nodes: list[str] = []  # the Ray node of each collector actor, when on Ray
         self.logger = make_logger(t.logger, self.run_dir)
         self._update_debt = 0.0
 
@@ -183,7 +185,7 @@ class SearchTrainer:
         if len(self.replay) < max(t.learning_starts, t.batch_size):
             return None
         self._update_debt += frames * t.updates_per_step
-        losses = []
+        losses, start = [], time.perf_counter()
         while self._update_debt >= 1.0:
             self._update_debt -= 1.0
             sample = self.replay.sample(t.batch_size)
@@ -202,6 +204,7 @@ class SearchTrainer:
                 self.average.update_parameters(self.actor)
             self.updates += 1
             losses.append(loss.item())
+        self.learn_s += time.perf_counter() - start
         return float(np.mean(losses)) if losses else None
 
     @property
@@ -222,6 +225,8 @@ class SearchTrainer:
             return self.run_dir / "policy.pt"
         collector = make_collector(t, self.config.env, self.env, self.policy, remaining,
                                    first_seed=t.seed * 1000 + self.steps)
+        if isinstance(collector, RayCollection):
+            self.collector_nodes = collector.nodes
         tracker = EpisodeTracker()
         start, next_checkpoint = time.time(), self.steps + t.checkpoint_every
         bar = tqdm(

@@ -1,8 +1,9 @@
 """`vigil bench hal-sim`, `search-env`, `search-physics`, `planning`, `detector-scores`,
-`floor-items`, `plan-selection` and `disturb`: throughput, timing and physics-rate benchmarks,
-the detectors' scores side by side (on search frames, on items dropped on the floor), plans
-from templates against plans from scratch, and the monitor's
-detection of a disturbance under both monitoring modes."""
+`floor-items`, `plan-selection`, `disturb` and `ray-scaling`: throughput, timing and
+physics-rate benchmarks, the detectors' scores side by side (on search frames, on items dropped
+on the floor), plans from templates against plans from scratch, the monitor's detection of a
+disturbance under both monitoring modes, and search training on a Ray cluster of one and two
+nodes."""
 
 from __future__ import annotations
 
@@ -25,6 +26,8 @@ BENCHMARKS = {
                                    "detector and a candidate's, side by side"),
     "disturb": ("disturb", "the disturb fault's detection delay and recovery, state-sequence monitoring "
                            "against step-local checks"),
+    "ray-scaling": ("ray_scaling", "search training with its Ray collector actors on one node and spread "
+                                   "over two (raylets on loopback)"),
 }
 
 
