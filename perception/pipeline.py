@@ -66,11 +66,11 @@ class PerceivedScene:
 def box_lateral(seen: PerceivedObject, camera: Frame, view: Viewpoint) -> tuple[float, float] | None:
     """The lateral interval (m) the object's detection box spans from `view` at the median
     depth of its mask; None without depth under the mask."""
-    depth = camera.depth[seen.mask & (camera.depth > 0)]
-    if depth.size == 0:
+    depth = camera.median_depth(seen.mask)
+    if depth is None:
         return None
     x0, y0, x1, y1 = seen.detection.box
-    z = np.full(2, float(np.median(depth)))
+    z = np.full(2, depth)
     sides = camera.intrinsics.unproject(np.array([x0, x1], dtype=np.float64),
                                         np.full(2, (y0 + y1) / 2.0), z)
     lateral = sorted(view.lateral(p) for p in camera.pose.apply(sides))
