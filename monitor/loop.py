@@ -125,6 +125,11 @@ def _place_of(name: str, state: frozenset[Atom]) -> str | None:
     return next(iter(placed + beneath), None)
 
 
+def _held(name: str, state: frozenset[Atom]) -> bool:
+    """Someone (the robot or the person) holds `name`."""
+    return any(a[0] == "holding" and a[2] == name for a in state)
+
+
 def _searchable(names) -> list[str]:
     """Objects a visual search can look for: not the robot, not the floor (always in view)."""
     return sorted(n for n in set(names) if kind_of(n) != "robot" and n != FLOOR)
@@ -284,12 +289,18 @@ class ExecutionMonitor:
 
     def _search_goal_objects(self, goal: frozenset[Atom], state: frozenset[Atom]) -> None:
         """No plan from what is perceived: look at each item of the sub-goal from another side
-        of the furniture it was seen by or above (the same view would show the same again),
-        else search for it; search for the goal's other objects."""
+        of the furniture it was seen by or above (the same view would show the same again); an
+        item seen resting on nothing perceived (a far view, its mask spread over what lies
+        behind it), from near each place it may lie on; else search for it; search for the
+        goal's other objects."""
         for name in _searchable(_objects_of(goal)):
-            place = _place_of(name, state)
-            if kind_of(name) == "item" and place and self._search_around(name, "no_plan", place):
-                continue
+            if kind_of(name) == "item":
+                place = _place_of(name, state)
+                if place and self._search_around(name, "no_plan", place):
+                    continue
+                if (place is None and ("found", ROBOT, name) in state and not _held(name, state)
+                        and self._search_from_places(name, "no_plan")):
+                    continue
             self._search(name, "no_plan")
 
     def _find_goal_objects(self, goal: frozenset[Atom], state: frozenset[Atom]) -> frozenset[Atom]:

@@ -147,6 +147,31 @@ def test_an_item_not_seen_from_afar_is_searched_for_from_the_places_it_may_lie_o
     assert found[0] == "subgoal near table_0"
 
 
+class FarSightedWorld(NearSightedWorld):
+    """Items are seen from anywhere, but what they rest on only from next to it (from afar the
+    cup's mask spreads over the table's front: it is seen resting on nothing)."""
+
+    def search(self, name):
+        self.searched.append(name)
+        self.atoms.add(("found", ROBOT, name))
+        return True
+
+    def perceive(self, attend=()):
+        near = {a[2] for a in self.atoms if a[0] == "close_to" and a[1] == ROBOT}
+        return frozenset(a for a in super().perceive(attend)
+                         if not (a[0] == "on" and a[1] == CUP and a[2] not in near))
+
+
+def test_an_item_seen_resting_on_nothing_is_looked_at_from_near_the_places_it_may_lie_on(tmp_path):
+    world = FarSightedWorld(START | {("found", ROBOT, "table_0"), ("found", ROBOT, "shelf_0")})
+    monitor, log = _monitor(world, tmp_path)
+    result = monitor.run(parse_task("collect the cup from the table and hand it to the person"))
+    assert result.success, result.reason
+    [no_plan] = log.of("no_plan")
+    reasons = [e["reason"] for e in log.of("search") if e["object"] == CUP]
+    assert reasons == ["subgoal", "no_plan near table_0"]  # the task's source first
+
+
 class FlickeringWorld(ScriptedWorld):
     """The robot stands at the edge of CloseTo the person: one look in three shows it close
     until it approaches the person for real."""
