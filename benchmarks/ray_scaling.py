@@ -33,9 +33,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def start_cluster(nodes: int, cpus: int):
     """A Ray cluster of `nodes` raylets on loopback with `cpus` CPUs each."""
-    # Ray turns 127.0.0.1 into the machine's network address unless told that this is not a
-    # multi-machine cluster; this keeps every node, and the driver, on loopback.
-    os.environ.setdefault("RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER", "0")
     from ray.cluster_utils import Cluster
 
     cluster = Cluster(initialize_head=True, head_node_args={"num_cpus": cpus, "node_ip_address": LOOPBACK})
@@ -76,10 +73,16 @@ def measure(config_name: str, overrides: dict, nodes: int, actors: int, steps: i
 
 
 def run(args: argparse.Namespace) -> int:
+    # Ray turns 127.0.0.1 into the machine's network address unless told, before it is first
+    # imported, that this is not a multi-machine cluster: so every node and the driver stay on
+    # loopback.
+    os.environ.setdefault("RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER", "0")
     try:
-        import ray  # noqa: F401
+        import ray
     except ImportError:
         raise ConfigError("bench ray-scaling needs Ray: pip install -e .[distributed]") from None
+    if ray.is_initialized():
+        raise ConfigError("bench ray-scaling starts its own Ray clusters: run it in a fresh process")
     measured, overrides = {}, parse_overrides(args.overrides)
     for nodes in args.nodes:
         measured[str(nodes)] = measure(args.config, overrides, nodes, args.actors, args.steps)
