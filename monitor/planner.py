@@ -161,7 +161,6 @@ class Schema:
     """An action's parameters (name, type name), positive preconditions and positive effects,
     over its parameters' names: what delete-relaxed reachability reads."""
 
-    name: str
     parameters: tuple[tuple[str, str], ...]
     requires: tuple[Atom, ...]
     adds: tuple[Atom, ...]
@@ -172,7 +171,7 @@ class Schema:
         adds = [atom for e in action.effects if not e.forall and e.value.is_true()
                 for _, atom in _literals(e.fluent, {})]
         parameters = tuple((p.name, p.type.name) for p in action.parameters)
-        return cls(action.name, parameters, tuple(requires), tuple(adds))
+        return cls(parameters, tuple(requires), tuple(adds))
 
 
 def supertypes(domain) -> dict[str, frozenset[str]]:
@@ -227,8 +226,15 @@ class Planner:
         except PlanningError as exc:
             raise PlanningError(f"{self.domain_path}: {exc}") from None
         self._solutions: dict[str, tuple[GroundAction, ...]] = {}
-        self.schemas = tuple(Schema.of(a) for a in self.domain.actions)
-        self.types = supertypes(self.domain)
+
+    @functools.cached_property
+    def schemas(self) -> tuple[Schema, ...]:
+        """The actions as the relaxed check reads them (built on the first check)."""
+        return tuple(Schema.of(a) for a in self.domain.actions)
+
+    @functools.cached_property
+    def types(self) -> dict[str, frozenset[str]]:
+        return supertypes(self.domain)
 
     def restricted(self, actions: frozenset[str]) -> Planner:
         """A planner over this domain with only `actions` (a template's ecological actions and
