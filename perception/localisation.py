@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cached_property
 
 import numpy as np
@@ -20,6 +20,9 @@ class LocalisationConfig:
     outlier_fraction: float = 0.15
     outlier_distance: float = 0.01
     max_points: int = 4000  # larger clouds are subsampled evenly
+    # per class, the largest side (m) its located extent may have: a view that localises larger
+    # is not of that class (a cup's box over a toolbox) and is dropped; classes not named: no limit
+    max_size: dict[str, float] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         check(self.min_points >= 1, f"min_points: {self.min_points} must be >= 1")
@@ -27,6 +30,12 @@ class LocalisationConfig:
         check(self.outlier_fraction >= 0.0, f"outlier_fraction: {self.outlier_fraction} must be >= 0")
         check(self.outlier_distance >= 0.0, f"outlier_distance: {self.outlier_distance} m must be >= 0")
         check(self.max_points >= self.min_points, "max_points must be >= min_points")
+        for label, size in self.max_size.items():
+            check(size > 0.0, f"max_size.{label}: {size} m must be > 0")
+
+    def plausible(self, label: str, geometry: ObjectGeometry) -> bool:
+        """The extent is no larger than an object of class `label` can be."""
+        return float(np.max(geometry.size)) <= self.max_size.get(label, np.inf)
 
 
 @dataclass(frozen=True)

@@ -117,7 +117,7 @@ class Perception:
         counts: dict[str, int] = {}
         for k, (label, confidence, index, best) in sorted(enumerate(chosen), key=lambda p: -p[1][1]):
             geometry = localise(frames[index], masks[k], self.config.localisation)
-            if geometry is None:
+            if geometry is None or not self.config.localisation.plausible(label, geometry):
                 continue
             name = f"{label}_{counts.get(label, 0)}"
             counts[label] = counts.get(label, 0) + 1

@@ -96,3 +96,13 @@ def test_median_depth_reads_valid_pixels_and_can_leave_out_the_robot():
     assert frame.median_depth(block & (depth < 0.5)) == pytest.approx(0.3)
     assert frame.median_depth(block & body, scene_only=True) is None
     assert frame.median_depth(block, scene_only=True) == pytest.approx(0.8)
+
+
+def test_a_size_limit_must_be_positive():
+    from vigil.config import ConfigError, from_dict
+
+    with pytest.raises(ConfigError, match="max_size.cup: 0.0 m must be > 0"):
+        from_dict(LocalisationConfig, {"max_size": {"cup": 0.0}})
+    limits = LocalisationConfig(max_size={"cup": 0.16})
+    wide = ObjectGeometry(np.zeros(3), np.zeros(3), np.array([0.46, 0.27, 0.2]))
+    assert not limits.plausible("cup", wide) and limits.plausible("toolbox", wide)

@@ -70,3 +70,28 @@ def test_the_box_spans_across_the_view_what_its_object_covers(frames):
     depth = float(np.median(batch[-1].depth[cup.mask & (batch[-1].depth > 0)]))
     assert high - low == pytest.approx((x1 - x0) * depth / batch[-1].intrinsics.fx, rel=0.02)
     assert low <= view.lateral(cup.geometry.middle) <= high
+
+
+class _FurnitureAsCup(SimDetector):
+    """Reports every piece of furniture as a cup too: a box over a table labelled 'cup'."""
+
+    def detect(self, frame):
+        import dataclasses
+
+        found = super().detect(frame)
+        return found + [dataclasses.replace(d, label="cup") for d in found if d.label in ("table", "shelf")]
+
+
+def test_a_view_larger_than_its_class_can_be_is_dropped(frames):
+    import dataclasses
+
+    batch, _ = frames
+    config = load_perception_config()
+    unlimited = Perception(_FurnitureAsCup(), config)
+    cups = [o for o in unlimited.locate(batch, unlimited.detect(batch)) if o.label == "cup"]
+    assert max(float(np.max(o.geometry.size)) for o in cups) > 0.5  # the furniture's box, as a cup
+    limited_config = dataclasses.replace(config, localisation=dataclasses.replace(
+        config.localisation, max_size={"cup": 0.16}))
+    limited = Perception(_FurnitureAsCup(), limited_config)
+    kept = [o for o in limited.locate(batch, limited.detect(batch)) if o.label == "cup"]
+    assert len(kept) == 1 and float(np.max(kept[0].geometry.size)) <= 0.16  # the real cup only
