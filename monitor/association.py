@@ -44,13 +44,16 @@ class AssociationConfig:
 
 
 def associate(seen: list[PerceivedObject], memory: dict[str, ObjectGeometry],
-              config: AssociationConfig, expected: frozenset[str] = frozenset()) -> dict[str, str]:
+              config: AssociationConfig, expected: frozenset[str] = frozenset(),
+              aliases: dict[str, frozenset[str]] | None = None) -> dict[str, str]:
     """The memory's name for each perceived object kept (by perception's name). Most confident
     first, each takes the nearest instance of its class within `match_distance`, remembered or
     seen earlier in this batch; one already taken in this batch makes it a second view of that
     object, dropped. Beyond that distance a view confident enough starts a new instance
     (`expected_confidence` where that instance is one of `expected`, the task's item); a
-    weaker one (a stray box) is dropped, as is furniture inside other furniture."""
+    weaker one (a stray box) is dropped, as is furniture inside other furniture. Of views that
+    perception found to be one object (`aliases`: a second box of another class over the same
+    tool) only one is kept: the task's item, else the most confident."""
     if config.mode == "name":
         return {o.name: o.name for o in seen}
     places = dict(memory)
@@ -69,7 +72,18 @@ def associate(seen: list[PerceivedObject], memory: dict[str, ObjectGeometry],
             if obj.confidence >= needed:
                 names[obj.name] = name
                 places[name] = obj.geometry
-    return names
+    return _one_per_object(names, {o.name: o.confidence for o in seen}, expected, aliases or {})
+
+
+def _one_per_object(names: dict[str, str], confidence: dict[str, float], expected: frozenset[str],
+                    aliases: dict[str, frozenset[str]]) -> dict[str, str]:
+    """`names` without the views an alias of which is kept: the task's items first, then by
+    confidence."""
+    kept: dict[str, str] = {}
+    for view in sorted(names, key=lambda v: (names[v] in expected, confidence[v]), reverse=True):
+        if not any(a in kept for a in aliases.get(view, ())):
+            kept[view] = names[view]
+    return kept
 
 
 def _inside_other_furniture(obj: PerceivedObject, places: dict[str, ObjectGeometry],

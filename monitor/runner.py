@@ -58,6 +58,7 @@ class RunConfig:
     search_retrace: bool = True  # a search that does not find its object drives the base back
     search_clearance: float = 0.05  # m a search's base moves keep from what is perceived
     search_relocalise: bool = True  # re-localise the base after each of a search's moves (a floor plan's)
+    search_confirm: bool = True  # a search's find counts once the world model's batch sees it too
     robot_overrides: dict[str, Any] = field(default_factory=dict)  # dotted keys for the robot config
     detector_threads: int | None = None  # torch threads of a learned detector (None: the weights')
     selector: str = ""  # plan selector model file (`vigil train-selector`); empty: the library's examples
@@ -90,7 +91,8 @@ def search_service(robot: Robot, config: RunConfig, skills: HalSkills | None = N
     """The visual search the policy was trained for, over this robot, on `detector`'s backend
     and weights (None: the policy's own); with `search_fallback`, a pan-tilt sweep takes over
     when the policy spends its budget; with `skills`, base moves into what they perceive are
-    refused; with `world`, the base is re-localised after each of its moves."""
+    refused; with `world`, the base is re-localised after each of its moves and, with
+    `search_confirm`, what it finds is found once the world model sees it in a batch."""
     state, trained = load_policy(config.policy or None)
     env_config: SearchEnvConfig = replace(trained.env, {"mode": "eval"})
     if detector is not None:
@@ -104,7 +106,8 @@ def search_service(robot: Robot, config: RunConfig, skills: HalSkills | None = N
     sweep = [SweepSearcher(config.sweep_tilts_deg)] if config.search_fallback else []
     return SearchService(env, [QSearcher(trained_actor(env, state)), *sweep], config.search_steps,
                          retrace=config.search_retrace, guard=guard,
-                         after_move=world.relocalise if world and config.search_relocalise else None), env
+                         after_move=world.relocalise if world and config.search_relocalise else None,
+                         confirm=world.sees if world and config.search_confirm else None), env
 
 
 def run_task(text: str, config: RunConfig, events_path: Path | None = None,

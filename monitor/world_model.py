@@ -130,7 +130,8 @@ class PerceivedWorld:
         sighted = self._relocalise(sighted)
         gripper = self._gripper_point()
         scene = self.perception.perceive(sighted, gripper)
-        names = associate(scene.objects, self.memory, self.config.association, self.expected)
+        aliases = {n: o.same_as for n, o in scene.scene.objects.items()}
+        names = associate(scene.objects, self.memory, self.config.association, self.expected, aliases)
         scene = replace(scene, objects=[replace(o, name=names[o.name]) for o in scene.objects
                                         if o.name in names])
         known = set(self.memory)
@@ -139,6 +140,12 @@ class PerceivedWorld:
         scene = replace(scene, objects=[replace(o, name=renamed.get(o.name, o.name)) for o in scene.objects])
         self.last_view = View(sighted[-1], scene, [n for n in forgotten if n not in renamed.values()])
         return self.atoms(sighted[-1], gripper)
+
+    def sees(self, name: str) -> bool:
+        """Perceive a batch where the camera points now; whether it saw `name` (as the memory
+        names what it sees)."""
+        self.perceive()
+        return any(o.name == name for o in self.last_view.scene.objects)
 
     def _blind_view(self, frame: Frame, gripper: np.ndarray) -> frozenset[Atom]:
         """A batch without depth anywhere (the camera against something nearer than its range):

@@ -26,17 +26,21 @@ class SearchService:
     `guard` refuses actions (False: not from here); each step takes the searcher's best choice
     the guard allows, and a step with none allowed is spent standing still. `after_move` runs
     after each of the search's base moves (the world model re-localising the drifting base:
-    a search turns on the spot dozens of times between two perceived batches)."""
+    a search turns on the spot dozens of times between two perceived batches). `confirm` checks
+    a view the search stopped on with the caller's own perception (the monitor's world model
+    perceiving a batch, which places and names what it sees): the object counts as found only
+    when it agrees, and the search goes on otherwise."""
 
     def __init__(self, env: VisualSearchEnv, searchers: list[Searcher], max_steps: int = 50,
                  confirm_frames: int = 3, retrace: bool = False,
                  guard: Callable[[SearchAction], bool] | None = None,
-                 after_move: Callable[[], None] | None = None) -> None:
+                 after_move: Callable[[], None] | None = None,
+                 confirm: Callable[[str], bool] | None = None) -> None:
         if not searchers:
             raise ValueError("SearchService needs at least one searcher")
         self.env, self.searchers, self.max_steps = env, searchers, max_steps
         self.confirm_frames, self.retrace, self.guard = confirm_frames, retrace, guard
-        self.after_move = after_move
+        self.after_move, self.confirm = after_move, confirm
         self.last_steps = 0
         self.last_searcher = ""
         self._trail: list[tuple[SearchAction, Odometry, Odometry]] = []  # base moves: before, after
@@ -49,7 +53,7 @@ class SearchService:
         self._trail = []
         for searcher in self.searchers:
             self.last_searcher = searcher.name
-            found, steps = self._run(searcher, label)
+            found, steps = self._run(searcher, name, label)
             self.last_steps += steps
             if found:
                 return True
@@ -57,11 +61,12 @@ class SearchService:
             self._drive_back()
         return False
 
-    def _run(self, searcher: Searcher, label: str) -> tuple[bool, int]:
+    def _run(self, searcher: Searcher, name: str, label: str) -> tuple[bool, int]:
         observation = self.env.begin_search(label)
         searcher.reset(self.env, 0)
         for step in range(self.max_steps + 1):
-            if bool(observation["success"]) and self._confirmed(label):
+            if (bool(observation["success"]) and self._confirmed(label)
+                    and (self.confirm is None or self.confirm(name))):
                 return True, step
             if step == self.max_steps:
                 break

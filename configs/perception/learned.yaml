@@ -6,8 +6,9 @@ detector:
   backend: learned
   score_threshold: 0.05  # the floor of the box head's own score filter
 localisation:
-  # largest side (m) a located item may have: 1.6 times each class's longest side (docs/configs.md)
-  max_size: {cup: 0.16, spray_bottle: 0.37, hammer: 0.49, screwdriver: 0.35, spanner: 0.42, brush: 0.48}
+  # largest side (m) a located object of each class may have (docs/configs.md)
+  max_size: {cup: 0.16, spray_bottle: 0.37, hammer: 0.49, screwdriver: 0.35, spanner: 0.42, brush: 0.48,
+             toolbox: 1.0}
 temporal:
   min_confidence: 0.05  # batch confidence from which a track is kept
 relations:

@@ -69,3 +69,15 @@ def test_part_of_a_table_seen_as_a_shelf_is_the_table_but_a_shelf_beside_it_is_a
     assert associate(on_table, memory, NEAREST) == {"hammer_0": "hammer_0"}
     with pytest.raises(ConfigError, match="inside_furniture"):
         AssociationConfig(inside_furniture=2.0)
+
+
+def test_of_two_boxes_of_one_tool_the_tasks_item_is_kept_else_the_more_confident():
+    memory = {"screwdriver_0": box(1.0, 1.0)}
+    views = [seen("screwdriver_0", 1.0, 1.0, 1.0), seen("spanner_0", 0.78, 1.02, 1.0)]
+    aliases = {"screwdriver_0": frozenset({"spanner_0"}), "spanner_0": frozenset({"screwdriver_0"})}
+    assert associate(views, memory, NEAREST) == {"screwdriver_0": "screwdriver_0", "spanner_0": "spanner_0"}
+    assert associate(views, memory, NEAREST, aliases=aliases) == {"screwdriver_0": "screwdriver_0"}
+    assert associate(views, memory, NEAREST, frozenset({"spanner_0"}), aliases) == {
+        "spanner_0": "spanner_0"}  # the task's spanner, under a stronger screwdriver's box
+    assert associate(views, memory, NEAREST, frozenset({"screwdriver_0"}), aliases) == {
+        "screwdriver_0": "screwdriver_0"}

@@ -339,3 +339,14 @@ def test_relocalising_between_batches_takes_a_wrong_pose_back_to_the_true_one_by
     world.relocalise()
     shift, turn = error()
     assert shift < 0.05 and turn < 0.01
+
+
+def test_sees_what_the_batch_shows_not_what_the_memory_holds_from_before(fresh_scene):
+    robot, world = fresh_scene
+    sim = robot.world
+    sim.set_base_pose(*approach_pose(sim, ITEM))
+    sim.step(5)
+    look_at(robot, sim.get(ITEM).pose.position)
+    assert world.sees(ITEM)
+    look_at(robot, sim.get(ITEM).pose.position + np.array([0.0, 0.0, 3.0]))  # at the ceiling
+    assert not world.sees(ITEM) and ITEM in world.memory  # remembered, not seen in this batch

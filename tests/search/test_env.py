@@ -100,6 +100,22 @@ def test_search_service_finds_an_object_from_where_the_robot_stands():
     env.robot.close()
 
 
+def test_a_find_the_callers_perception_does_not_confirm_is_searched_on():
+    from vigil.policies.searcher import SearchService
+
+    config = replace(from_dict(SearchEnvConfig, SMALL), {"mode": "eval"})
+    env = make_search_env(config, seed=0)
+    env.reset(env.reset_input(eval_seed(3)))
+    asked = []
+    service = SearchService(env, [OracleSearcher()], max_steps=50,
+                            confirm=lambda name: asked.append(name) or False)
+    assert not service.search("table_0")  # the detector's finds, each refused
+    assert asked and set(asked) == {"table_0"} and service.last_steps == 50
+    service.confirm = lambda name: asked.append(name) or len(asked) > 3
+    assert service.search("table_0") and service.last_steps < 50
+    env.robot.close()
+
+
 def test_an_action_that_times_out_ends_the_episode_and_collection_goes_on(env, monkeypatch):
     from vigil.hal.errors import DeviceTimeoutError
 
