@@ -108,6 +108,11 @@ class PerceivedWorld:
         self._follow_hand()
         return self.memory.get(name)
 
+    def took(self, name: str) -> None:
+        """The hand closed on `name` (the grasp skill): the item it holds from now, moving with
+        the hand, whatever a view at the hand labels it, until the hand opens."""
+        self._held = (name, self._gripper_point())
+
     def forget(self, name: str) -> None:
         """Drop `name` from the memory (the hand closed where it was believed to be)."""
         self.memory.pop(name, None)
@@ -173,9 +178,8 @@ class PerceivedWorld:
                 atoms.add((BINARY_NAMES[predicate], *args))
             elif predicate in UNARY_NAMES:
                 atoms.add((UNARY_NAMES[predicate], ROBOT, *args))
-        if feels and not any(a[0] == "holding" and a[1] == ROBOT for a in atoms):  # it holds what is at it
-            at_hand = self._at_hand(gripper) or [n for n in [self._held_name()] if n in self.memory]
-            atoms |= {("holding", ROBOT, n) for n in at_hand}
+        if feels:
+            atoms = self._holding_one(atoms, gripper)
         held_by_robot = {a[2] for a in atoms if a[0] == "holding"}
         atoms |= self._on_floor_by_elimination(held_by_robot, atoms)
         atoms |= self._person_holding(held_by_robot, atoms)
@@ -185,7 +189,7 @@ class PerceivedWorld:
         if self._lid_open:
             atoms.add(("lid_open", TOOLBOX))
         if held_by_robot:
-            self._held = (sorted(held_by_robot)[0], gripper.copy())
+            self._held = (next(iter(held_by_robot)), gripper.copy())
         elif not feels:
             atoms = self._forget_slipped(atoms)
             self._held = None
@@ -245,8 +249,12 @@ class PerceivedWorld:
         held = self._held_name()
         seen = set()
         for obj in scene.objects:
-            if obj.name == held and _distance(gripper, obj.geometry) > self.config.at_hand_distance:
+            in_hand = _distance(gripper, obj.geometry) <= self.config.at_hand_distance
+            if obj.name == held and not in_hand:
                 continue
+            if held is not None and obj.name != held and kind_of(obj.name) == "item" and in_hand:
+                continue  # a box of another class over what the hand holds
+
             seen.add(obj.name)
             self.memory[obj.name] = self._remembered(self.memory.get(obj.name), obj, frame)
         forgotten = []
@@ -311,6 +319,18 @@ class PerceivedWorld:
     def _should_see(self, point: np.ndarray, frame: Frame) -> bool:
         """`point` lies in view and nothing nearer hides it."""
         return in_sight(frame, point, self.config.visible_margin, self.config.occlusion_margin) is True
+
+    def _holding_one(self, atoms: set[Atom], gripper: np.ndarray) -> set[Atom]:
+        """The hand that feels something holds one item: the one it took or was last seen
+        holding, while remembered; else, of those perceived at it (or the nearest it may
+        feel), the task's item, else the nearest."""
+        held = self._held_name()
+        if held not in self.memory:
+            at_hand = [a[2] for a in atoms if a[0] == "holding" and a[1] == ROBOT] or self._at_hand(gripper)
+            if not at_hand:
+                return atoms
+            held = min(at_hand, key=lambda n: (n not in self.expected, _distance(gripper, self.memory[n])))
+        return {a for a in atoms if not (a[0] == "holding" and a[1] == ROBOT)} | {("holding", ROBOT, held)}
 
     def _at_hand(self, gripper: np.ndarray) -> list[str]:
         """The item whose extent comes nearest the grasp point, within `felt_distance` (a long

@@ -115,6 +115,7 @@ class GraspSkill:
             self.arm.retreat(start)
             self.scene.world.forget(item)  # to be looked for again, not grasped at the same spot
             raise SkillError(f"the gripper closed on nothing at {item}")
+        self.scene.world.took(item)
 
     def _reach(self, item: str, support: str, kind: str) -> Pose:
         """Bring the open hand onto the grasp of `kind` of `item`; returns the pose it came in

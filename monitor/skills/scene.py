@@ -27,6 +27,9 @@ class WorldModel(Protocol):
     def known(self) -> dict[str, ObjectGeometry]:
         """Everything perceived so far, by name (world frame)."""
 
+    def took(self, name: str) -> None:
+        """The hand closed on `name`: what it holds until it opens."""
+
     def perceive(self, attend: tuple[str, ...] = ()) -> frozenset[Atom]:
         """Look at `attend` and update what is perceived (a skill that needs a nearer view)."""
 

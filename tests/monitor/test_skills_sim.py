@@ -32,6 +32,9 @@ class GroundTruthGeometry:
     def forget(self, name: str) -> None:
         self.forgotten.append(name)
 
+    def took(self, name: str) -> None:
+        pass  # the truth knows what the hand holds
+
     def perceive(self, attend: tuple[str, ...] = ()) -> frozenset:
         return frozenset()  # the truth needs no second look
 

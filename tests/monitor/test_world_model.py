@@ -350,3 +350,20 @@ def test_sees_what_the_batch_shows_not_what_the_memory_holds_from_before(fresh_s
     assert world.sees(ITEM)
     look_at(robot, sim.get(ITEM).pose.position + np.array([0.0, 0.0, 3.0]))  # at the ceiling
     assert not world.sees(ITEM) and ITEM in world.memory  # remembered, not seen in this batch
+
+
+def test_the_hand_holds_what_it_took_whatever_class_a_view_at_the_hand_gives_it(fresh_scene, monkeypatch):
+    from types import SimpleNamespace
+
+    robot, world = fresh_scene
+    grip = world._gripper_point()
+    spanner = ObjectGeometry(grip, grip - 0.02, grip + 0.02)
+    world.memory = {"spanner_0": spanner}
+    monkeypatch.setattr(robot.arm, "gripper_state", lambda: GripperState(0.01, True, True))
+    world.took("spanner_0")
+    brush = SimpleNamespace(name="brush_0", geometry=spanner)  # a brush's box over the held spanner
+    world._update(SimpleNamespace(objects=[brush]), robot.camera.read(), grip)
+    assert "brush_0" not in world.memory
+    world.memory["brush_0"] = spanner  # however it got there, the hand holds one item: the one it took
+    held = {a[2] for a in world.atoms(robot.camera.read(), grip) if a[:2] == ("holding", ROBOT)}
+    assert held == {"spanner_0"}

@@ -129,6 +129,9 @@ class NothingPerceived:
     def forget(self, name):
         pass
 
+    def took(self, name):
+        pass
+
     def known(self):
         return {}
 
