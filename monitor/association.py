@@ -27,8 +27,9 @@ class AssociationConfig:
     mode: Literal["name", "nearest"] = "name"
     match_distance: float = 1.0  # m between extents within which a view is a remembered instance
     new_confidence: float = 0.5  # batch confidence a view needs to start a new instance
-    # ... to start the instance the task handles (its item): the task says it is there, so a weak
-    # view of its class (a small tool's) more likely shows it than a stray box
+    # ... to start an instance the task names (its item, the person, the toolbox): the task says it
+    # is there, so a weak view of its class (a small tool's, a far person's) more likely shows it
+    # than a stray box
     expected_confidence: float = 0.5
     # share of a furniture view's footprint inside remembered furniture of another class above
     # which it is a view of that furniture
@@ -50,10 +51,10 @@ def associate(seen: list[PerceivedObject], memory: dict[str, ObjectGeometry],
     first, each takes the nearest instance of its class within `match_distance`, remembered or
     seen earlier in this batch; one already taken in this batch makes it a second view of that
     object, dropped. Beyond that distance a view confident enough starts a new instance
-    (`expected_confidence` where that instance is one of `expected`, the task's item); a
+    (`expected_confidence` where that instance is one of `expected`, those the task names); a
     weaker one (a stray box) is dropped, as is furniture inside other furniture. Of views that
     perception found to be one object (`aliases`: a second box of another class over the same
-    tool) only one is kept: the task's item, else the most confident."""
+    tool) only one is kept: one the task names, else the most confident."""
     if config.mode == "name":
         return {o.name: o.name for o in seen}
     places = dict(memory)

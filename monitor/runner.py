@@ -129,7 +129,7 @@ def run_task(text: str, config: RunConfig, events_path: Path | None = None,
                                     {"detector.threads": config.detector_threads})
         detector = make_detector(replace(perception_config.detector, {"sim.seed": seed}))
         perception = Perception(MissableDetector(detector, seed), perception_config)
-        world = PerceivedWorld(robot, perception, config.world, frozenset({task.item}))
+        world = PerceivedWorld(robot, perception, config.world, task.named)
         skills = HalSkills(robot, world, config.skills)
         searcher, env = search_service(robot, config, skills, perception_config.detector, world)
         skills.focus = task.item

@@ -42,6 +42,12 @@ class Task:
         if not self.keeps:
             object.__setattr__(self, "keeps", (frozenset(),) * len(self.subgoals))
 
+    @property
+    def named(self) -> frozenset[str]:
+        """The instances its sub-goals name, the robot left out: the item, and the person or
+        the toolbox."""
+        return frozenset(x for goal in self.subgoals for atom in goal for x in atom[1:] if x != ROBOT)
+
 
 def _label(words: str) -> str:
     return words.strip().replace(" ", "_")

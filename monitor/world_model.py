@@ -93,7 +93,7 @@ def _distance(point: np.ndarray, g: ObjectGeometry) -> float:
 class PerceivedWorld:
     def __init__(self, robot: Robot, perception: Perception, config: WorldModelConfig | None = None,
                  expected: frozenset[str] = frozenset()) -> None:
-        """`expected`: the instances the task handles, which a weaker view may start (association)."""
+        """`expected`: the instances the task names, which a weaker view may start (association)."""
         self.robot, self.perception = robot, perception
         self.config = config or WorldModelConfig()
         self.expected = expected
@@ -142,6 +142,7 @@ class PerceivedWorld:
         known = set(self.memory)
         forgotten = self._update(scene, sighted[-1], gripper)
         renamed = self._take_forgotten_names({n for n in names.values() if n not in known}, forgotten)
+        renamed |= self._take_missing_task_names()
         scene = replace(scene, objects=[replace(o, name=renamed.get(o.name, o.name)) for o in scene.objects])
         self.last_view = View(sighted[-1], scene, [n for n in forgotten if n not in renamed.values()])
         return self.atoms(sighted[-1], gripper)
@@ -279,6 +280,24 @@ class PerceivedWorld:
             if lost is not None and name in self.memory:
                 self.memory[lost] = self.memory.pop(name)
                 renamed[name] = lost
+        return renamed
+
+    def _take_missing_task_names(self) -> dict[str, str]:
+        """An instance the task names that the memory lost is the remembered instance of its
+        class the task does not name, while there is one (the lowest numbered): a view started
+        it elsewhere before the named one was forgotten (the person walked, the first view was
+        off). Returns old name -> the name it took."""
+        renamed: dict[str, str] = {}
+        if self.config.association.mode == "name":
+            return renamed
+        for name in sorted(self.expected - set(self.memory)):
+            other = next((n for n in sorted(self.memory) if type_of(n) == type_of(name)
+                          and n not in self.expected), None)
+            if other is not None:
+                self.memory[name] = self.memory.pop(other)
+                if self._held is not None and self._held[0] == other:
+                    self._held = (name, self._held[1])
+                renamed[other] = name
         return renamed
 
     def _see_lid(self, frame: Frame) -> None:

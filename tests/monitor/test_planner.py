@@ -96,6 +96,7 @@ def test_tasks_become_ordered_subgoals():
     )
     put = parse_task("put away the hammer in the toolbox")
     assert [next(iter(g))[0] for g in put.subgoals] == ["lid_open", "holding", "inside"]
+    assert task.named == {"spray_bottle_0", "person_0"} and put.named == {"hammer_0", "toolbox_0"}
 
 
 def test_unknown_tasks_and_objects_list_the_valid_ones():

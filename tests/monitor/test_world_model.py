@@ -367,3 +367,17 @@ def test_the_hand_holds_what_it_took_whatever_class_a_view_at_the_hand_gives_it(
     world.memory["brush_0"] = spanner  # however it got there, the hand holds one item: the one it took
     held = {a[2] for a in world.atoms(robot.camera.read(), grip) if a[:2] == ("holding", ROBOT)}
     assert held == {"spanner_0"}
+
+
+def test_a_task_named_instance_the_memory_lost_is_the_one_of_its_class_seen_elsewhere(fresh_scene):
+    robot, _ = fresh_scene
+    config = WorldModelConfig(association=AssociationConfig(mode="nearest"))
+    world = PerceivedWorld(robot, Perception(SimDetector(), load_perception_config("perception/monitor")),
+                           config, frozenset({"person_0", "cup_0"}))
+    middle = np.array([2.0, 2.0, 0.8])
+    elsewhere = ObjectGeometry(middle, middle - [0.2, 0.2, 0.8], middle + [0.2, 0.2, 0.9])
+    world.memory = {"person_1": elsewhere, "person_2": elsewhere.shifted(np.array([0.0, 2.0, 0.0])),
+                    "cup_3": elsewhere}
+    assert world._take_missing_task_names() == {"person_1": "person_0", "cup_3": "cup_0"}
+    assert set(world.memory) == {"person_0", "person_2", "cup_0"}
+    assert world._take_missing_task_names() == {}  # nothing named is missing now
