@@ -78,8 +78,8 @@ def associate(seen: list[PerceivedObject], memory: dict[str, ObjectGeometry],
 
 def _one_per_object(names: dict[str, str], confidence: dict[str, float], expected: frozenset[str],
                     aliases: dict[str, frozenset[str]]) -> dict[str, str]:
-    """`names` without the views an alias of which is kept: the task's items first, then by
-    confidence."""
+    """`names` without the views an alias of which is kept: those the task names first, then
+    by confidence."""
     kept: dict[str, str] = {}
     for view in sorted(names, key=lambda v: (names[v] in expected, confidence[v]), reverse=True):
         if not any(a in kept for a in aliases.get(view, ())):

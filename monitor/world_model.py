@@ -255,7 +255,6 @@ class PerceivedWorld:
                 continue
             if held is not None and obj.name != held and kind_of(obj.name) == "item" and in_hand:
                 continue  # a box of another class over what the hand holds
-
             seen.add(obj.name)
             self.memory[obj.name] = self._remembered(self.memory.get(obj.name), obj, frame)
         forgotten = []
