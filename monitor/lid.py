@@ -27,8 +27,8 @@ class LidConfig:
     step_deg: float = 10.0  # round the hinge between the hand's waypoints
     approach_height: float = 0.08  # m above the handle before moving onto it
     # m along the lid, towards the robot, where the hand feels in turn for a shut lid's handle: the
-    # extent seen may stop short of the container's edge
-    feel_offsets: tuple[float, ...] = (0.0, 0.02, -0.02)
+    # extent seen from depth stops short of the container's edge or reaches past it by up to 4 cm
+    feel_offsets: tuple[float, ...] = (0.0, 0.02, -0.02, 0.04, -0.04)
     axis_trust_deg: float = 15.0  # a principal axis this near the extent's long side gives its turn
 
     def __post_init__(self) -> None:

@@ -557,3 +557,38 @@ def test_a_straight_line_that_would_swing_the_arm_round_is_refused_before_it_mov
         skills.arm.slide_to(goal, skills.config.arm.slide_joint_jump)
     assert robot.arm.end_effector_pose().position[2] > height - 0.045  # it stopped before the swing
     assert abs(robot.arm.joint_positions()[0] - start[0]) < 0.3
+
+
+class WidenedToolbox(GroundTruthGeometry):
+    """The truth, but the toolbox's extent reaches `by` m too far out on one side (axis, sign):
+    the noisy depth at a near edge does that."""
+
+    def __init__(self, world, side: tuple[int, float], by: float) -> None:
+        super().__init__(world)
+        self.side, self.by = side, by
+
+    def geometry(self, name: str) -> ObjectGeometry | None:
+        g = super().geometry(name)
+        if name != "toolbox_0":
+            return g
+        axis, sign = self.side
+        low, high = g.low.copy(), g.high.copy()
+        (low if sign < 0 else high)[axis] += sign * self.by
+        return ObjectGeometry((low + high) / 2, low, high, g.axis)
+
+
+def test_a_handle_further_in_than_the_extent_puts_it_is_felt_for_until_the_hand_holds_it():
+    robot = make_robot(load_robot_config("backend/sim", {"sim.seed": 11})).connect()
+    try:
+        toolbox = robot.world.objects["toolbox_0"].pose
+        g = GroundTruthGeometry(robot.world).geometry("toolbox_0")
+        axis = int(np.argmin(g.size[:2]))
+        hinge_side = 1.0 if toolbox.rotation[axis, 1] > 0 else -1.0
+        side = (axis, -hinge_side)  # the handle's side, where the base stands
+        skills = HalSkills(robot, WidenedToolbox(robot.world, side, 0.035))
+        skills.lid._long_sides = lambda container: [side]
+        for name in ("approach", "open_start", "open_end"):
+            skills.execute(_step(name, "toolbox_0"))
+        assert np.degrees(robot.world.lid_angle()) > 75.0
+    finally:
+        robot.close()
