@@ -1,7 +1,8 @@
-"""Items dropped on the floor, as a slip from the hand leaves them, seen from 0.8 to 3 m: per
+"""Items dropped on the floor, as a slip from the hand leaves them, seen from 0.5 to 3 m: per
 class and distance, the share of views in which the learned detector reports the item by its
 class at the search's decision threshold (>= 0.5) and at a glimpse (>= 0.1), for the shipped
-weights and a candidate's side by side on the same views. Run alone:
+weights and a candidate's side by side on the same views, and how steeply below the camera's
+horizon the item lies (the nearest views look down on it). Run alone:
 `vigil bench floor-items --weights CANDIDATE.pt`.
 """
 
@@ -17,7 +18,7 @@ from tqdm import tqdm
 from vigil.bench import PROJECT_ROOT, RESULTS_DIR, write_result
 from vigil.io import write_bytes_atomic
 
-DISTANCES_M = (0.8, 1.2, 1.6, 2.2, 3.0)  # base to item, each within 0.05 m
+DISTANCES_M = (0.5, 0.65, 0.8, 1.2, 1.6, 2.2, 3.0)  # base to item, each within 0.05 m
 GLIMPSE, DECISION = 0.1, 0.5  # the search's reward floor and its success threshold
 FIRST_SEED = 60_000  # layouts no training, tuning or benchmark uses
 MIN_PIXELS = 30  # an item with fewer pixels in view is not counted
@@ -32,13 +33,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def measure(weights: dict[str, Path], layouts: int, progress: bool = True) -> list[dict]:
-    """One row per view: class, distance, the item's pixels and each detector's best score for
-    the item's class."""
+    """One row per view: class, distance, the item's pixels, its angle below the camera's horizon
+    and each detector's best score for the item's class."""
     from vigil.hal import load_robot_config, make_robot
     from vigil.perception.detector_config import make_detector
     from vigil.perception.pipeline import load_perception_config
     from vigil.perception.sim_detector import object_masks
-    from vigil.perception.sim_views import ViewConfig, place_floor_view
+    from vigil.perception.sim_views import ViewConfig, place_floor_view, target_point
 
     operating = load_perception_config("perception/learned").detector
     detectors = {name: make_detector(dataclasses.replace(operating, weights=str(path)))
@@ -60,11 +61,18 @@ def measure(weights: dict[str, Path], layouts: int, progress: bool = True) -> li
                         continue
                     scores = {name: _best_score(detector, frame, placement.label)
                               for name, detector in detectors.items()}
+                    below = _depression_deg(frame, target_point(robot.world, placement.name))
                     rows.append({"class": placement.label, "distance_m": distance, "pixels": pixels,
-                                 **scores})
+                                 "depression_deg": below, **scores})
     finally:
         robot.close()
     return rows
+
+
+def _depression_deg(frame, point: np.ndarray) -> float:
+    """Degrees the world `point` lies below the camera's horizon."""
+    offset = point - frame.pose.position
+    return float(np.degrees(np.arctan2(-offset[2], np.hypot(offset[0], offset[1]))))
 
 
 def _best_score(detector, frame, label: str) -> float:
@@ -75,7 +83,8 @@ def _best_score(detector, frame, label: str) -> float:
 def summarise(rows: list[dict], names: list[str]) -> dict:
     """Per class and distance, and over all: views, and each detector's decision and glimpse rates."""
     def rates(group: list[dict]) -> dict:
-        out: dict = {"views": len(group)}
+        out: dict = {"views": len(group),
+                     "depression_deg": float(np.median([r["depression_deg"] for r in group]))}
         for name in names:
             scores = np.array([r[name] for r in group])
             out[name] = {"decision": float(np.mean(scores >= DECISION)),
@@ -85,7 +94,8 @@ def summarise(rows: list[dict], names: list[str]) -> dict:
     by_class = {label: {str(d): rates(group) for d in DISTANCES_M
                         if (group := [r for r in rows if r["class"] == label and r["distance_m"] == d])}
                 for label in sorted({r["class"] for r in rows})}
-    by_distance = {str(d): rates([r for r in rows if r["distance_m"] == d]) for d in DISTANCES_M}
+    by_distance = {str(d): rates(group) for d in DISTANCES_M
+                   if (group := [r for r in rows if r["distance_m"] == d])}
     return {"by_class": by_class, "by_distance": by_distance, "all": rates(rows)}
 
 
@@ -93,12 +103,13 @@ def markdown(result: dict) -> str:
     names = result["detectors"]
     head = " | ".join(f"{n} >= {DECISION} | {n} >= {GLIMPSE}" for n in names)
     lines = ["# Items dropped on the floor: reported by the learned detector", "",
-             f"| class | distance (m) | views | {head} |", "|---|---:|---:|" + "---:|" * 2 * len(names)]
+             f"| class | distance (m) | below the horizon (deg) | views | {head} |",
+             "|---|---:|---:|---:|" + "---:|" * 2 * len(names)]
     for label, bands in [*result["by_class"].items(), ("all", result["by_distance"])]:
         for distance, row in bands.items():
             cells = " | ".join(f"{100 * row[n]['decision']:.0f}% | {100 * row[n]['glimpse']:.0f}%"
                                for n in names)
-            lines.append(f"| {label} | {distance} | {row['views']} | {cells} |")
+            lines.append(f"| {label} | {distance} | {row['depression_deg']:.0f} | {row['views']} | {cells} |")
     return "\n".join(lines) + "\n"
 
 

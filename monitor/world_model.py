@@ -65,6 +65,10 @@ class WorldModelConfig:
     person_holding_distance: float = 0.45  # m from the person's seen extent (their arm's reach) to
     # an object in mid-air, resting on nothing and not in the robot's hand, for Holding
     forget_unseen: bool = True
+    # degrees below the camera's horizon beyond which the detector is not trusted to see an object
+    # (the learned one misses items on the floor seen from above): one remembered that steeply
+    # below is not forgotten for being unseen
+    max_detection_depression_deg: float = 90.0
     visible_margin: int = 10  # pixels from the border within which an object counts as in view
     occlusion_margin: float = 0.15  # m nearer than an object at which a surface hides it
     max_blind_views: int = 5  # batches in a row without any depth (camera blocked) before that is an error
@@ -74,6 +78,8 @@ class WorldModelConfig:
 
     def __post_init__(self) -> None:
         check(self.batch_frames >= 1, f"batch_frames: {self.batch_frames} must be >= 1")
+        check(0 < self.max_detection_depression_deg <= 90,
+              f"max_detection_depression_deg: {self.max_detection_depression_deg} must be in (0, 90]")
 
 
 @dataclass
@@ -260,7 +266,7 @@ class PerceivedWorld:
         forgotten = []
         if self.config.forget_unseen:
             unseen = [n for n in self.memory if n not in seen and n != held]
-            forgotten = [n for n in unseen if self._should_see(self.memory[n].middle, frame)]
+            forgotten = [n for n in unseen if self._expects_to_see(self.memory[n].middle, frame)]
             for name in forgotten:
                 del self.memory[name]
         return forgotten
@@ -337,6 +343,13 @@ class PerceivedWorld:
     def _should_see(self, point: np.ndarray, frame: Frame) -> bool:
         """`point` lies in view and nothing nearer hides it."""
         return in_sight(frame, point, self.config.visible_margin, self.config.occlusion_margin) is True
+
+    def _expects_to_see(self, point: np.ndarray, frame: Frame) -> bool:
+        """`point` should be seen and lies no steeper below the camera's horizon than the
+        detector sees objects from."""
+        offset = point - frame.pose.position
+        depression = float(np.degrees(np.arctan2(-offset[2], np.hypot(offset[0], offset[1]))))
+        return depression <= self.config.max_detection_depression_deg and self._should_see(point, frame)
 
     def _holding_one(self, atoms: set[Atom], gripper: np.ndarray) -> set[Atom]:
         """The hand that feels something holds one item: the one it took or was last seen

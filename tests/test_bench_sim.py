@@ -46,7 +46,9 @@ def test_floor_items_benchmark_gives_the_same_weights_the_same_rates_and_names_a
     result = json.loads((tmp_path / "floor_items.json").read_text())
     assert result["detectors"] == ["shipped", "candidate"] and result["all"]["views"] >= 10
     assert result["all"]["shipped"] == result["all"]["candidate"]
-    assert set(result["by_distance"]) == {"0.8", "1.2", "1.6", "2.2", "3.0"}
+    assert set(result["by_distance"]) == {"0.5", "0.65", "0.8", "1.2", "1.6", "2.2", "3.0"}
+    below = [band["depression_deg"] for band in result["by_distance"].values()]
+    assert below == sorted(below, reverse=True) and below[0] > 55 > below[-1]  # nearer looks down more
     assert result["weights"]["shipped"] == "perception/weights/detector.pt"
     assert (tmp_path / "floor_items.md").read_text().startswith("# Items dropped on the floor")
     with pytest.raises(SystemExit, match="is not a file"):

@@ -10,6 +10,7 @@ robot_overrides:
 world:
   batch_frames: 10
   association: {mode: nearest, expected_confidence: 0.2}  # views become remembered objects by class and place
+  max_detection_depression_deg: 52  # steeper below the camera, the learned detector misses items (docs/configs.md)
 monitor:
   max_replans: 5
 faults:

@@ -381,3 +381,23 @@ def test_a_task_named_instance_the_memory_lost_is_the_one_of_its_class_seen_else
     assert world._take_missing_task_names() == {"person_1": "person_0", "cup_3": "cup_0"}
     assert set(world.memory) == {"person_0", "person_2", "cup_0"}
     assert world._take_missing_task_names() == {}  # nothing named is missing now
+
+
+def test_an_unseen_object_below_the_camera_steeper_than_the_detector_sees_is_kept(fresh_scene):
+    robot, world = fresh_scene
+    sim = robot.world
+    sim.get(ITEM).set_pose(Pose(sim.get(ITEM).pose.position + [20.0, 0.0, 0.0]))  # nowhere near
+    base = robot.base.odometry()
+    ahead = np.array([np.cos(base.yaw), np.sin(base.yaw), 0.0])
+
+    def kept(distance: float, config: WorldModelConfig) -> bool:
+        point = np.array([base.x, base.y, 0.03]) + distance * ahead  # on the floor, in front of the base
+        world.config, world.memory = config, {ITEM: ObjectGeometry(point, point - 0.03, point + 0.03)}
+        look_at(robot, point)
+        world.perceive()
+        return ITEM in world.memory
+
+    steep = WorldModelConfig(max_detection_depression_deg=52.0)
+    assert kept(0.6, steep)  # 60 degrees below the horizon: the learned detector misses it there
+    assert not kept(1.6, steep)  # 35 degrees: it would have been seen
+    assert not kept(0.6, WorldModelConfig())  # a detector trusted at every angle forgets it
