@@ -23,6 +23,9 @@ class LocalisationConfig:
     # per class, the largest side (m) its located extent may have: a view that localises larger
     # is not of that class (a cup's box over a toolbox) and is dropped; classes not named: no limit
     max_size: dict[str, float] = field(default_factory=dict)
+    # per class, the least largest side (m) its located extent may have: a view that localises
+    # smaller is not of that class (a person's box over the item in the robot's hand) and is dropped
+    min_size: dict[str, float] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         check(self.min_points >= 1, f"min_points: {self.min_points} must be >= 1")
@@ -32,10 +35,14 @@ class LocalisationConfig:
         check(self.max_points >= self.min_points, "max_points must be >= min_points")
         for label, size in self.max_size.items():
             check(size > 0.0, f"max_size.{label}: {size} m must be > 0")
+        for label, size in self.min_size.items():
+            check(0.0 < size < self.max_size.get(label, np.inf),
+                  f"min_size.{label}: {size} m must be > 0 and below max_size.{label}")
 
     def plausible(self, label: str, geometry: ObjectGeometry) -> bool:
-        """The extent is no larger than an object of class `label` can be."""
-        return float(np.max(geometry.size)) <= self.max_size.get(label, np.inf)
+        """The extent is no larger and no smaller than an object of class `label` can be."""
+        largest = float(np.max(geometry.size))
+        return self.min_size.get(label, 0.0) <= largest <= self.max_size.get(label, np.inf)
 
 
 @dataclass(frozen=True)

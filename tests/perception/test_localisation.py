@@ -103,6 +103,11 @@ def test_a_size_limit_must_be_positive():
 
     with pytest.raises(ConfigError, match="max_size.cup: 0.0 m must be > 0"):
         from_dict(LocalisationConfig, {"max_size": {"cup": 0.0}})
-    limits = LocalisationConfig(max_size={"cup": 0.16})
+    with pytest.raises(ConfigError, match="min_size.person: 2.0 m must be > 0 and below max_size.person"):
+        from_dict(LocalisationConfig, {"min_size": {"person": 2.0}, "max_size": {"person": 2.0}})
+    limits = LocalisationConfig(max_size={"cup": 0.16}, min_size={"person": 0.25})
     wide = ObjectGeometry(np.zeros(3), np.zeros(3), np.array([0.46, 0.27, 0.2]))
     assert not limits.plausible("cup", wide) and limits.plausible("toolbox", wide)
+    small = ObjectGeometry(np.zeros(3), np.zeros(3), np.array([0.1, 0.08, 0.07]))
+    assert not limits.plausible("person", small) and limits.plausible("cup", small)
+    assert limits.plausible("person", wide)

@@ -82,6 +82,31 @@ class _FurnitureAsCup(SimDetector):
         return found + [dataclasses.replace(d, label="cup") for d in found if d.label in ("table", "shelf")]
 
 
+class _CupAsPerson(SimDetector):
+    """Reports the cup as a person too: a person's box over the item in the robot's hand."""
+
+    def detect(self, frame):
+        import dataclasses
+
+        found = super().detect(frame)
+        return found + [dataclasses.replace(d, label="person") for d in found if d.label == "cup"]
+
+
+def test_a_view_smaller_than_its_class_can_be_is_dropped(frames):
+    import dataclasses
+
+    batch, _ = frames
+    config = load_perception_config()
+    unlimited = Perception(_CupAsPerson(), config)
+    assert any(o.label == "person" and float(np.max(o.geometry.size)) < 0.2
+               for o in unlimited.locate(batch, unlimited.detect(batch)))  # the cup, as a person
+    limited = Perception(_CupAsPerson(), dataclasses.replace(config, localisation=dataclasses.replace(
+        config.localisation, min_size={"person": 0.25})))
+    located = limited.locate(batch, limited.detect(batch))
+    assert all(float(np.max(o.geometry.size)) >= 0.25 for o in located if o.label == "person")
+    assert any(o.label == "cup" for o in located)
+
+
 def test_a_view_larger_than_its_class_can_be_is_dropped(frames):
     import dataclasses
 
