@@ -106,6 +106,7 @@ class PerceivedWorld:
         self.memory: dict[str, ObjectGeometry] = {}
         self.last_view: View | None = None
         self._held: tuple[str, np.ndarray] | None = None  # name, grasp point when last seen held
+        self._floor_spot: ObjectGeometry | None = None  # where the held item lay when taken off the floor
         self._lid_open = False  # what was last seen of the toolbox's lid
         self._blind_views = 0  # batches in a row without any depth
 
@@ -116,8 +117,12 @@ class PerceivedWorld:
 
     def took(self, name: str) -> None:
         """The hand closed on `name` (the grasp skill): the item it holds from now, moving with
-        the hand, whatever a view at the hand labels it, until the hand opens."""
+        the hand, whatever a view at the hand labels it, until the hand opens. Taken off the
+        floor, the robot stays CloseTo the floor while it stands by the spot, hand closed."""
         self._held = (name, self._gripper_point())
+        lay = self.memory.get(name)
+        on_floor = lay is not None and lay.low[2] < self.config.floor_inference_height
+        self._floor_spot = lay if on_floor else None
 
     def forget(self, name: str) -> None:
         """Drop `name` from the memory (the hand closed where it was believed to be)."""
@@ -199,7 +204,7 @@ class PerceivedWorld:
             self._held = (next(iter(held_by_robot)), gripper.copy())
         elif not feels:
             atoms = self._forget_slipped(atoms)
-            self._held = None
+            self._held = self._floor_spot = None
         return frozenset(atoms)
 
     def relocalise(self) -> None:
@@ -411,13 +416,16 @@ class PerceivedWorld:
                             for dx in (-hx, hx) for dy in (-hy, hy)])
         footprint = ObjectGeometry(np.array([o.x, o.y, 0.2]), np.r_[corners.min(axis=0), 0.0],
                                    np.r_[corners.max(axis=0), 0.4])
-        close = set()
-        for name, g in self.memory.items():
+
+        def near(g: ObjectGeometry) -> bool:
             flat = replace(g, low=np.r_[g.low[:2], 0.0], high=np.r_[g.high[:2], 0.4])
-            if self.perception.relations.close(footprint, flat) and kind_of(name) != "robot":
-                close.add(("close_to", ROBOT, name))
+            return self.perception.relations.close(footprint, flat)
+
+        close = {("close_to", ROBOT, name) for name, g in self.memory.items()
+                 if kind_of(name) != "robot" and near(g)}
         on_floor = {a[1] for a in atoms if a[0] == "on" and a[2] == FLOOR}
-        if any(("close_to", ROBOT, n) in close for n in on_floor):
+        if (any(("close_to", ROBOT, n) in close for n in on_floor)
+                or (self._floor_spot is not None and near(self._floor_spot))):
             close.add(("close_to", ROBOT, FLOOR))
         return close
 

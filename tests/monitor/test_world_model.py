@@ -401,3 +401,22 @@ def test_an_unseen_object_below_the_camera_steeper_than_the_detector_sees_is_kep
     assert kept(0.6, steep)  # 60 degrees below the horizon: the learned detector misses it there
     assert not kept(1.6, steep)  # 35 degrees: it would have been seen
     assert not kept(0.6, WorldModelConfig())  # a detector trusted at every angle forgets it
+
+
+def test_a_robot_that_took_an_item_off_the_floor_stays_close_to_the_floor_until_the_hand_opens(fresh_scene,
+                                                                                                monkeypatch):
+    robot, world = fresh_scene
+    base = robot.base.odometry()
+    spot = np.array([base.x, base.y, 0.03]) + 0.5 * np.array([np.cos(base.yaw), np.sin(base.yaw), 0.0])
+    world.memory = {ITEM: ObjectGeometry(spot, spot - 0.03, spot + 0.03)}
+    frame, hand = robot.camera.read(), spot + [0.0, 0.0, 0.9]
+    assert ("close_to", ROBOT, "floor_0") in world.atoms(frame, hand)  # by the cup lying there
+    monkeypatch.setattr(robot.arm, "gripper_state", lambda: GripperState(0.03, True, True))
+    world.took(ITEM)
+    world.memory[ITEM] = ObjectGeometry(hand, hand - 0.03, hand + 0.03)  # lifted: on nothing now
+    atoms = world.atoms(frame, hand)
+    assert ("holding", ROBOT, ITEM) in atoms and ("close_to", ROBOT, "floor_0") in atoms
+    monkeypatch.setattr(robot.arm, "gripper_state", lambda: GripperState(0.16, False, False))
+    world.memory = {}
+    world.atoms(frame, hand)  # the hand opened
+    assert ("close_to", ROBOT, "floor_0") not in world.atoms(frame, hand)
