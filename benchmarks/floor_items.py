@@ -37,6 +37,7 @@ def measure(weights: dict[str, Path], layouts: int, progress: bool = True) -> li
     and each detector's best score for the item's class."""
     from vigil.hal import load_robot_config, make_robot
     from vigil.perception.detector_config import make_detector
+    from vigil.perception.localisation import below_horizon_deg
     from vigil.perception.pipeline import load_perception_config
     from vigil.perception.sim_detector import object_masks
     from vigil.perception.sim_views import ViewConfig, place_floor_view, target_point
@@ -61,18 +62,12 @@ def measure(weights: dict[str, Path], layouts: int, progress: bool = True) -> li
                         continue
                     scores = {name: _best_score(detector, frame, placement.label)
                               for name, detector in detectors.items()}
-                    below = _depression_deg(frame, target_point(robot.world, placement.name))
+                    below = below_horizon_deg(frame, target_point(robot.world, placement.name))
                     rows.append({"class": placement.label, "distance_m": distance, "pixels": pixels,
                                  "depression_deg": below, **scores})
     finally:
         robot.close()
     return rows
-
-
-def _depression_deg(frame, point: np.ndarray) -> float:
-    """Degrees the world `point` lies below the camera's horizon."""
-    offset = point - frame.pose.position
-    return float(np.degrees(np.arctan2(-offset[2], np.hypot(offset[0], offset[1]))))
 
 
 def _best_score(detector, frame, label: str) -> float:

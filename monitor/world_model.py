@@ -22,7 +22,7 @@ from vigil.hal.language import FLOOR, PERSON, ROBOT, TOOLBOX, kind_of, type_of
 from vigil.hal.motions import look_at
 from vigil.hal.types import Frame
 from vigil.perception.floor_plan import FloorPlanConfig, fit_correction, wall_points
-from vigil.perception.localisation import ObjectGeometry, has_depth, in_sight
+from vigil.perception.localisation import ObjectGeometry, below_horizon_deg, has_depth, in_sight
 from vigil.perception.pipeline import PerceivedObject, PerceivedScene, Perception
 from vigil.perception.relations import RelationScene, SceneObject, Viewpoint, gap
 from vigil.perception.state import perceived_state
@@ -352,9 +352,8 @@ class PerceivedWorld:
     def _expects_to_see(self, point: np.ndarray, frame: Frame) -> bool:
         """`point` should be seen and lies no steeper below the camera's horizon than the
         detector sees objects from."""
-        offset = point - frame.pose.position
-        depression = float(np.degrees(np.arctan2(-offset[2], np.hypot(offset[0], offset[1]))))
-        return depression <= self.config.max_detection_depression_deg and self._should_see(point, frame)
+        steep = below_horizon_deg(frame, point) > self.config.max_detection_depression_deg
+        return not steep and self._should_see(point, frame)
 
     def _holding_one(self, atoms: set[Atom], gripper: np.ndarray) -> set[Atom]:
         """The hand that feels something holds one item: the one it took or was last seen

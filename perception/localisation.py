@@ -114,6 +114,12 @@ def has_depth(frame: Frame) -> bool:
     return frame.depth is not None and bool(np.any(frame.depth > 0))
 
 
+def below_horizon_deg(frame: Frame, point: np.ndarray) -> float:
+    """Degrees the world `point` lies below the camera's horizon (negative above it)."""
+    offset = np.asarray(point, dtype=np.float64) - frame.pose.position
+    return float(np.degrees(np.arctan2(-offset[2], np.hypot(offset[0], offset[1]))))
+
+
 def in_sight(frame: Frame, point: np.ndarray, border: int, occlusion: float) -> bool | None:
     """Whether nothing more than `occlusion` (m) nearer hides the world `point` from the camera
     (a pixel without depth hides nothing); None when it lies out of view or within `border`
