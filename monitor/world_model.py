@@ -152,10 +152,12 @@ class PerceivedWorld:
                                         if o.name in names])
         known = set(self.memory)
         forgotten = self._update(scene, sighted[-1], gripper)
-        renamed = self._take_forgotten_names({n for n in names.values() if n not in known}, forgotten)
-        renamed |= self._take_missing_task_names()
+        taken = self._take_forgotten_names({n for n in names.values() if n not in known}, forgotten)
+        moved = self._take_missing_task_names()
+        renamed = {o: moved.get(n, n) for o, n in taken.items()} | moved
+        gone = [n for n in forgotten if n not in {*taken.values(), *moved.values()}]
         scene = replace(scene, objects=[replace(o, name=renamed.get(o.name, o.name)) for o in scene.objects])
-        self.last_view = View(sighted[-1], scene, [n for n in forgotten if n not in renamed.values()])
+        self.last_view = View(sighted[-1], scene, gone)
         return self.atoms(sighted[-1], gripper)
 
     def sees(self, name: str) -> bool:
@@ -288,7 +290,7 @@ class PerceivedWorld:
             lost = next((n for n in forgotten if type_of(n) == type_of(name) and n not in renamed.values()),
                         None)
             if lost is not None and name in self.memory:
-                self.memory[lost] = self.memory.pop(name)
+                self._rename(name, lost)
                 renamed[name] = lost
         return renamed
 
@@ -304,11 +306,15 @@ class PerceivedWorld:
             other = next((n for n in sorted(self.memory) if type_of(n) == type_of(name)
                           and n not in self.expected), None)
             if other is not None:
-                self.memory[name] = self.memory.pop(other)
-                if self._held is not None and self._held[0] == other:
-                    self._held = (name, self._held[1])
+                self._rename(other, name)
                 renamed[other] = name
         return renamed
+
+    def _rename(self, old: str, new: str) -> None:
+        """The instance remembered as `old` is `new` from now, in the hand too."""
+        self.memory[new] = self.memory.pop(old)
+        if self._held is not None and self._held[0] == old:
+            self._held = (new, self._held[1])
 
     def _see_lid(self, frame: Frame) -> None:
         """An open lid shows as a tall toolbox. A short one means a shut lid only when it reaches

@@ -316,6 +316,18 @@ def test_a_new_view_takes_the_name_of_its_class_forgotten_in_the_same_batch():
     assert by_name._take_forgotten_names({"person_1"}, ["person_0"]) == {}
 
 
+def test_the_held_item_keeps_up_with_either_renaming():
+    centre = np.array([1.0, 1.0, 0.9])
+    here = ObjectGeometry(centre, centre - 0.05, centre + 0.05)
+    nearest = WorldModelConfig(association=AssociationConfig(mode="nearest"))
+    world = PerceivedWorld(None, None, nearest, frozenset({"cup_0"}))
+    world.memory, world._held = {"cup_2": here}, ("cup_2", here.centre)
+    assert world._take_forgotten_names({"cup_2"}, ["cup_1"]) == {"cup_2": "cup_1"}
+    assert world._held[0] == "cup_1"
+    assert world._take_missing_task_names() == {"cup_1": "cup_0"}
+    assert world._held[0] == "cup_0" and set(world.memory) == {"cup_0"}
+
+
 def test_relocalising_between_batches_takes_a_wrong_pose_back_to_the_true_one_by_the_walls(fresh_scene):
     from vigil.perception.floor_plan import FloorPlanConfig
 
