@@ -96,6 +96,10 @@ class FaultInjector:
         self._set_miss_rate(0.0)
         self.skills.look_from_another_side(name)
 
+    def look_where_slipped(self, name: str) -> bool:
+        self._set_miss_rate(0.0)
+        return self.skills.look_where_slipped(name)
+
     # -- faults --------------------------------------------------------------------------
     def _inject(self, step: Step) -> None:
         from vigil.hal.sim.faults import move_person, push_aside, slip_after

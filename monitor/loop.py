@@ -57,6 +57,10 @@ class Skills(Protocol):
         """Stand at a side of object `name` not yet looked from, to look at (or into) it;
         raises SkillError when no side is left."""
 
+    def look_where_slipped(self, name: str) -> bool:
+        """Stand back from where item `name` slipped from the hand, looking at the floor there;
+        False when it did not slip; raises SkillError."""
+
 
 @dataclass(frozen=True)
 class MonitorConfig:
@@ -456,10 +460,12 @@ class ExecutionMonitor:
                 self._search(searched, "recovery", around=target)
 
     def _search(self, name: str, reason: str, around: str | None = None) -> bool:
-        """Search for `name` from here; then, for an item, from the other sides of `around`,
-        from each place it may lie on, and from each vantage point."""
+        """For an item that slipped from the hand, look where it slipped first; search for
+        `name` from here; then, for an item, from the other sides of `around`, from each place
+        it may lie on, and from each vantage point."""
         item = kind_of(name) == "item"
-        return (self._search_here(name, reason)
+        return ((item and self._look_where_slipped(name, reason))
+                or self._search_here(name, reason)
                 or (item and around is not None and self._search_around(name, reason, around))
                 or (item and self._search_from_places(name, reason))
                 or self._search_from_vantage_points(name, reason))
@@ -480,6 +486,19 @@ class ExecutionMonitor:
                 self.doubted = frozenset(a for a in self.doubted if name not in a[1:])
                 return True
         return False
+
+    def _look_where_slipped(self, name: str, reason: str) -> bool:
+        """Look at the floor where `name` slipped from the hand, from far enough to see it
+        there (a look, not a search: the search policy would turn away from it)."""
+        try:
+            if not self.skills.look_where_slipped(name):
+                return False
+        except SkillError as exc:
+            self.log.emit("skill_error", action=["look_where_slipped", name], error=str(exc))
+            return False
+        found = ("found", ROBOT, name) in self.perception.perceive()
+        self.log.emit("search", object=name, reason=f"{reason} where it slipped", found=found)
+        return found
 
     def _search_from_places(self, name: str, reason: str) -> bool:
         """Approach each place (located first) and search for `name` there."""

@@ -15,7 +15,14 @@ from vigil.hal import Robot
 from vigil.hal.errors import BlockedError, DeviceTimeoutError, HardwareError
 from vigil.hal.geometry import wrap_angle
 
+from .loop import SkillError
+
 Box = tuple[np.ndarray, np.ndarray]  # (low, high) corners in the floor plane
+
+
+class DroppedError(SkillError):
+    """What the hand carried slipped from it while the base moved: the base stopped at once,
+    so it lies by the hand."""
 
 
 @dataclass(frozen=True)
@@ -46,6 +53,9 @@ class NavigationConfig:
     # m from the base's centre to the farthest point the arm reaches: a side that leaves the
     # focus further than this is tried after every side within reach, avoided ones included
     focus_reach: float = 0.95
+    # a base that sets off with something in the hand stops the moment the hand loses it, so
+    # that what slipped lies by the hand, not somewhere along the rest of the way
+    stop_when_dropped: bool = True
 
     def __post_init__(self) -> None:
         check(self.speed > 0 and self.turn_rate > 0, "speed and turn_rate must be > 0")
@@ -65,8 +75,11 @@ class Navigator:
         c = self.config
         now = self.robot.clock.now()
         deadline, last_move, last_pose = now + c.timeout, now, self._pose()
+        carrying = c.stop_when_dropped and self._holding()
         try:
             while not step():
+                if carrying and not self._holding():
+                    raise DroppedError(f"the hand lost what it carried: {what} not reached")
                 now = self.robot.clock.now()
                 if now > deadline:
                     raise BlockedError("base", f"{what} not reached within {c.timeout:.0f} s")
@@ -78,6 +91,9 @@ class Navigator:
                 self.robot.sleep(c.control_period)
         finally:
             self.robot.base.stop()
+
+    def _holding(self) -> bool:
+        return self.robot.arm.gripper_state().holding
 
     def _pose(self) -> np.ndarray:
         o = self.robot.base.odometry()

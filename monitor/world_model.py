@@ -107,6 +107,7 @@ class PerceivedWorld:
         self.last_view: View | None = None
         self._held: tuple[str, np.ndarray] | None = None  # name, grasp point when last seen held
         self._floor_spot: ObjectGeometry | None = None  # where the held item lay when taken off the floor
+        self._slipped: dict[str, np.ndarray] = {}  # item -> where the hand was when it was found slipped
         self._lid_open = False  # what was last seen of the toolbox's lid
         self._blind_views = 0  # batches in a row without any depth
 
@@ -131,6 +132,11 @@ class PerceivedWorld:
     def known(self) -> dict[str, ObjectGeometry]:
         self._follow_hand()
         return dict(self.memory)
+
+    def slipped_from_hand(self, name: str) -> np.ndarray | None:
+        """Where the hand was (world frame) when `name` was found slipped from it, while `name`
+        has not been seen again; None when it did not slip."""
+        return None if name in self.memory else self._slipped.get(name)
 
     # -- what the monitor asks -----------------------------------------------------------------
     def perceive(self, attend: tuple[str, ...] = ()) -> frozenset[Atom]:
@@ -205,7 +211,7 @@ class PerceivedWorld:
         if held_by_robot:
             self._held = (next(iter(held_by_robot)), gripper.copy())
         elif not feels:
-            atoms = self._forget_slipped(atoms)
+            atoms = self._forget_slipped(atoms, gripper)
             self._held = self._floor_spot = None
         return frozenset(atoms)
 
@@ -379,15 +385,16 @@ class PerceivedWorld:
         near = sorted((_distance(gripper, g), n) for n, g in self.memory.items() if kind_of(n) == "item")
         return [n for d, n in near[:1] if d <= self.config.felt_distance]
 
-    def _forget_slipped(self, atoms: set[Atom]) -> set[Atom]:
+    def _forget_slipped(self, atoms: set[Atom], gripper: np.ndarray) -> set[Atom]:
         """The item last seen held, now out of the empty hand and believed where it was held,
         in mid-air (resting on nothing, held by no one), slipped on the way: it is forgotten,
-        so that it is searched for, and the atoms about it go."""
+        so that it is searched for (first below the hand, `gripper`), and the atoms about it go."""
         name = None if self._held is None else self._held[0]
         supported = _resting(atoms) | {a[2] for a in atoms if a[0] == "holding"}
         if name is None or name not in self.memory or name in supported:
             return atoms
         del self.memory[name]
+        self._slipped[name] = gripper.copy()
         if self.last_view is not None:
             self.last_view.forgotten.append(name)
         return {a for a in atoms if name not in a[1:]}

@@ -14,8 +14,10 @@ from vigil.config import check
 from vigil.hal import HardwareError
 from vigil.hal.errors import DeviceTimeoutError
 from vigil.hal.language import kind_of, type_of
+from vigil.hal.motions import look_at
 
 from ..loop import SkillError
+from .arm import ArmMotion
 from .container_view import ContainerView
 from .errors import reported_as
 from .geometry import within_footprint
@@ -39,17 +41,22 @@ class ApproachConfig:
     leave_clearance: float = 0.85  # m from the base's centre to what it leaves (beyond CloseTo)
     # directions tried in turn when the way straight out is blocked, degrees from it
     leave_turns_deg: tuple[float, ...] = (0.0, 45.0, -45.0, 90.0, -90.0)
+    # m from the base's centre to the floor below where an item slipped from the hand, looked at
+    # from there: nearer, the learned detector misses most items lying steeply below the camera
+    slip_look_distance: float = 1.0
 
     def __post_init__(self) -> None:
         check(len(self.leave_turns_deg) > 0, "leave_turns_deg: need a direction (0: straight away)")
+        check(self.slip_look_distance > 0, "slip_look_distance must be > 0 (m)")
 
 
 class Approach:
     """Where the base stands for the other skills, and the sides of objects it remembers."""
 
-    def __init__(self, scene: Scene, memory: SkillMemory, planner: GraspPlanner, view: ContainerView,
-                 config: ApproachConfig) -> None:
-        self.scene, self.memory, self.planner, self.view, self.config = scene, memory, planner, view, config
+    def __init__(self, scene: Scene, memory: SkillMemory, arm: ArmMotion, planner: GraspPlanner,
+                 view: ContainerView, config: ApproachConfig) -> None:
+        self.scene, self.memory, self.arm, self.planner = scene, memory, arm, planner
+        self.view, self.config = view, config
         self.navigator = scene.navigator
 
     def approach(self, name: str, extra: float = 0.0) -> None:
@@ -118,6 +125,37 @@ class Approach:
             looked.add(side)
             if kind_of(name) == "container":
                 self.view.stand_back_to_look_inside(name)
+
+    def look_where_slipped(self, name: str) -> bool:
+        """Stand `slip_look_distance` from the floor below where the hand was when `name` was
+        found slipped from it (backing straight off when that spot lies ahead), facing it, the
+        empty arm out of the camera's view and the head on the spot; False when `name` did not
+        slip."""
+        hand = self.scene.world.slipped_from_hand(name)
+        if hand is None:
+            return False
+        spot, robot = np.array([hand[0], hand[1], 0.0]), self.scene.robot
+        with reported_as(robot, f"look_where_slipped({name})"):
+            self._stand_back_from(spot[:2], self.config.slip_look_distance)
+            self.face(spot)
+            with contextlib.suppress(DeviceTimeoutError):  # a blocked arm or head looks from where it is
+                self.arm.lower()
+                look_at(robot, spot)
+        return True
+
+    def _stand_back_from(self, spot: np.ndarray, distance: float) -> None:
+        """Bring the base's centre `distance` from `spot` (x, y): straight back while the spot
+        lies ahead, else by driving to the point that far from it on the base's side."""
+        pose = self.scene.base_pose()
+        heading = pose.rotation[:2, 0]
+        away = pose.position[:2] - spot
+        along = float(away @ heading)  # < 0: the spot lies ahead
+        if along < 0 and np.linalg.norm(away) < distance:
+            self.navigator.back_off(along + float(np.sqrt(along**2 + distance**2 - away @ away)))
+            return
+        direction = away / max(1e-6, float(np.linalg.norm(away)))
+        goal = self.navigator.in_room(spot + distance * direction)
+        self.navigator.drive_to(float(goal[0]), float(goal[1]))
 
     def within_reach(self, plan: Callable[[], T], support: str) -> T:
         """`plan()` (a grasp or release pose search), after standing off `support` again, each

@@ -42,7 +42,7 @@ class HalSkills:
         self.arm = ArmMotion(self.scene, c.arm)
         planner = GraspPlanner(c.grasp_planning, self.scene)
         self.container_view = view = ContainerView(self.scene, self.arm, c.container_view)
-        self.approach = Approach(self.scene, self.memory, planner, view, c.approach)
+        self.approach = Approach(self.scene, self.memory, self.arm, planner, view, c.approach)
         self.grasp = GraspSkill(self.scene, self.memory, self.arm, self.approach, planner, c.grasp)
         self.place = PlaceSkill(self.scene, self.memory, self.arm, self.approach, view, c.place)
         self.hand_over = HandOverSkill(self.scene, self.memory, self.arm, self.approach, c.hand_over)
@@ -118,6 +118,11 @@ class HalSkills:
         """Stand off `name` at a side it was not looked at from before (nor where the robot
         stands now), facing it; look into a container from close enough to see its bottom."""
         self.approach.look_from_another_side(name)
+
+    def look_where_slipped(self, name: str) -> bool:
+        """Stand back from where item `name` slipped from the hand, looking at the floor there;
+        False when it did not slip."""
+        return self.approach.look_where_slipped(name)
 
     def obstacles(self, target: str = "") -> list[Box]:
         """Extents (low, high) of what the base goes round on its way to `target` (the search

@@ -30,6 +30,9 @@ class WorldModel(Protocol):
     def took(self, name: str) -> None:
         """The hand closed on `name`: what it holds until it opens."""
 
+    def slipped_from_hand(self, name: str) -> np.ndarray | None:
+        """Where the hand was when `name` was found slipped from it, until it is seen again."""
+
     def perceive(self, attend: tuple[str, ...] = ()) -> frozenset[Atom]:
         """Look at `attend` and update what is perceived (a skill that needs a nearer view)."""
 

@@ -64,6 +64,9 @@ class ScriptedWorld:
     def stop(self):
         self.stopped = True
 
+    def look_where_slipped(self, name):
+        return False  # nothing slips in these scripts but as `drop_on_approach_to` says
+
 
 START = {("hand_free", ROBOT), ("hand_open", ROBOT), ("on", CUP, "table_0"), ("free", ROBOT, CUP)}
 

@@ -9,7 +9,7 @@ import pytest
 
 from vigil.hal.config import BaseConfig
 from vigil.hal.errors import DeviceTimeoutError
-from vigil.monitor.navigation import NavigationConfig, Navigator, _crosses
+from vigil.monitor.navigation import DroppedError, NavigationConfig, Navigator, _crosses
 
 pytestmark = pytest.mark.fast
 
@@ -180,15 +180,36 @@ class DriftingBase:
         self.pose += dt * np.array([v * np.cos(self.pose[2]), v * np.sin(self.pose[2]), omega + self.drift])
 
 
-def test_a_drive_ends_on_its_heading_not_spun_towards_a_goal_a_little_aside():
-    base, clock = DriftingBase(drift=0.2), SimpleNamespace(t=0.0)
+def driving(base: DriftingBase, slips_at_s: float | None = None,
+            config: NavigationConfig | None = None) -> Navigator:
+    """A navigator over `base` on a simulated clock, the hand holding something until
+    `slips_at_s` (None: empty all along)."""
+    clock = SimpleNamespace(t=0.0)
 
     def sleep(dt: float) -> None:
         clock.t += dt
         base.advance(dt)
 
-    nav = Navigator(SimpleNamespace(base=base, clock=SimpleNamespace(now=lambda: clock.t), sleep=sleep),
-                    NavigationConfig())
-    nav.drive_to(1.0, 0.0)
+    def gripper_state() -> SimpleNamespace:
+        return SimpleNamespace(holding=slips_at_s is not None and clock.t < slips_at_s)
+
+    robot = SimpleNamespace(base=base, clock=SimpleNamespace(now=lambda: clock.t), sleep=sleep,
+                            arm=SimpleNamespace(gripper_state=gripper_state))
+    return Navigator(robot, config or NavigationConfig())
+
+
+def test_a_drive_ends_on_its_heading_not_spun_towards_a_goal_a_little_aside():
+    base = DriftingBase(drift=0.2)
+    driving(base).drive_to(1.0, 0.0)
     assert np.hypot(base.pose[0] - 1.0, base.pose[1]) < 0.05
     assert abs(base.pose[2]) < np.radians(10)  # steering to the end spun it by 30 degrees
+
+
+def test_a_base_carrying_something_stops_when_the_hand_loses_it():
+    base = DriftingBase(drift=0.0)
+    with pytest.raises(DroppedError, match="lost what it carried"):
+        driving(base, slips_at_s=1.0).drive_to(2.0, 0.0)
+    assert 0.2 < base.pose[0] < 0.5 and base.command == (0.0, 0.0)  # stopped by where it slipped
+    base = DriftingBase(drift=0.0)
+    driving(base, slips_at_s=1.0, config=NavigationConfig(stop_when_dropped=False)).drive_to(2.0, 0.0)
+    assert base.pose[0] == pytest.approx(2.0, abs=0.05)

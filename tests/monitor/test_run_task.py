@@ -1,5 +1,5 @@
 """The main job for real, in simulation: the spray bottle slips from the gripper on the way to
-the person; perception notices, the visual search finds it and the monitor re-plans."""
+the person; the base stops, a look at the floor where it slipped finds it and the monitor re-plans."""
 
 from __future__ import annotations
 
@@ -21,10 +21,13 @@ def test_main_job_recovers_from_the_drop_and_writes_its_report(tmp_path, capsys)
     events = [json.loads(line) for line in (tmp_path / "events.jsonl").read_text().splitlines()]
     kinds = [e["event"] for e in events]
     dropped = kinds.index("fault")
-    # the first check after the drop fails, and what it perceived has the bottle out of the hand
-    failure = next(e for e in events[dropped:] if e["event"] == "failure")
-    assert ["holding", "robot_0", "spray_bottle_0"] not in failure["perceived"]
-    assert any(e["event"] == "search" and e["object"] == "spray_bottle_0" for e in events[dropped:])
+    # the base stopped when the hand lost the bottle, and the first look, at the floor there, finds it
+    [failure] = summary["failures"]
+    assert failure["phase"] == "skill" and failure["action"] == "approach"
+    stopped = events[dropped + 1]
+    assert stopped["event"] == "skill_error" and "lost what it carried" in stopped["error"]
+    first = next(e for e in events[dropped:] if e["event"] == "search" and e["object"] == "spray_bottle_0")
+    assert first["reason"].endswith("where it slipped") and first["found"]
     assert kinds[-2:] == ["done", "judged"]
     page = (tmp_path / "report.html").read_text()
     assert "spray_bottle_0" in page and "data:image/png;base64," in page and "Where the robot went" in page

@@ -293,10 +293,14 @@ def test_an_item_that_slipped_from_the_hand_is_forgotten_where_it_was_held_not_w
     world.memory = {ITEM: cup}
     assert ("holding", ROBOT, ITEM) in world.atoms(frame, held_at)
     monkeypatch.setattr(robot.arm, "gripper_state", lambda: GripperState(0.16, False, False))  # it slipped
-    atoms = world.atoms(frame, held_at)
+    assert world.slipped_from_hand(ITEM) is None  # still held
+    hand_now = held_at + [0.4, 0.0, 0.0]  # the base drove on before the hand was found empty
+    atoms = world.atoms(frame, hand_now)
     assert ITEM not in world.memory and not any(ITEM in a for a in atoms)  # to be searched for
+    assert np.allclose(world.slipped_from_hand(ITEM), hand_now)  # first below where the hand is now
     monkeypatch.setattr(robot.arm, "gripper_state", lambda: GripperState(0.03, True, True))
     world.memory = {ITEM: cup}
+    assert world.slipped_from_hand(ITEM) is None  # seen again
     world.atoms(frame, held_at)
     lying = cup.shifted(np.array([0.3, 0.0, -0.97]))  # seen on the floor after it fell
     world.memory = {ITEM: lying}
