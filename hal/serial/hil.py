@@ -140,8 +140,9 @@ def probe_signature_rejection(transport: str, directory: Path, udp_port: int, fr
     config = hil_config(directory, transport, udp_port)
     link = config.serial.base
     with base_pair(config) as (emulator, driver):
-        accepted_before = emulator.body.commands
         driver.link.close()  # keep the genuine host quiet while the forger talks
+        time.sleep(0.2)  # its last genuine frames land before the count starts
+        accepted_before = emulator.body.commands
         forger = MavEndpoint(common(), open_transport(link.port, link.baud), link.system_id,
                              link.component_id)
         try:
