@@ -9,7 +9,8 @@ robot_overrides:
   sim.camera_noise.enabled: true   # depth and pixel noise, depth lost at edges and on dark surfaces
 world:
   batch_frames: 10
-  association: {mode: nearest, expected_confidence: 0.2}  # views become remembered objects by class and place
+  # views become remembered objects by class and place (docs/monitor.md)
+  association: {mode: nearest, expected_confidence: 0.2, expected_confidence_by_class: {person: 0.5}}
   max_detection_depression_deg: 52  # steeper below the camera, the learned detector misses items (docs/configs.md)
 monitor:
   max_replans: 5

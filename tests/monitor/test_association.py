@@ -57,6 +57,13 @@ def test_a_weak_view_starts_an_instance_the_task_names_but_not_a_second_one():
     assert associate(far, {"hammer_0": box(1.0, 1.0)}, config, frozenset({"hammer_0"})) == {}
     with pytest.raises(ConfigError, match="expected_confidence"):
         AssociationConfig(expected_confidence=1.5)
+    persons = AssociationConfig(mode="nearest", expected_confidence=0.2,
+                                expected_confidence_by_class={"person": 0.5})
+    stray = [seen("person_0", 0.3, 1.0, 1.0)]
+    assert associate(stray, {}, persons, frozenset({"person_0"})) == {}
+    assert associate(weak, {}, persons, frozenset({"hammer_0"})) == {"hammer_0": "hammer_0"}
+    with pytest.raises(ConfigError, match="expected_confidence_by_class.person"):
+        AssociationConfig(expected_confidence_by_class={"person": 2.0})
 
 
 def test_part_of_a_table_seen_as_a_shelf_is_the_table_but_a_shelf_beside_it_is_a_shelf():
@@ -69,6 +76,27 @@ def test_part_of_a_table_seen_as_a_shelf_is_the_table_but_a_shelf_beside_it_is_a
     assert associate(on_table, memory, NEAREST) == {"hammer_0": "hammer_0"}
     with pytest.raises(ConfigError, match="inside_furniture"):
         AssociationConfig(inside_furniture=2.0)
+
+
+def test_a_person_inside_furniture_is_that_furniture_but_one_beside_it_a_person():
+    memory = {"shelf_0": box(1.0, 1.0, 0.8)}
+    boxes = [seen("person_0", 0.9, 1.1, 1.0)]  # a shelf's boxes seen as a person
+    assert associate(boxes, memory, NEAREST, frozenset({"person_0"})) == {}
+    beside = [seen("person_0", 0.9, 1.47, 1.0)]
+    assert associate(beside, memory, NEAREST, frozenset({"person_0"})) == {"person_0": "person_0"}
+
+
+def test_an_item_seen_on_an_item_of_another_class_is_that_item_while_its_own_lies_elsewhere():
+    brush = box(1.5, 1.0)
+    hammer_view = [seen("hammer_0", 0.6, 1.51, 1.0)]  # the brush, seen as a hammer
+    assert associate(hammer_view, {"brush_0": brush, "hammer_0": box(1.0, 1.0)}, NEAREST) == {}
+    # the hammer's first view there starts it (no hammer remembered elsewhere) ...
+    assert associate(hammer_view, {"brush_0": brush}, NEAREST) == {"hammer_0": "hammer_0"}
+    # ... and one that touches the hammer remembered there is the hammer
+    memory = {"brush_0": brush, "hammer_0": box(1.52, 1.0)}
+    assert associate(hammer_view, memory, NEAREST) == {"hammer_0": "hammer_0"}
+    with pytest.raises(ConfigError, match="on_other_item"):
+        AssociationConfig(on_other_item=-0.1)
 
 
 def test_of_two_boxes_of_one_tool_the_tasks_item_is_kept_else_the_more_confident():
