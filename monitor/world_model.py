@@ -185,7 +185,8 @@ class PerceivedWorld:
 
     def atoms(self, frame: Frame, gripper: np.ndarray, sighted: bool = True) -> frozenset[Atom]:
         """The atoms of L over the memory; `sighted`: the frame has depth, so it may show the lid shut."""
-        feels = self.robot.arm.gripper_state().holding
+        hand = self.robot.arm.gripper_state()
+        feels = hand.holding
         objects = {n: SceneObject(n, type_of(n), g) for n, g in self.memory.items()}
         # an open or empty hand holds nothing, whatever it is near (nor keeps anything from being Free)
         scene = RelationScene(objects, Viewpoint.from_camera(frame.pose), gripper if feels else None)
@@ -202,7 +203,9 @@ class PerceivedWorld:
             atoms = self._holding_one(atoms, gripper)
         held_by_robot = {a[2] for a in atoms if a[0] == "holding"}
         atoms |= self._on_floor_by_elimination(held_by_robot, atoms)
-        atoms |= self._person_holding(held_by_robot, atoms)
+        # what slipped from a hand still closed was not let go of: no one was handed it
+        slipped = {self._held[0]} if self._held is not None and hand.closed and not feels else set()
+        atoms |= self._person_holding(held_by_robot | slipped, atoms)
         atoms |= {a for a in self._robot_close_to(atoms) if a[2] not in held_by_robot}  # in hand, not near
         if sighted:
             self._see_lid(frame)
@@ -407,13 +410,15 @@ class PerceivedWorld:
                 if kind_of(n) == "item" and n not in resting
                 and g.low[2] < self.config.floor_inference_height}
 
-    def _person_holding(self, held_by_robot: set[str], atoms: set[Atom]) -> set[Atom]:
+    def _person_holding(self, not_handed: set[str], atoms: set[Atom]) -> set[Atom]:
+        """The person holds an item off the floor, resting on nothing, within their reach, but
+        for those in `not_handed` (held by the robot, or slipped from its hand)."""
         person = self.memory.get(PERSON)
         if person is None:
             return set()
         resting = _resting(atoms)
         return {("holding", PERSON, n) for n, g in self.memory.items()
-                if kind_of(n) == "item" and n not in held_by_robot | resting
+                if kind_of(n) == "item" and n not in not_handed | resting
                 and g.low[2] >= self.config.floor_inference_height
                 and gap(g, person) <= self.config.person_holding_distance}
 

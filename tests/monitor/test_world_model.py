@@ -13,7 +13,7 @@ from vigil.hal.motions import look_at
 from vigil.hal.sim.staging import approach_pose
 from vigil.hal.types import GripperState
 from vigil.monitor.association import AssociationConfig
-from vigil.monitor.tasks import ROBOT
+from vigil.monitor.tasks import PERSON, ROBOT
 from vigil.monitor.world_model import PerceivedWorld, WorldModelConfig
 from vigil.perception.localisation import ObjectGeometry
 from vigil.perception.pipeline import Perception, load_perception_config
@@ -306,6 +306,24 @@ def test_an_item_that_slipped_from_the_hand_is_forgotten_where_it_was_held_not_w
     world.memory = {ITEM: lying}
     monkeypatch.setattr(robot.arm, "gripper_state", lambda: GripperState(0.16, False, False))
     assert ("on", ITEM, "floor_0") in world.atoms(frame, held_at) and ITEM in world.memory
+
+
+def test_an_item_that_slipped_beside_the_person_is_not_taken_as_handed_over(fresh_scene, monkeypatch):
+    robot, world = fresh_scene
+    frame = robot.camera.read()
+    held_at = np.array([1.0, 0.5, 1.0])
+    cup = ObjectGeometry(held_at, held_at - 0.03, held_at + 0.03)
+    standing = np.array([1.3, 0.5, 0.85])  # the person, within reach of the cup
+    person = ObjectGeometry(standing, standing - [0.15, 0.2, 0.85], standing + [0.15, 0.2, 0.85])
+    for released, handed in ((False, False), (True, True)):
+        monkeypatch.setattr(robot.arm, "gripper_state", lambda: GripperState(0.03, True, True))
+        world.memory = {ITEM: cup, PERSON: person}
+        assert ("holding", ROBOT, ITEM) in world.atoms(frame, held_at)
+        empty = GripperState(0.16, False, False) if released else GripperState(0.0, True, False)
+        monkeypatch.setattr(robot.arm, "gripper_state", lambda empty=empty: empty)
+        atoms = world.atoms(frame, held_at)
+        assert (("holding", PERSON, ITEM) in atoms) == handed  # let go of by the hand-over, or slipped
+        assert (ITEM in world.memory) == handed
 
 
 def test_a_new_view_takes_the_name_of_its_class_forgotten_in_the_same_batch():
