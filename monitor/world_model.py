@@ -214,7 +214,7 @@ class PerceivedWorld:
         if held_by_robot:
             self._held = (next(iter(held_by_robot)), gripper.copy())
         elif not feels:
-            atoms = self._forget_slipped(atoms, gripper)
+            atoms = self._forget_slipped(atoms, gripper, hand.closed)
             self._held = self._floor_spot = None
         return frozenset(atoms)
 
@@ -388,13 +388,15 @@ class PerceivedWorld:
         near = sorted((_distance(gripper, g), n) for n, g in self.memory.items() if kind_of(n) == "item")
         return [n for d, n in near[:1] if d <= self.config.felt_distance]
 
-    def _forget_slipped(self, atoms: set[Atom], gripper: np.ndarray) -> set[Atom]:
+    def _forget_slipped(self, atoms: set[Atom], gripper: np.ndarray, closed: bool) -> set[Atom]:
         """The item last seen held, now out of the empty hand and believed where it was held,
-        in mid-air (resting on nothing, held by no one), slipped on the way: it is forgotten,
-        so that it is searched for (first below the hand, `gripper`), and the atoms about it go."""
+        slipped on the way when the hand is still `closed`, or when that place is in mid-air
+        (resting on nothing, held by no one; the hand let go of it): it is forgotten, so that
+        it is searched for (first below the hand, `gripper`), and the atoms about it go. Slipped
+        from a closed hand, what it seems to rest on is where the hand held it over."""
         name = None if self._held is None else self._held[0]
         supported = _resting(atoms) | {a[2] for a in atoms if a[0] == "holding"}
-        if name is None or name not in self.memory or name in supported:
+        if name is None or name not in self.memory or (name in supported and not closed):
             return atoms
         del self.memory[name]
         self._slipped[name] = gripper.copy()

@@ -326,6 +326,25 @@ def test_an_item_that_slipped_beside_the_person_is_not_taken_as_handed_over(fres
         assert (ITEM in world.memory) == handed
 
 
+def test_an_item_that_slipped_from_a_closed_hand_over_furniture_is_forgotten_as_slipped(fresh_scene,
+                                                                                       monkeypatch):
+    robot, world = fresh_scene
+    frame = robot.camera.read()
+    held_at = np.array([1.0, 0.5, 0.78])  # carried over the table, just above its top
+    cup = ObjectGeometry(held_at, held_at - 0.03, held_at + 0.03)
+    top = np.array([1.0, 0.5, 0.375])
+    table = ObjectGeometry(top, top - [0.4, 0.3, 0.375], top + [0.4, 0.3, 0.375])
+    for released, kept in ((False, False), (True, True)):
+        monkeypatch.setattr(robot.arm, "gripper_state", lambda: GripperState(0.03, True, True))
+        world.memory = {ITEM: cup, "table_0": table}
+        world.atoms(frame, held_at)
+        empty = GripperState(0.16, False, False) if released else GripperState(0.0, True, False)
+        monkeypatch.setattr(robot.arm, "gripper_state", lambda empty=empty: empty)
+        atoms = world.atoms(frame, held_at)
+        assert (("on", ITEM, "table_0") in atoms) == kept  # put down there, or slipped over it
+        assert (world.slipped_from_hand(ITEM) is None) == kept
+
+
 def test_a_new_view_takes_the_name_of_its_class_forgotten_in_the_same_batch():
     here = ObjectGeometry(np.array([1.0, 1.0, 0.9]), np.array([0.8, 0.8, 0.0]), np.array([1.2, 1.2, 1.8]))
     nearest = WorldModelConfig(association=AssociationConfig(mode="nearest"))
