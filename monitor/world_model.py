@@ -203,9 +203,7 @@ class PerceivedWorld:
             atoms = self._holding_one(atoms, gripper)
         held_by_robot = {a[2] for a in atoms if a[0] == "holding"}
         atoms |= self._on_floor_by_elimination(held_by_robot, atoms)
-        # what slipped from a hand still closed was not let go of: no one was handed it
-        slipped = {self._held[0]} if self._held is not None and hand.closed and not feels else set()
-        atoms |= self._person_holding(held_by_robot | slipped, atoms)
+        atoms |= self._person_holding(held_by_robot, atoms)
         atoms |= {a for a in self._robot_close_to(atoms) if a[2] not in held_by_robot}  # in hand, not near
         if sighted:
             self._see_lid(frame)
@@ -393,7 +391,8 @@ class PerceivedWorld:
         slipped on the way when the hand is still `closed`, or when that place is in mid-air
         (resting on nothing, held by no one; the hand let go of it): it is forgotten, so that
         it is searched for (first below the hand, `gripper`), and the atoms about it go. Slipped
-        from a closed hand, what it seems to rest on is where the hand held it over."""
+        from a closed hand, what it seems to rest on or be held by (the person beside it) is only
+        where the hand held it."""
         name = None if self._held is None else self._held[0]
         supported = _resting(atoms) | {a[2] for a in atoms if a[0] == "holding"}
         if name is None or name not in self.memory or (name in supported and not closed):
@@ -412,15 +411,15 @@ class PerceivedWorld:
                 if kind_of(n) == "item" and n not in resting
                 and g.low[2] < self.config.floor_inference_height}
 
-    def _person_holding(self, not_handed: set[str], atoms: set[Atom]) -> set[Atom]:
+    def _person_holding(self, held_by_robot: set[str], atoms: set[Atom]) -> set[Atom]:
         """The person holds an item off the floor, resting on nothing, within their reach, but
-        for those in `not_handed` (held by the robot, or slipped from its hand)."""
+        for those the robot holds (one that slipped from a closed hand, `_forget_slipped` drops)."""
         person = self.memory.get(PERSON)
         if person is None:
             return set()
         resting = _resting(atoms)
         return {("holding", PERSON, n) for n, g in self.memory.items()
-                if kind_of(n) == "item" and n not in not_handed | resting
+                if kind_of(n) == "item" and n not in held_by_robot | resting
                 and g.low[2] >= self.config.floor_inference_height
                 and gap(g, person) <= self.config.person_holding_distance}
 
