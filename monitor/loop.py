@@ -448,16 +448,18 @@ class ExecutionMonitor:
         return Failure(step.action, item, phase, frozenset(wanted), perceived)
 
     def _recover(self, failure: Failure) -> None:
-        """Forget the interrupted action, then look for the objects it involved (an item let
-        go on or in a place also from that place's other sides)."""
+        """Forget the interrupted action, then look for the objects it involved but the one
+        still in the hand (an item let go on or in a place also from that place's other sides)."""
         self.in_progress = frozenset()
         if self.config.search_on_failure:
             name, *args = failure.action
+            hand = self.skills.robot_state()  # read only then
             putting = name.rsplit("_", 1)[0] in PUTTING_ACTIONS
-            let_go = putting and ("hand_free", ROBOT) in self.skills.robot_state()  # read only then
-            target = args[-1] if let_go else None
+            target = args[-1] if putting and ("hand_free", ROBOT) in hand else None
+            in_hand = {a[2] for a in failure.perceived if a[:2] == ("holding", ROBOT)}
             for searched in _searchable(args):
-                self._search(searched, "recovery", around=target)
+                if not (searched in in_hand and ("hand_free", ROBOT) not in hand):
+                    self._search(searched, "recovery", around=target)
 
     def _search(self, name: str, reason: str, around: str | None = None) -> bool:
         """For an item that slipped from the hand, look where it slipped first; search for

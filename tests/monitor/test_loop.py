@@ -310,6 +310,17 @@ def test_after_a_hand_over_not_taken_the_person_is_approached_again_even_past_ot
     assert world.fumbled and world.approached and ("holding", PERSON, CUP) in world.atoms
 
 
+def test_an_item_still_in_the_hand_is_not_searched_for_in_recovery(tmp_path):
+    world = _fumbling(ScriptedWorld(START), lambda step: step.name == "hand_over_start",
+                      "cannot hold the object out towards person_0 with this grasp")
+    monitor, log = _monitor(world, tmp_path)
+    result = monitor.run(parse_task("collect the cup from the table and hand it to the person"))
+    assert result.success, result.reason
+    [failure] = result.failures
+    assert failure.action[0] == "hand_over_start" and ("holding", ROBOT, CUP) in failure.perceived
+    assert [e["object"] for e in log.of("search") if e["reason"] == "recovery"] == [PERSON]
+
+
 def test_a_tool_still_in_the_hand_is_not_looked_for_around_the_container(tmp_path):
     world = _fumbling(NearWallWorld(TOOL_ON_TABLE), lambda step: step.name == "dispose_end",
                       "dispose_end: [arm] joint target not reached")
