@@ -52,10 +52,11 @@ class WorldModelConfig:
     # part it holds, and a view of a long object held off its middle shows its far end only
     felt_distance: float = 0.2
     merge_margin: float = 0.3  # m; views of still furniture this close together are parts of one extent
-    # kinds so large that a near view often shows a part (a person's legs, not the arm held out):
-    # a view of them cut by the frame's border and inside the known extent (within
-    # `part_margin`) keeps that extent; any other view replaces it (they move)
-    partial_view_kinds: tuple[str, ...] = ("person",)
+    # kinds a near view often shows a part of (a person's legs, not the arm held out; an item on
+    # the floor by the base, its near end hidden by the base's own front): a view of them cut by
+    # the frame's border or with the known extent's near side hidden, and inside the known extent
+    # (within `part_margin`), keeps that extent grown by the view; any other view replaces it
+    partial_view_kinds: tuple[str, ...] = ("person", "item")
     part_margin: float = 0.05  # m
     # kinds that stay where they are but change shape (a toolbox's lid): a view of them inside the
     # known extent (within `part_margin`) whose footprint covers less than `part_cover` of the

@@ -248,6 +248,35 @@ def test_a_near_view_of_part_of_a_person_keeps_their_extent_a_whole_or_other_one
     assert world.memory["person_0"].size[0] == pytest.approx(legs.size[0] + 0.1)
 
 
+def test_a_view_of_the_far_end_of_an_item_whose_near_end_the_base_hides_keeps_its_extent(fresh_scene):
+    from types import SimpleNamespace
+
+    from vigil.hal.types import Frame, Intrinsics
+
+    robot, world = fresh_scene
+    frame, grip = robot.camera.read(), world._gripper_point()
+    high = np.array([0.75, 0.03, 0.04])
+    whole = ObjectGeometry(np.array([0.6, 0.0, 0.02]), np.array([0.45, -0.03, 0.0]), high)
+    far_end = ObjectGeometry(np.array([0.7, 0.0, 0.02]), np.array([0.65, -0.03, 0.0]), high)
+    mask = np.zeros(frame.depth.shape, dtype=bool)
+    mask[100:120, 150:170] = True  # well inside the frame
+    # a camera 1.2 m up at the origin looking down at the item (optical x right, y down, z forward)
+    down = Pose.from_matrix(np.array([[0, -0.894, 0.447, 0], [-1, 0, 0, 0], [0, -0.447, -0.894, 1.2],
+                                      [0, 0, 0, 1]], float))
+    intrinsics = Intrinsics.from_fovy(320, 240, 0.8)
+    open_floor = Frame(frame.rgb, np.zeros((240, 320), np.float32), intrinsics, 0.0, down)
+    base_front = replace(open_floor, depth=np.full((240, 320), 0.5, np.float32))  # nearer than the floor
+
+    def see(view: Frame) -> ObjectGeometry:
+        world.memory = {"hammer_0": whole}
+        seen = SimpleNamespace(name="hammer_0", geometry=far_end, mask=mask)
+        world._update(SimpleNamespace(objects=[seen]), view, grip)
+        return world.memory["hammer_0"]
+
+    assert np.allclose(see(base_front).low, whole.low)  # the near end hidden: a part of the tool was seen
+    assert np.allclose(see(open_floor).low, far_end.low)  # all in view: it is what is seen
+
+
 def test_a_view_of_a_small_part_of_the_toolbox_keeps_its_extent_and_its_lid_open(fresh_scene):
     from types import SimpleNamespace
 
