@@ -390,13 +390,14 @@ class PerceivedWorld:
     def _forget_slipped(self, atoms: set[Atom], gripper: np.ndarray, closed: bool) -> set[Atom]:
         """The item last seen held, now out of the empty hand and believed where it was held,
         slipped on the way when the hand is still `closed`, or when that place is in mid-air
-        (resting on nothing, held by no one; the hand let go of it): it is forgotten, so that
-        it is searched for (first below the hand, `gripper`), and the atoms about it go. Slipped
-        from a closed hand, what it seems to rest on or be held by (the person beside it) is only
-        where the hand held it."""
+        (resting on nothing, held by no one; the hand let go of it) and the last batch did not
+        see it there: it is forgotten, so that it is searched for (first below the hand,
+        `gripper`), and the atoms about it go. Slipped from a closed hand, what it seems to rest
+        on or be held by (the person beside it) is only where the hand held it."""
         name = None if self._held is None else self._held[0]
         supported = _resting(atoms) | {a[2] for a in atoms if a[0] == "holding"}
-        if name is None or name not in self.memory or (name in supported and not closed):
+        seen = self.last_view is not None and any(o.name == name for o in self.last_view.scene.objects)
+        if name is None or name not in self.memory or (not closed and (name in supported or seen)):
             return atoms
         del self.memory[name]
         self._slipped[name] = gripper.copy()

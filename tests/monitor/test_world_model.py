@@ -355,6 +355,27 @@ def test_an_item_that_slipped_beside_the_person_is_not_taken_as_handed_over(fres
         assert (ITEM in world.memory) == handed
 
 
+def test_an_item_let_go_of_and_seen_in_mid_air_is_not_forgotten_as_slipped(fresh_scene, monkeypatch):
+    from types import SimpleNamespace
+
+    from vigil.monitor.world_model import View
+
+    robot, world = fresh_scene
+    frame = robot.camera.read()
+    held_at = np.array([1.0, 0.5, 1.0])
+    cup = ObjectGeometry(held_at, held_at - 0.03, held_at + 0.03)
+    for seen, kept in ((False, False), (True, True)):
+        monkeypatch.setattr(robot.arm, "gripper_state", lambda: GripperState(0.03, True, True))
+        world.memory = {ITEM: cup}
+        world.atoms(frame, held_at)
+        monkeypatch.setattr(robot.arm, "gripper_state", lambda: GripperState(0.16, False, False))  # let go
+        # the batch after the hand-over saw it where it was let go (in the person's hand, their
+        # extent short of it): it is there, not lost
+        world.last_view = View(frame, SimpleNamespace(objects=[SimpleNamespace(name=ITEM)] if seen else []))
+        world.atoms(frame, held_at)
+        assert (ITEM in world.memory) == kept and (world.slipped_from_hand(ITEM) is None) == kept
+
+
 def test_an_item_that_slipped_from_a_closed_hand_over_furniture_is_forgotten_as_slipped(fresh_scene,
                                                                                        monkeypatch):
     robot, world = fresh_scene
