@@ -20,7 +20,7 @@ from vigil.hal import Robot
 from vigil.hal.errors import DeviceTimeoutError
 from vigil.hal.language import FLOOR, PERSON, ROBOT, TOOLBOX, kind_of, type_of
 from vigil.hal.motions import look_at
-from vigil.hal.types import Frame
+from vigil.hal.types import Frame, Odometry
 from vigil.perception.floor_plan import FloorPlanConfig, fit_correction, wall_points
 from vigil.perception.localisation import ObjectGeometry, below_horizon_deg, has_depth, in_sight
 from vigil.perception.pipeline import PerceivedObject, PerceivedScene, Perception
@@ -63,6 +63,10 @@ class WorldModelConfig:
     # known one shows a part (the held object hides the rest) and keeps that extent
     fixed_kinds: tuple[str, ...] = ("container",)
     part_cover: float = 0.6
+    # m the base may move and keep a CloseTo it perceived, while what it is close to is still seen
+    # where it was then: a view of another part (the person's torso without the arm held out, the
+    # far end of a tool by the base) changes the extent, not how near the robot stands
+    close_hold_distance: float = 0.05
     person_holding_distance: float = 0.45  # m from the person's seen extent (their arm's reach) to
     # an object in mid-air, resting on nothing and not in the robot's hand, for Holding
     forget_unseen: bool = True
@@ -108,6 +112,8 @@ class PerceivedWorld:
         self.last_view: View | None = None
         self._held: tuple[str, np.ndarray] | None = None  # name, grasp point when last seen held
         self._floor_spot: ObjectGeometry | None = None  # where the held item lay when taken off the floor
+        # object -> (base position, its extent) when the robot was last perceived close to it
+        self._close_from: dict[str, tuple[np.ndarray, ObjectGeometry]] = {}
         self._slipped: dict[str, np.ndarray] = {}  # item -> where the hand was when it was found slipped
         self._lid_open = False  # what was last seen of the toolbox's lid
         self._blind_views = 0  # batches in a row without any depth
@@ -442,12 +448,23 @@ class PerceivedWorld:
             return self.perception.relations.close(footprint, flat)
 
         close = {("close_to", ROBOT, name) for name, g in self.memory.items()
-                 if kind_of(name) != "robot" and near(g)}
+                 if kind_of(name) != "robot" and (near(g) or self._still_close(name, g, o))}
+        here = np.array([o.x, o.y])
+        self._close_from = {a[2]: self._close_from.get(a[2]) or (here, self.memory[a[2]]) for a in close}
         on_floor = {a[1] for a in atoms if a[0] == "on" and a[2] == FLOOR}
         if (any(("close_to", ROBOT, n) in close for n in on_floor)
                 or (self._floor_spot is not None and near(self._floor_spot))):
             close.add(("close_to", ROBOT, FLOOR))
         return close
+
+    def _still_close(self, name: str, g: ObjectGeometry, odometry: Odometry) -> bool:
+        """The robot was close to `name` and has not moved since by more than
+        `close_hold_distance`, and `name` is seen where it was then (its extent meets that one)."""
+        since = self._close_from.get(name)
+        if since is None:
+            return False
+        moved = float(np.hypot(odometry.x - since[0][0], odometry.y - since[0][1]))
+        return moved <= self.config.close_hold_distance and g.overlaps(since[1])
 
 
 def _resting(atoms: set[Atom]) -> set[str]:

@@ -92,6 +92,34 @@ def test_the_robots_close_to_takes_perceptions_threshold(fresh_scene):
     assert ("close_to", ROBOT, support) in world.atoms(frame, world._gripper_point())
 
 
+def test_a_close_to_holds_while_the_base_stays_and_a_view_of_another_part_changes_the_extent(fresh_scene):
+    robot, world = fresh_scene
+    frame, grip = robot.camera.read(), world._gripper_point()
+    o = robot.base.odometry()
+    ahead = np.array([np.cos(o.yaw), np.sin(o.yaw), 0.0])
+    front = np.array([o.x, o.y, 0.0]) + 0.225 * ahead  # the base's front
+
+    def person(near: float, far: float) -> ObjectGeometry:
+        a, b = front + near * ahead, front + far * ahead
+        low, high = np.minimum(a, b) - [0.2, 0.2, 0.0], np.maximum(a, b) + [0.2, 0.2, 1.6]
+        low[2], high[2] = 0.0, 1.6
+        return ObjectGeometry((low + high) / 2, low, high)
+
+    with_arm, torso = person(0.3, 0.9), person(0.67, 0.9)  # the arm held out, then hidden
+    world.memory = {PERSON: with_arm}
+    assert ("close_to", ROBOT, PERSON) in world.atoms(frame, grip)
+    world.memory = {PERSON: torso}  # 0.67 m off: not close by itself, but the robot has not moved
+    assert ("close_to", ROBOT, PERSON) in world.atoms(frame, grip)
+    world.memory = {PERSON: person(2.0, 2.4)}  # seen elsewhere: they walked off
+    assert ("close_to", ROBOT, PERSON) not in world.atoms(frame, grip)
+    world.memory = {PERSON: with_arm}
+    assert ("close_to", ROBOT, PERSON) in world.atoms(frame, grip)
+    robot.world.set_base_pose(o.x - 0.3 * ahead[0], o.y - 0.3 * ahead[1], o.yaw)  # backed off
+    robot.world.step(5)
+    world.memory = {PERSON: torso}
+    assert ("close_to", ROBOT, PERSON) not in world.atoms(frame, grip)
+
+
 def test_views_of_parts_of_still_furniture_add_up_to_its_extent(fresh_scene):
     robot, world = fresh_scene
     sim = robot.world
