@@ -280,8 +280,8 @@ class PerceivedWorld:
             in_hand = _distance(gripper, obj.geometry) <= self.config.at_hand_distance
             if obj.name == held and not in_hand:
                 continue
-            if held is not None and obj.name != held and kind_of(obj.name) == "item" and in_hand:
-                continue  # a box of another class over what the hand holds
+            if held is not None and obj.name != held and in_hand:
+                continue  # a box of another class over what the hand holds (a "toolbox" over a tool)
             seen.add(obj.name)
             self.memory[obj.name] = self._remembered(self.memory.get(obj.name), obj, frame)
         forgotten = []

@@ -13,7 +13,7 @@ from vigil.hal.motions import look_at
 from vigil.hal.sim.staging import approach_pose
 from vigil.hal.types import GripperState
 from vigil.monitor.association import AssociationConfig
-from vigil.monitor.tasks import PERSON, ROBOT
+from vigil.monitor.tasks import PERSON, ROBOT, TOOLBOX
 from vigil.monitor.world_model import PerceivedWorld, WorldModelConfig
 from vigil.perception.localisation import ObjectGeometry
 from vigil.perception.pipeline import Perception, load_perception_config
@@ -495,6 +495,12 @@ def test_the_hand_holds_what_it_took_whatever_class_a_view_at_the_hand_gives_it(
     brush = SimpleNamespace(name="brush_0", geometry=spanner)  # a brush's box over the held spanner
     world._update(SimpleNamespace(objects=[brush]), robot.camera.read(), grip)
     assert "brush_0" not in world.memory
+    floor = np.r_[grip[:2], 0.0]
+    box = ObjectGeometry(floor + [0, 0, 0.2], floor - [0.2, 0.2, 0.0], floor + [0.2, 0.2, 0.4])
+    world.memory[TOOLBOX] = box
+    over = SimpleNamespace(name=TOOLBOX, geometry=spanner)  # a toolbox's box over the held spanner
+    world._update(SimpleNamespace(objects=[over]), robot.camera.read(), grip)
+    assert world.memory[TOOLBOX] is box  # the toolbox stays where it was seen
     world.memory["brush_0"] = spanner  # however it got there, the hand holds one item: the one it took
     held = {a[2] for a in world.atoms(robot.camera.read(), grip) if a[:2] == ("holding", ROBOT)}
     assert held == {"spanner_0"}
