@@ -22,7 +22,13 @@ from vigil.hal.language import FLOOR, PERSON, ROBOT, TOOLBOX, kind_of, type_of
 from vigil.hal.motions import look_at
 from vigil.hal.types import Frame, Odometry
 from vigil.perception.floor_plan import FloorPlanConfig, fit_correction, wall_points
-from vigil.perception.localisation import ObjectGeometry, below_horizon_deg, has_depth, in_sight
+from vigil.perception.localisation import (
+    ObjectGeometry,
+    below_horizon_deg,
+    has_depth,
+    in_sight,
+    shows_surface_in,
+)
 from vigil.perception.pipeline import PerceivedObject, PerceivedScene, Perception
 from vigil.perception.relations import RelationScene, SceneObject, Viewpoint, gap
 from vigil.perception.state import perceived_state
@@ -58,6 +64,10 @@ class WorldModelConfig:
     # (within `part_margin`), keeps that extent grown by the view; any other view replaces it
     partial_view_kinds: tuple[str, ...] = ("person", "item")
     part_margin: float = 0.05  # m
+    # kinds that move only as a whole (a person walks off): a view of one that does not meet its
+    # known extent while the depth still ends on a surface inside that extent is not of it (the
+    # wall beside a person, a stray box), and the known extent stays
+    whole_moving_kinds: tuple[str, ...] = ("person",)
     # kinds that stay where they are but change shape (a toolbox's lid): a view of them inside the
     # known extent (within `part_margin`) whose footprint covers less than `part_cover` of the
     # known one shows a part (the held object hides the rest) and keeps that extent
@@ -346,14 +356,18 @@ class PerceivedWorld:
 
     def _remembered(self, known: ObjectGeometry | None, seen: PerceivedObject,
                     frame: Frame) -> ObjectGeometry:
-        """The extent kept after a view: still furniture adds each view near it to its extent;
-        so does a large thing a view of a part of it, cut by the frame's border or with the
-        known extent's near side out of sight (the held object hides a person's reaching arm);
-        a fixed one keeps its extent when the view shows a small part of it; anything else is
-        where it is seen now."""
+        """The extent kept after a view: a person seen elsewhere while the depth still shows
+        something where they were stays there; still furniture adds each view near it to its
+        extent; so does a partly seen thing a view of a part of it, cut by the frame's border or
+        with the known extent's near side out of sight (the held object hides a person's reaching
+        arm); a fixed one keeps its extent when the view shows a small part of it; anything else
+        is where it is seen now."""
         if known is None:
             return seen.geometry
         kind, c = kind_of(seen.name), self.config
+        if (kind in c.whole_moving_kinds and not known.overlaps(seen.geometry, c.part_margin)
+                and shows_surface_in(frame, known, c.visible_margin, c.part_margin)):
+            return known
         if kind in STILL_KINDS and known.overlaps(seen.geometry, c.merge_margin):
             return known.merged(seen.geometry)
         if (kind in c.partial_view_kinds and known.overlaps(seen.geometry, c.part_margin)

@@ -132,6 +132,28 @@ def in_sight(frame: Frame, point: np.ndarray, border: int, occlusion: float) -> 
     return bool(measured <= 0 or measured >= depth - occlusion)
 
 
+def shows_surface_in(frame: Frame, g: ObjectGeometry, border: int, margin: float, samples: int = 5) -> bool:
+    """Whether the depth along some ray through the vertical centre line of `g` ends on a
+    surface inside `g` (widened by `margin` m): something is still there. Rays out of view
+    (within `border` pixels of the edge), without depth or on the robot's own body say nothing."""
+    h, w = frame.depth.shape
+    heights = np.linspace(g.low[2], g.high[2], samples + 2)[1:-1]
+    line = np.stack([np.full(samples, g.middle[0]), np.full(samples, g.middle[1]), heights], axis=-1)
+    pixels, depth = frame.project(line)
+    scene = frame.scene_pixels()
+    for (u, v), z in zip(pixels, depth, strict=True):
+        if z <= 0 or not (border <= u < w - border and border <= v < h - border):
+            continue
+        row, col = int(v), int(u)
+        measured = float(frame.depth[row, col])
+        if measured <= 0 or not scene[row, col]:
+            continue
+        hit = frame.pose.apply(frame.intrinsics.unproject(col + 0.5, row + 0.5, measured))
+        if np.all(hit >= g.low - margin) and np.all(hit <= g.high + margin):
+            return True
+    return False
+
+
 def require_depth(frame: Frame) -> None:
     """Raise a clear error for a frame that cannot be localised."""
     depth = frame.depth

@@ -276,6 +276,34 @@ def test_a_near_view_of_part_of_a_person_keeps_their_extent_a_whole_or_other_one
     assert world.memory["person_0"].size[0] == pytest.approx(legs.size[0] + 0.1)
 
 
+def test_a_person_seen_elsewhere_while_the_depth_still_shows_them_where_they_were_stays_there(fresh_scene):
+    from types import SimpleNamespace
+
+    from vigil.hal.types import Frame, Intrinsics
+
+    robot, world = fresh_scene
+    frame, grip = robot.camera.read(), world._gripper_point()
+    standing = ObjectGeometry(np.array([1.2, 0.0, 0.8]), np.array([1.0, -0.2, 0.0]),
+                              np.array([1.4, 0.2, 1.6]))
+    on_the_wall = ObjectGeometry(np.array([3.0, 0.6, 0.3]), np.array([2.98, 0.45, 0.15]),
+                                 np.array([3.02, 0.75, 0.45]))
+    mask = np.zeros(frame.depth.shape, dtype=bool)
+    mask[100:120, 60:80] = True
+    # a camera 1 m up at the origin looking along +x (optical x right, y down, z forward)
+    ahead = Pose.from_matrix(np.array([[0, 0, 1, 0], [-1, 0, 0, 0], [0, -1, 0, 1.0], [0, 0, 0, 1]], float))
+    intrinsics = Intrinsics.from_fovy(320, 240, 0.8)
+
+    def see(depth: float) -> ObjectGeometry:
+        world.memory = {PERSON: standing}
+        view = Frame(frame.rgb, np.full((240, 320), depth, np.float32), intrinsics, 0.0, ahead)
+        seen = SimpleNamespace(name=PERSON, geometry=on_the_wall, mask=mask)
+        world._update(SimpleNamespace(objects=[seen]), view, grip)
+        return world.memory[PERSON]
+
+    assert see(1.1) is standing  # the depth ends on them where they stood: the view is not of them
+    assert see(3.0) is on_the_wall  # the depth runs past where they stood: they are where seen now
+
+
 def test_a_view_of_the_far_end_of_an_item_whose_near_end_the_base_hides_keeps_its_extent(fresh_scene):
     from types import SimpleNamespace
 
