@@ -7,7 +7,13 @@ import dataclasses
 import numpy as np
 import pytest
 
-from vigil.perception.localisation import LocalisationConfig, ObjectGeometry, localise, require_depth
+from vigil.perception.localisation import (
+    LocalisationConfig,
+    ObjectGeometry,
+    localise,
+    require_depth,
+    shows_surface_in,
+)
 
 from .conftest import INTRINSICS, square_frame
 
@@ -111,3 +117,18 @@ def test_a_size_limit_must_be_positive():
     small = ObjectGeometry(np.zeros(3), np.zeros(3), np.array([0.1, 0.08, 0.07]))
     assert not limits.plausible("person", small) and limits.plausible("cup", small)
     assert limits.plausible("person", wide)
+
+
+def test_the_depth_shows_a_surface_inside_an_extent_only_where_it_ends_there_on_the_scene():
+    frame = square_frame()  # the block's top 0.2 m above the floor, under the camera
+    column = ObjectGeometry(np.array([0.0, 0.0, 0.2]), np.array([-0.05, -0.05, 0.1]),
+                            np.array([0.05, 0.05, 0.3]))
+    assert shows_surface_in(frame, column, border=5, margin=0.02)
+    gone = dataclasses.replace(frame, depth=np.ones_like(frame.depth))  # the floor behind: seen past
+    assert not shows_surface_in(gone, column, border=5, margin=0.02)
+    arm = dataclasses.replace(frame, body=frame.segmentation == 2)  # the robot's own arm there
+    assert not shows_surface_in(arm, column, border=5, margin=0.02)
+    blind = dataclasses.replace(frame, depth=np.zeros_like(frame.depth))
+    assert not shows_surface_in(blind, column, border=5, margin=0.02)
+    aside = column.shifted(np.array([5.0, 0.0, 0.0]))  # out of view
+    assert not shows_surface_in(frame, aside, border=5, margin=0.02)
