@@ -453,13 +453,12 @@ class ExecutionMonitor:
         self.in_progress = frozenset()
         if self.config.search_on_failure:
             name, *args = failure.action
-            hand = self.skills.robot_state()  # read only then
+            hand_free = ("hand_free", ROBOT) in self.skills.robot_state()  # read only then
             putting = name.rsplit("_", 1)[0] in PUTTING_ACTIONS
-            target = args[-1] if putting and ("hand_free", ROBOT) in hand else None
-            in_hand = {a[2] for a in failure.perceived if a[:2] == ("holding", ROBOT)}
-            for searched in _searchable(args):
-                if not (searched in in_hand and ("hand_free", ROBOT) not in hand):
-                    self._search(searched, "recovery", around=target)
+            target = args[-1] if putting and hand_free else None
+            in_hand = set() if hand_free else {a[2] for a in failure.perceived if a[:2] == ("holding", ROBOT)}
+            for searched in _searchable(set(args) - in_hand):
+                self._search(searched, "recovery", around=target)
 
     def _search(self, name: str, reason: str, around: str | None = None) -> bool:
         """For an item that slipped from the hand, look where it slipped first; search for

@@ -125,8 +125,7 @@ def in_sight(frame: Frame, point: np.ndarray, border: int, occlusion: float) -> 
     (a pixel without depth hides nothing); None when it lies out of view or within `border`
     pixels of the frame's edge."""
     (u, v), depth = frame.project(np.asarray(point, dtype=np.float64))
-    h, w = frame.depth.shape
-    if depth <= 0 or not (border <= u < w - border and border <= v < h - border):
+    if not _in_view(frame, u, v, depth, border):
         return None
     measured = float(frame.depth[int(v), int(u)])
     return bool(measured <= 0 or measured >= depth - occlusion)
@@ -136,22 +135,27 @@ def shows_surface_in(frame: Frame, g: ObjectGeometry, border: int, margin: float
     """Whether the depth along some ray through the vertical centre line of `g` ends on a
     surface inside `g` (widened by `margin` m): something is still there. Rays out of view
     (within `border` pixels of the edge), without depth or on the robot's own body say nothing."""
-    h, w = frame.depth.shape
     heights = np.linspace(g.low[2], g.high[2], samples + 2)[1:-1]
     line = np.stack([np.full(samples, g.middle[0]), np.full(samples, g.middle[1]), heights], axis=-1)
     pixels, depth = frame.project(line)
-    scene = frame.scene_pixels()
     for (u, v), z in zip(pixels, depth, strict=True):
-        if z <= 0 or not (border <= u < w - border and border <= v < h - border):
+        if not _in_view(frame, u, v, z, border):
             continue
         row, col = int(v), int(u)
         measured = float(frame.depth[row, col])
-        if measured <= 0 or not scene[row, col]:
+        if measured <= 0 or (frame.body is not None and frame.body[row, col]):
             continue
         hit = frame.pose.apply(frame.intrinsics.unproject(col + 0.5, row + 0.5, measured))
         if np.all(hit >= g.low - margin) and np.all(hit <= g.high + margin):
             return True
     return False
+
+
+def _in_view(frame: Frame, u: float, v: float, depth: float, border: int) -> bool:
+    """The pixel (u, v) of a point `depth` m in front of the camera lies in the frame, at least
+    `border` pixels from its edge."""
+    h, w = frame.depth.shape
+    return depth > 0 and border <= u < w - border and border <= v < h - border
 
 
 def require_depth(frame: Frame) -> None:
