@@ -73,6 +73,11 @@ class WorldModelConfig:
     # known one shows a part (the held object hides the rest) and keeps that extent
     fixed_kinds: tuple[str, ...] = ("container",)
     part_cover: float = 0.6
+    # a view of a fixed kind from beyond `far_view_range` (m) and this many times farther than the
+    # view its known extent came from keeps that extent (depth noise and mask bleed grow with
+    # range; a thin lid is lost); one this many times nearer replaces it even when it looks a part
+    far_view_ratio: float = 1.5
+    far_view_range: float = 2.5
     # m the base may move and keep a CloseTo it perceived, while what it is close to is still seen
     # where it was then: a view of another part (the person's torso without the arm held out, the
     # far end of a tool by the base) changes the extent, not how near the robot stands
@@ -93,6 +98,8 @@ class WorldModelConfig:
 
     def __post_init__(self) -> None:
         check(self.batch_frames >= 1, f"batch_frames: {self.batch_frames} must be >= 1")
+        check(self.far_view_ratio >= 1.0, f"far_view_ratio: {self.far_view_ratio} must be >= 1")
+        check(self.far_view_range >= 0.0, f"far_view_range: {self.far_view_range} m must be >= 0")
         check(0 < self.max_detection_depression_deg <= 90,
               f"max_detection_depression_deg: {self.max_detection_depression_deg} must be in (0, 90]")
 
@@ -125,6 +132,7 @@ class PerceivedWorld:
         # object -> (base position, its extent) when the robot was last perceived close to it
         self._close_from: dict[str, tuple[np.ndarray, ObjectGeometry]] = {}
         self._slipped: dict[str, np.ndarray] = {}  # item -> where the hand was when it was found slipped
+        self._seen_from: dict[str, float] = {}  # fixed object -> range (m) of the view its extent came from
         self._lid_open = False  # what was last seen of the toolbox's lid
         self._blind_views = 0  # batches in a row without any depth
 
@@ -337,6 +345,8 @@ class PerceivedWorld:
     def _rename(self, old: str, new: str) -> None:
         """The instance remembered as `old` is `new` from now, in the hand too."""
         self.memory[new] = self.memory.pop(old)
+        if old in self._seen_from:
+            self._seen_from[new] = self._seen_from.pop(old)
         if self._held is not None and self._held[0] == old:
             self._held = (new, self._held[1])
 
@@ -360,11 +370,13 @@ class PerceivedWorld:
         something where they were stays there; still furniture adds each view near it to its
         extent; so does a partly seen thing a view of a part of it, cut by the frame's border or
         with the known extent's near side out of sight (the held object hides a person's reaching
-        arm); a fixed one keeps its extent when the view shows a small part of it; anything else
-        is where it is seen now."""
+        arm); a fixed one keeps the extent of its nearest view (`_remembered_fixed`); anything
+        else is where it is seen now."""
+        kind, c = kind_of(seen.name), self.config
+        if kind in c.fixed_kinds:
+            return self._remembered_fixed(known, seen, frame)
         if known is None:
             return seen.geometry
-        kind, c = kind_of(seen.name), self.config
         if (kind in c.whole_moving_kinds and not known.overlaps(seen.geometry, c.part_margin)
                 and shows_surface_in(frame, known, c.visible_margin, c.part_margin)):
             return known
@@ -374,10 +386,26 @@ class PerceivedWorld:
                 and (_cut_by_border(seen.mask, c.visible_margin)
                      or not self._should_see(_near_side(known, frame), frame))):
             return known.merged(seen.geometry)
-        if (kind in c.fixed_kinds and known.contains(seen.geometry, c.part_margin)
-                and seen.geometry.footprint_area < c.part_cover * known.footprint_area):
-            return known
         return seen.geometry
+
+    def _remembered_fixed(self, known: ObjectGeometry | None, seen: PerceivedObject,
+                          frame: Frame) -> ObjectGeometry:
+        """A fixed object's extent after a view of it: a far view (beyond `far_view_range` and
+        `far_view_ratio` times the range the known extent was seen from) over it keeps it; so
+        does one from about as near inside it that covers less than `part_cover` of its
+        footprint (the held object hides the rest); any other replaces it."""
+        c, g = self.config, seen.geometry
+        seen_from = float(np.linalg.norm(g.centre - frame.pose.position))
+        known_from = self._seen_from.get(seen.name)
+        if known is not None and known.overlaps(g, c.part_margin):
+            if known_from is not None and seen_from > max(c.far_view_range, c.far_view_ratio * known_from):
+                return known
+            much_nearer = known_from is not None and seen_from * c.far_view_ratio < known_from
+            if (not much_nearer and known.contains(g, c.part_margin)
+                    and g.footprint_area < c.part_cover * known.footprint_area):
+                return known
+        self._seen_from[seen.name] = seen_from
+        return g
 
     def _should_see(self, point: np.ndarray, frame: Frame) -> bool:
         """`point` lies in view and nothing nearer hides it."""

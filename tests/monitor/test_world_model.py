@@ -357,6 +357,34 @@ def test_a_view_of_a_small_part_of_the_toolbox_keeps_its_extent_and_its_lid_open
     assert np.allclose(see(moved).low, moved.low)  # a part seen elsewhere is no part of this extent
 
 
+def test_a_far_view_of_the_toolbox_keeps_a_nearer_views_extent_and_a_much_nearer_view_mends_it(fresh_scene):
+    from types import SimpleNamespace
+
+    robot, world = fresh_scene
+    frame, grip = robot.camera.read(), world._gripper_point()
+    near, mid, far = (replace(frame, pose=Pose([x, 0.0, 1.0], frame.pose.quaternion)) for x in (1.0, 0.0, -2))
+    opened = ObjectGeometry(np.array([2.0, 0.0, 0.22]), np.array([1.78, -0.18, 0.0]),
+                            np.array([2.22, 0.18, 0.44]))
+    bled = ObjectGeometry(np.array([2.1, 0.15, 0.21]), np.array([1.77, -0.27, 0.0]),
+                          np.array([2.43, 0.57, 0.42]))  # from 4 m: the mask bleeds onto the floor behind
+    shut = ObjectGeometry(np.array([2.0, 0.0, 0.09]), np.array([1.78, -0.13, 0.0]),
+                          np.array([2.22, 0.13, 0.18]))
+
+    def see(geometry: ObjectGeometry, view) -> ObjectGeometry:
+        seen = SimpleNamespace(name="toolbox_0", geometry=geometry, mask=np.zeros(frame.depth.shape, bool))
+        world._update(SimpleNamespace(objects=[seen]), view, grip)
+        return world.memory["toolbox_0"]
+
+    world.memory = {}
+    assert np.allclose(see(opened, near).low, opened.low)
+    assert np.allclose(see(bled, far).high, opened.high)  # the nearer view's extent stays
+    assert np.allclose(see(shut, far).high, opened.high)  # a lid lost from afar: still open
+    assert np.allclose(see(shut, mid).high, shut.high)  # from 2.2 m: seen shut
+    world.memory = {}
+    assert np.allclose(see(bled, far).high, bled.high)  # the only view so far
+    assert np.allclose(see(opened, near).high, opened.high)  # far nearer: not a part of the bled extent
+
+
 def test_a_forgotten_item_is_no_longer_found_until_seen_again(fresh_scene):
     robot, world = fresh_scene
     grip = world._gripper_point()
