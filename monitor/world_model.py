@@ -75,7 +75,8 @@ class WorldModelConfig:
     part_cover: float = 0.6
     # a view of a fixed kind from beyond `far_view_range` (m) and this many times farther than the
     # view its known extent came from keeps that extent (depth noise and mask bleed grow with
-    # range; a thin lid is lost); one this many times nearer replaces it even when it looks a part
+    # range; a thin lid is lost); a near view replaces an extent seen from that far even when it
+    # looks a part
     far_view_ratio: float = 1.5
     far_view_range: float = 2.5
     # m the base may move and keep a CloseTo it perceived, while what it is close to is still seen
@@ -392,20 +393,25 @@ class PerceivedWorld:
                           frame: Frame) -> ObjectGeometry:
         """A fixed object's extent after a view of it: a far view (beyond `far_view_range` and
         `far_view_ratio` times the range the known extent was seen from) over it keeps it; so
-        does one from about as near inside it that covers less than `part_cover` of its
-        footprint (the held object hides the rest); any other replaces it."""
+        does one inside it that covers less than `part_cover` of its footprint (the held object
+        hides the rest), unless the known extent was seen from afar and this view is a near one;
+        any other replaces it."""
         c, g = self.config, seen.geometry
         seen_from = float(np.linalg.norm(g.centre - frame.pose.position))
         known_from = self._seen_from.get(seen.name)
         if known is not None and known.overlaps(g, c.part_margin):
-            if known_from is not None and seen_from > max(c.far_view_range, c.far_view_ratio * known_from):
+            if known_from is not None and self._farther(seen_from, known_from):
                 return known
-            much_nearer = known_from is not None and seen_from * c.far_view_ratio < known_from
-            if (not much_nearer and known.contains(g, c.part_margin)
+            from_afar = known_from is not None and self._farther(known_from, seen_from)
+            if (not from_afar and known.contains(g, c.part_margin)
                     and g.footprint_area < c.part_cover * known.footprint_area):
                 return known
         self._seen_from[seen.name] = seen_from
         return g
+
+    def _farther(self, a: float, b: float) -> bool:
+        """A view from `a` m is a far one beside one from `b` m (`far_view_range`, `far_view_ratio`)."""
+        return a > max(self.config.far_view_range, self.config.far_view_ratio * b)
 
     def _should_see(self, point: np.ndarray, frame: Frame) -> bool:
         """`point` lies in view and nothing nearer hides it."""

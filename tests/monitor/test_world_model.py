@@ -380,6 +380,11 @@ def test_a_far_view_of_the_toolbox_keeps_a_nearer_views_extent_and_a_much_nearer
     assert np.allclose(see(bled, far).high, opened.high)  # the nearer view's extent stays
     assert np.allclose(see(shut, far).high, opened.high)  # a lid lost from afar: still open
     assert np.allclose(see(shut, mid).high, shut.high)  # from 2.2 m: seen shut
+    assert np.allclose(see(opened, near).high, opened.high)
+    strip = ObjectGeometry(np.array([2.0, -0.12, 0.09]), np.array([1.78, -0.18, 0.0]),
+                           np.array([2.22, -0.06, 0.18]))  # the held tool hides the rest
+    closer = replace(frame, pose=Pose([1.4, 0.0, 1.0], frame.pose.quaternion))
+    assert np.allclose(see(strip, closer).high, opened.high)  # a part from nearer: still a part
     world.memory = {}
     assert np.allclose(see(bled, far).high, bled.high)  # the only view so far
     assert np.allclose(see(opened, near).high, opened.high)  # far nearer: not a part of the bled extent
