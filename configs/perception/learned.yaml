@@ -9,7 +9,7 @@ localisation:
   # largest side (m) a located object of each class may have (docs/configs.md)
   max_size: {cup: 0.16, spray_bottle: 0.37, hammer: 0.49, screwdriver: 0.35, spanner: 0.42, brush: 0.48,
              toolbox: 1.0}
-  min_size: {person: 0.25}  # least largest side (m): below every view of a true person (docs/configs.md)
+  min_size: {person: 0.25, toolbox: 0.15}  # least largest side (m): below every true view (docs/configs.md)
 temporal:
   min_confidence: 0.05  # batch confidence from which a track is kept
 relations:
