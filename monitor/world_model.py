@@ -53,7 +53,7 @@ class WorldModelConfig:
     lid_view_height: float = 0.35  # m above the toolbox's bottom that must be in view to see its lid shut
     lid_view_bottom: float = 0.1  # m; a toolbox extent starting higher is a view of its top part only
     floor_inference_height: float = 0.3  # m; a free object lower than this lies on the floor
-    at_hand_distance: float = 0.05  # m from the grasp point to a view of the held object in the hand
+    at_hand_distance: float = 0.05  # m from the grasp point (or the held extent) to a view at the hand
     # m from the grasp point to the extent of an item the hand feels, at most: the hand hides the
     # part it holds, and a view of a long object held off its middle shows its far end only
     felt_distance: float = 0.2
@@ -294,13 +294,16 @@ class PerceivedWorld:
         What the hand holds is neither moved away from the hand nor forgotten: views of it are
         partial and often occluded by the hand, while the hand feels it."""
         held = self._held_name()
+        held_extent = self.memory.get(held) if held is not None else None
+        margin = self.config.at_hand_distance
         seen = set()
         for obj in scene.objects:
-            in_hand = _distance(gripper, obj.geometry) <= self.config.at_hand_distance
+            in_hand = _distance(gripper, obj.geometry) <= margin
             if obj.name == held and not in_hand:
                 continue
-            if held is not None and obj.name != held and in_hand:
-                continue  # a box of another class over what the hand holds (a "toolbox" over a tool)
+            on_held = held_extent is not None and held_extent.contains(obj.geometry, margin)
+            if held is not None and obj.name != held and (in_hand or on_held):
+                continue  # a box of another class over what the hand holds (a "toolbox" over its end)
             seen.add(obj.name)
             self.memory[obj.name] = self._remembered(self.memory.get(obj.name), obj, frame)
         forgotten = []

@@ -562,6 +562,11 @@ def test_the_hand_holds_what_it_took_whatever_class_a_view_at_the_hand_gives_it(
     over = SimpleNamespace(name=TOOLBOX, geometry=spanner)  # a toolbox's box over the held spanner
     world._update(SimpleNamespace(objects=[over]), robot.camera.read(), grip)
     assert world.memory[TOOLBOX] is box  # the toolbox stays where it was seen
+    world.memory["spanner_0"] = ObjectGeometry(grip, grip - [0.15, 0.02, 0.02], grip + [0.15, 0.02, 0.02])
+    end = grip + [0.12, 0.0, 0.0]
+    head = SimpleNamespace(name=TOOLBOX, geometry=ObjectGeometry(end, end - 0.02, end + 0.02))
+    world._update(SimpleNamespace(objects=[head]), robot.camera.read(), grip)
+    assert world.memory[TOOLBOX] is box  # nor a box over the held tool's far end, away from the hand
     world.memory["brush_0"] = spanner  # however it got there, the hand holds one item: the one it took
     held = {a[2] for a in world.atoms(robot.camera.read(), grip) if a[:2] == ("holding", ROBOT)}
     assert held == {"spanner_0"}
