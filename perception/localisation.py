@@ -26,6 +26,9 @@ class LocalisationConfig:
     # per class, the least largest side (m) its located extent may have: a view that localises
     # smaller is not of that class (a person's box over the item in the robot's hand) and is dropped
     min_size: dict[str, float] = field(default_factory=dict)
+    # per class, the largest horizontal side (m) its located extent may have: a view that spreads
+    # wider is not of that class alone (a person's mask run onto the wall behind) and is dropped
+    max_width: dict[str, float] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         check(self.min_points >= 1, f"min_points: {self.min_points} must be >= 1")
@@ -38,11 +41,14 @@ class LocalisationConfig:
         for label, size in self.min_size.items():
             check(0.0 < size < self.max_size.get(label, np.inf),
                   f"min_size.{label}: {size} m must be > 0 and below max_size.{label}")
+        for label, width in self.max_width.items():
+            check(width > 0.0, f"max_width.{label}: {width} m must be > 0")
 
     def plausible(self, label: str, geometry: ObjectGeometry) -> bool:
-        """The extent is no larger and no smaller than an object of class `label` can be."""
-        largest = float(np.max(geometry.size))
-        return self.min_size.get(label, 0.0) <= largest <= self.max_size.get(label, np.inf)
+        """The extent is no larger, no smaller and no wider than an object of class `label` can be."""
+        largest, widest = float(np.max(geometry.size)), float(np.max(geometry.size[:2]))
+        return (self.min_size.get(label, 0.0) <= largest <= self.max_size.get(label, np.inf)
+                and widest <= self.max_width.get(label, np.inf))
 
 
 @dataclass(frozen=True)

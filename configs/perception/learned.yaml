@@ -10,6 +10,7 @@ localisation:
   max_size: {cup: 0.16, spray_bottle: 0.37, hammer: 0.49, screwdriver: 0.35, spanner: 0.42, brush: 0.48,
              toolbox: 1.0}
   min_size: {person: 0.25, toolbox: 0.15}  # least largest side (m): below every true view (docs/configs.md)
+  max_width: {person: 1.0}  # largest horizontal side (m): a person's extent is at most 0.83 m across
 temporal:
   min_confidence: 0.05  # batch confidence from which a track is kept
 relations:

@@ -117,6 +117,13 @@ def test_a_size_limit_must_be_positive():
     small = ObjectGeometry(np.zeros(3), np.zeros(3), np.array([0.1, 0.08, 0.07]))
     assert not limits.plausible("person", small) and limits.plausible("cup", small)
     assert limits.plausible("person", wide)
+    with pytest.raises(ConfigError, match="max_width.person: -1.0 m must be > 0"):
+        from_dict(LocalisationConfig, {"max_width": {"person": -1.0}})
+    narrow = LocalisationConfig(max_width={"person": 1.0})
+    standing = ObjectGeometry(np.zeros(3), np.zeros(3), np.array([0.5, 0.4, 1.7]))
+    run_onto_wall = ObjectGeometry(np.zeros(3), np.zeros(3), np.array([0.5, 1.9, 1.3]))
+    assert narrow.plausible("person", standing) and not narrow.plausible("person", run_onto_wall)
+    assert narrow.plausible("table", run_onto_wall)
 
 
 def test_the_depth_shows_a_surface_inside_an_extent_only_where_it_ends_there_on_the_scene():
