@@ -68,6 +68,7 @@ class WorldModelConfig:
     # known extent while the depth still ends on a surface inside that extent is not of it (the
     # wall beside a person, a stray box), and the known extent stays
     whole_moving_kinds: tuple[str, ...] = ("person",)
+    whole_min_width: float = 0.05  # m; a known extent thinner across (a mask on a wall) is not kept so
     # kinds that stay where they are but change shape (a toolbox's lid): a view of them inside the
     # known extent (within `part_margin`) whose footprint covers less than `part_cover` of the
     # known one shows a part (the held object hides the rest) and keeps that extent
@@ -381,7 +382,8 @@ class PerceivedWorld:
             return self._remembered_fixed(known, seen, frame)
         if known is None:
             return seen.geometry
-        if (kind in c.whole_moving_kinds and not known.overlaps(seen.geometry, c.part_margin)
+        if (kind in c.whole_moving_kinds and min(known.size[:2]) >= c.whole_min_width
+                and not known.overlaps(seen.geometry, c.part_margin)
                 and shows_surface_in(frame, known, c.visible_margin, c.part_margin)):
             return known
         if kind in STILL_KINDS and known.overlaps(seen.geometry, c.merge_margin):

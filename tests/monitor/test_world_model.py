@@ -293,15 +293,17 @@ def test_a_person_seen_elsewhere_while_the_depth_still_shows_them_where_they_wer
     ahead = Pose.from_matrix(np.array([[0, 0, 1, 0], [-1, 0, 0, 0], [0, -1, 0, 1.0], [0, 0, 0, 1]], float))
     intrinsics = Intrinsics.from_fovy(320, 240, 0.8)
 
-    def see(depth: float) -> ObjectGeometry:
-        world.memory = {PERSON: standing}
+    def see(depth: float, known: ObjectGeometry = standing, seen: ObjectGeometry = on_the_wall):
+        world.memory = {PERSON: known}
         view = Frame(frame.rgb, np.full((240, 320), depth, np.float32), intrinsics, 0.0, ahead)
-        seen = SimpleNamespace(name=PERSON, geometry=on_the_wall, mask=mask)
-        world._update(SimpleNamespace(objects=[seen]), view, grip)
+        person = SimpleNamespace(name=PERSON, geometry=seen, mask=mask)
+        world._update(SimpleNamespace(objects=[person]), view, grip)
         return world.memory[PERSON]
 
     assert see(1.1) is standing  # the depth ends on them where they stood: the view is not of them
     assert see(3.0) is on_the_wall  # the depth runs past where they stood: they are where seen now
+    # a mask on the wall taken for them before: the wall is always there, and they are seen elsewhere
+    assert see(3.0, known=on_the_wall, seen=standing) is standing
 
 
 def test_a_view_of_the_far_end_of_an_item_whose_near_end_the_base_hides_keeps_its_extent(fresh_scene):
