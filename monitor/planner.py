@@ -4,6 +4,7 @@ and validation that they reach the goal."""
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import hashlib
 import itertools
@@ -156,22 +157,55 @@ def restricted_domain(text: str, keep: frozenset[str]) -> str:
     return "".join(out) + text[index:]
 
 
+Quantified = tuple[bool, tuple[tuple[str, str], ...], Atom]  # a forall effect: value, variables, atom
+
+
 @dataclass(frozen=True)
 class Schema:
-    """An action's parameters (name, type name), positive preconditions and positive effects,
-    over its parameters' names: what delete-relaxed reachability reads."""
+    """An action lifted: its parameters (name, type name), preconditions and effects over its
+    parameters' names, and its `forall` effects; grounded by substitution."""
 
+    name: str
     parameters: tuple[tuple[str, str], ...]
     requires: tuple[Atom, ...]
-    adds: tuple[Atom, ...]
+    forbids: tuple[Atom, ...] = ()
+    adds: tuple[Atom, ...] = ()
+    deletes: tuple[Atom, ...] = ()
+    quantified: tuple[Quantified, ...] = ()
 
     @classmethod
     def of(cls, action) -> Schema:
-        requires = [atom for pre in action.preconditions for positive, atom in _literals(pre, {}) if positive]
-        adds = [atom for e in action.effects if not e.forall and e.value.is_true()
-                for _, atom in _literals(e.fluent, {})]
-        parameters = tuple((p.name, p.type.name) for p in action.parameters)
-        return cls(parameters, tuple(requires), tuple(adds))
+        literals = [lit for pre in action.preconditions for lit in _literals(pre, {})]
+        plain = [(bool(e.value.is_true()), _literals(e.fluent, {})[0][1])
+                 for e in action.effects if not e.forall]
+        quantified = tuple((bool(e.value.is_true()), tuple((v.name, v.type.name) for v in e.forall),
+                            _literals(e.fluent, {})[0][1]) for e in action.effects if e.forall)
+
+        def where(pairs: list[tuple[bool, Atom]], wanted: bool) -> tuple[Atom, ...]:
+            return tuple(a for flag, a in pairs if flag == wanted)
+
+        return cls(action.name, tuple((p.name, p.type.name) for p in action.parameters),
+                   where(literals, True), where(literals, False), where(plain, True), where(plain, False),
+                   quantified)
+
+    def bind(self, args: tuple[str, ...], objects: dict[str, str], types: dict[str, frozenset[str]]) -> Step:
+        """The ground action with these arguments; `forall` effects range over `objects`."""
+        if len(args) != len(self.parameters):
+            raise PlanningError(f"{self.name} takes {len(self.parameters)} argument(s), got {len(args)}")
+        bindings = dict(zip((n for n, _ in self.parameters), args, strict=True))
+
+        def bound(atoms: tuple[Atom, ...], extra: dict[str, str] | None = None) -> frozenset[Atom]:
+            names = {**bindings, **(extra or {})}
+            return frozenset((a[0], *(names.get(x, x) for x in a[1:])) for a in atoms)
+
+        quantified = {True: set(), False: set()}
+        for value, variables, atom in self.quantified:
+            choices = [[n for n, t in objects.items() if kind in types[t]] for _, kind in variables]
+            for chosen in itertools.product(*choices):
+                quantified[value] |= bound((atom,), dict(zip((n for n, _ in variables), chosen, strict=True)))
+        deletes = bound(self.deletes)
+        return Step((self.name, *args), bound(self.requires), bound(self.forbids),
+                    bound(self.adds) | quantified[True], deletes, frozenset(quantified[False]) - deletes)
 
 
 def supertypes(domain) -> dict[str, frozenset[str]]:
@@ -180,27 +214,65 @@ def supertypes(domain) -> dict[str, frozenset[str]]:
     return {t.name: frozenset(k.name for k in kinds if t.is_subtype(k)) for t in kinds}
 
 
-def relaxed_reachable(schemas: tuple[Schema, ...], types: dict[str, frozenset[str]],
-                      objects: dict[str, str], init: set[Atom], goal: set[Atom]) -> bool:
-    """Whether `goal` can be reached from `init` when no action deletes anything: false proves
-    the problem unsolvable without searching (a template's planner whose actions cannot open a
-    shut toolbox, asked for a tool inside it)."""
-    ground = []
+def relaxed_actions(schemas: tuple[Schema, ...], types: dict[str, frozenset[str]],
+                    objects: dict[str, str], init: set[Atom], goal: set[Atom]) -> tuple[list[Step], bool]:
+    """The ground actions applicable when no action deletes anything (the only ones a plan
+    can hold), and whether `goal` is reached so: false proves the problem unsolvable without
+    searching (a template's planner whose actions cannot open a shut toolbox, asked for a
+    tool inside it)."""
+    pending = []
     for schema in schemas:
-        choices = [[n for n, t in objects.items() if kind in types[t]]
-                   for _, kind in schema.parameters]
-        for args in itertools.product(*choices):
-            bind = dict(zip((n for n, _ in schema.parameters), args, strict=True))
-            ground.append(({(a[0], *(bind.get(x, x) for x in a[1:])) for a in schema.requires},
-                           {(a[0], *(bind.get(x, x) for x in a[1:])) for a in schema.adds}))
-    reached, grew = set(init), True
-    while grew and not goal <= reached:
+        choices = [[n for n, t in objects.items() if kind in types[t]] for _, kind in schema.parameters]
+        pending += [schema.bind(args, objects, types) for args in itertools.product(*choices)]
+    reached, applicable, grew = set(init), [], True
+    while grew:
+        ready = [s.requires <= reached for s in pending]
+        new = [s for s, r in zip(pending, ready, strict=True) if r]
+        pending = [s for s, r in zip(pending, ready, strict=True) if not r]
+        applicable += new
         size = len(reached)
-        for requires, adds in ground:
-            if requires <= reached:
-                reached |= adds
+        reached.update(*(s.adds for s in new))
         grew = len(reached) > size
-    return goal <= reached
+    return applicable, goal <= reached
+
+
+class SearchLimit(Exception):
+    """Breadth-first search met its bound on states before it ended."""
+
+
+def breadth_first(steps: list[Step], init: frozenset[Atom], goal: frozenset[Atom],
+                  max_states: int) -> tuple[GroundAction, ...] | None:
+    """A shortest plan over `steps` from `init` to `goal`, None when none exists; raises
+    SearchLimit past `max_states` states (then a real planner takes the problem)."""
+    if goal <= init:
+        return ()
+    parents: dict[frozenset[Atom], tuple[frozenset[Atom], GroundAction] | None] = {init: None}
+    frontier = [init]
+    while frontier:
+        following = []
+        for state in frontier:
+            for step in steps:
+                if not step.requires <= state or step.forbids & state:
+                    continue
+                after = (state - step.deletes - step.releases) | step.adds
+                if after in parents:
+                    continue
+                parents[after] = (state, step.action)
+                if goal <= after:
+                    return _path(parents, after)
+                following.append(after)
+        if len(parents) > max_states:
+            raise SearchLimit(f"more than {max_states} states")
+        frontier = following
+    return None
+
+
+def _path(parents: dict, state: frozenset[Atom]) -> tuple[GroundAction, ...]:
+    actions = []
+    while parents[state] is not None:
+        state, action = parents[state]
+        actions.append(action)
+    return tuple(reversed(actions))
 
 
 class Planner:
@@ -209,18 +281,19 @@ class Planner:
     to which each problem is given built through UP's API on the domain parsed once. Each
     distinct problem is solved once. The domain is parsed when the planner is made (once per
     process and domain text), so a malformed one fails early and no plan pays for it. With
-    `relaxed_check`, a goal unreachable even if no action deleted anything fails before the
-    search."""
+    `small_states` (a planner for small problems), a goal unreachable even if no action deleted
+    anything fails at once, and a plan is searched breadth-first in this process over the
+    actions applicable so, up to that many states, before `engine` is called."""
 
     def __init__(self, domain: Path = DOMAIN, engine: str = "downward", cache_size: int = 256,
-                 relaxed_check: bool = False) -> None:
+                 small_states: int = 0) -> None:
         if not Path(domain).is_file():
             raise PlanningError(f"PDDL domain not found: {domain}")
         self.domain_path = Path(domain)
         self.domain_text = self.domain_path.read_text()
         self.engine = engine
         self.cache_size = cache_size
-        self.relaxed_check = relaxed_check
+        self.small_states = small_states
         try:
             self.domain = parse_domain(self.domain_text)
         except PlanningError as exc:
@@ -229,24 +302,28 @@ class Planner:
 
     @functools.cached_property
     def schemas(self) -> tuple[Schema, ...]:
-        """The actions as the relaxed check reads them (built on the first check)."""
+        """The actions lifted, as grounding reads them (built on first use)."""
         return tuple(Schema.of(a) for a in self.domain.actions)
+
+    @functools.cached_property
+    def _schema(self) -> dict[str, Schema]:
+        return {s.name: s for s in self.schemas}
 
     @functools.cached_property
     def types(self) -> dict[str, frozenset[str]]:
         return supertypes(self.domain)
 
-    def restricted(self, actions: frozenset[str]) -> Planner:
+    def restricted(self, actions: frozenset[str], small_states: int = 20_000) -> Planner:
         """A planner over this domain with only `actions` (a template's ecological actions and
         its transformation), sharing nothing but the domain file's text. Its problems are a
-        handful of objects, so it first checks the goal is reachable ignoring deletes (under a
-        millisecond): a template that cannot apply fails at once, not after a search."""
+        handful of objects: a template that cannot apply fails at once (its goal unreachable
+        ignoring deletes, under a millisecond), and its plans are searched in this process."""
         text = restricted_domain(self.domain_text, actions)
         digest = hashlib.sha1(text.encode()).hexdigest()[:12]
         path = Path(tempfile.gettempdir()) / f"vigil-domain-{digest}.pddl"
         if not path.is_file():
             write_bytes_atomic(path, text.encode())
-        return Planner(path, self.engine, self.cache_size, relaxed_check=True)
+        return Planner(path, self.engine, self.cache_size, small_states)
 
     def parse(self, problem: str):
         """A PDDL problem text for this domain, parsed (for problems written by hand)."""
@@ -289,18 +366,12 @@ class Planner:
         key = problem_text(objects, init, goal)
         actions = self._solutions.get(key)
         if actions is None:
-            if self.relaxed_check and not relaxed_reachable(self.schemas, self.types, objects, init, goal):
-                raise PlanningError(f"no plan reaches the goal {_goal_text(goal)} from this state "
-                                    "(unreachable even if no action deleted anything)")
-            if self.engine == "downward":
-                actions = self._plan(key, goal)
-            else:
-                actions = self._plan_up(self.build(objects, init, goal), goal)
+            actions = self._search(key, objects, init, goal)
             if self.cache_size > 0:
                 if len(self._solutions) >= self.cache_size:
                     self._solutions.pop(next(iter(self._solutions)))
                 self._solutions[key] = actions
-        steps = ground(self.domain, actions, objects)
+        steps = tuple(self._schema[name].bind(tuple(args), objects, self.types) for name, *args in actions)
         states = progress(frozenset(init), steps)
         missing = sorted(goal - states[-1])
         if missing:
@@ -308,6 +379,24 @@ class Planner:
                 f"the plan does not reach the goal: missing {', '.join(map(_atom_text, missing))}"
             )
         return Plan(frozenset(init), steps, states, 1000.0 * (time.perf_counter() - start))
+
+    def _search(self, problem: str, objects: dict[str, str], init: set[Atom],
+                goal: set[Atom]) -> tuple[GroundAction, ...]:
+        """A plan from the small problems' search, else from the engine."""
+        if self.small_states > 0:
+            steps, reachable = relaxed_actions(self.schemas, self.types, objects, init, goal)
+            if not reachable:
+                raise PlanningError(f"no plan reaches the goal {_goal_text(goal)} from this state "
+                                    "(unreachable even if no action deleted anything)")
+            with contextlib.suppress(SearchLimit):
+                actions = breadth_first(steps, frozenset(init), frozenset(goal), self.small_states)
+                if actions is None:
+                    raise PlanningError(f"no plan reaches the goal {_goal_text(goal)} from this state "
+                                        "(every reachable state searched)")
+                return actions
+        if self.engine == "downward":
+            return self._plan(problem, goal)
+        return self._plan_up(self.build(objects, init, goal), goal)
 
     def _plan(self, problem: str, goal: set[Atom]) -> tuple[GroundAction, ...]:
         """Solve the PDDL text with Fast Downward; the plan is then checked by progression."""
@@ -346,37 +435,11 @@ def _literals(node, bindings: dict[str, str]) -> list[tuple[bool, Atom]]:
     raise PlanningError(f"unsupported precondition {node}: the domain must be STRIPS with negations")
 
 
-def _effects(problem, effect, bindings: dict[str, str], objects: dict[str, str]) -> list[tuple[bool, Atom]]:
-    """(positive, atom) pairs of one effect, a `forall` one for each of `objects` of its types."""
-    choices = [[n for n, t in objects.items() if problem.user_type(t).is_subtype(v.type)]
-               for v in effect.forall]
-    value, names = bool(effect.value.is_true()), [v.name for v in effect.forall]
-    return [(value, _literals(effect.fluent, {**bindings, **dict(zip(names, chosen, strict=True))})[0][1])
-            for chosen in itertools.product(*choices)]
-
-
 def ground(problem, actions: tuple[GroundAction, ...], objects: dict[str, str]) -> tuple[Step, ...]:
     """Preconditions and effects of each plan action, with its parameters bound (and its
     `forall` effects over `objects`, names to types)."""
-    steps = []
-    for name, *args in actions:
-        action = problem.action(name)
-        bindings = {p.name: a for p, a in zip(action.parameters, args, strict=True)}
-        literals = [lit for pre in action.preconditions for lit in _literals(pre, bindings)]
-        effects = [(bool(e.forall), *lit) for e in action.effects
-                   for lit in _effects(problem, e, bindings, objects)]
-        deletes = frozenset(a for quantified, p, a in effects if not p and not quantified)
-        steps.append(
-            Step(
-                (name, *args),
-                frozenset(a for p, a in literals if p),
-                frozenset(a for p, a in literals if not p),
-                frozenset(a for _, p, a in effects if p),
-                deletes,
-                frozenset(a for quantified, p, a in effects if not p and quantified) - deletes,
-            )
-        )
-    return tuple(steps)
+    types = supertypes(problem)
+    return tuple(Schema.of(problem.action(name)).bind(tuple(args), objects, types) for name, *args in actions)
 
 
 def apply(state: frozenset[Atom], step: Step) -> frozenset[Atom]:

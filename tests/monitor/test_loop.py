@@ -203,6 +203,7 @@ def test_atoms_a_failure_found_missing_are_not_planned_from_on_a_flickering_look
 
 
 TOOL, TOOLBOX = "screwdriver_0", "toolbox_0"
+LETTING_GO_INSIDE = ("put_inside_end", "dispose_end")  # a template may plan either
 TOOL_ON_TABLE = {("hand_free", ROBOT), ("hand_open", ROBOT), ("on", TOOL, "table_0"), ("free", ROBOT, TOOL)}
 
 
@@ -236,7 +237,7 @@ class NearWallWorld(ScriptedWorld):
 
     def execute(self, step):
         super().execute(step)
-        self.disposed |= step.name == "dispose_end"
+        self.disposed |= step.name in LETTING_GO_INSIDE
 
     def look_from_another_side(self, name):
         self.looked_from.append(name)
@@ -246,7 +247,7 @@ def test_an_item_let_go_out_of_sight_is_looked_for_from_another_side_of_its_cont
     world = NearWallWorld(TOOL_ON_TABLE)
     result, log = _put_away(world, tmp_path)
     [failure] = result.failures
-    assert failure.action[0] == "dispose_end" and failure.recovered
+    assert failure.action[0] in LETTING_GO_INSIDE and failure.recovered
     assert world.looked_from == [TOOLBOX]
     found = [e["reason"] for e in log.of("search") if e["found"] and e["object"] == TOOL]
     assert found[-1] == "recovery around toolbox_0" and not log.of("no_plan")
@@ -322,8 +323,8 @@ def test_an_item_still_in_the_hand_is_not_searched_for_in_recovery(tmp_path):
 
 
 def test_a_tool_still_in_the_hand_is_not_looked_for_around_the_container(tmp_path):
-    world = _fumbling(NearWallWorld(TOOL_ON_TABLE), lambda step: step.name == "dispose_end",
-                      "dispose_end: [arm] joint target not reached")
+    world = _fumbling(NearWallWorld(TOOL_ON_TABLE), lambda step: step.name in LETTING_GO_INSIDE,
+                      "letting go: [arm] joint target not reached")
     result, _ = _put_away(world, tmp_path)
     assert [f.phase for f in result.failures] == ["skill", "postcondition"]
     assert world.looked_from == [TOOLBOX]  # only once the hand had let go

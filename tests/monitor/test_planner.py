@@ -124,3 +124,33 @@ def test_a_malformed_domain_fails_when_the_planner_is_made_and_plans_do_not_pay_
     monkeypatch.setattr(planning, "parse_domain", no_parsing)
     plan = fresh.solve(OBJECTS, START, {("holding", "robot_0", "cup_0")})
     assert plan.steps
+
+
+def test_a_small_problem_searched_in_process_gets_as_short_a_plan_as_fast_downward(planner, monkeypatch):
+    """A template's planner searches breadth-first without calling Fast Downward; its plans
+    are as short as Fast Downward's, and a search past its bound on states falls back to it."""
+    from vigil.monitor import fast_downward
+    from vigil.monitor.library import TEMPLATES, example_states
+
+    searched = []
+    original = fast_downward.FastDownward.solve
+    monkeypatch.setattr(fast_downward.FastDownward, "solve",
+                        lambda self, *a: searched.append(a) or original(self, *a))
+    compared = []
+    for name, goal, state in list(example_states())[::8]:
+        template = TEMPLATES[name]
+        problem = template.problem(goal, state)
+        small = planner.restricted(template.actions)
+        try:
+            plan = small.solve(*problem)
+        except PlanningError:
+            continue
+        assert searched == []
+        full = Planner(small.domain_path, cache_size=0).solve(*problem)
+        assert len(plan.steps) == len(full.steps) and goal <= plan.final_state
+        searched.clear()
+        compared.append((template, problem, len(plan.steps)))
+    assert len(compared) >= 8
+    template, problem, length = compared[-1]
+    bounded = planner.restricted(template.actions, small_states=1)
+    assert len(bounded.solve(*problem).steps) == length and len(searched) == 1
