@@ -3,9 +3,9 @@ states placed in the lab's room as a run perceives it (the other items on the ta
 shelf, the chair, the door, the floor, all found): whether each template yields its own
 problem, planning time (cache off, so every call plans) and the share of sub-goals reached (a
 template with no plan fails under `template`; `template_or_scratch` is the monitor's way, from
-scratch after it). With `--logs`, the selector is also trained on task runs' event logs (every
-`--held-out`-th run held out) and scored on the held-out runs against the rule baseline (the
-first template whose roles bind): the label is what reached each sub-goal.
+scratch after it). With `--logs`, the selector is also trained on task runs' event logs and
+scored on held-out runs (`--folds`-fold cross-validation over the runs) against the rule
+baseline (the first template whose roles bind): the label is what reached each sub-goal.
 `vigil bench plan-selection [--logs outputs/experiments/NAME]`."""
 
 from __future__ import annotations
@@ -63,27 +63,37 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", type=Path, default=RESULTS_DIR, help="results folder")
     parser.add_argument("--problems", type=int, default=60, help="example states planned, spread evenly")
     parser.add_argument("--logs", type=Path, nargs="*", default=[], help="task runs' event logs or folders")
-    parser.add_argument("--held-out", type=int, default=3, help="hold out every Nth run of --logs")
+    parser.add_argument("--folds", type=int, default=3, help="cross-validation folds over the runs of --logs")
 
 
-def learned_from_runs(paths: list[Path], every: int) -> dict:
-    """The selector trained on the runs but every `every`-th, its accuracy on those and the
-    rule baseline's."""
+def learned_from_runs(paths: list[Path], folds: int, seed: int = 0) -> dict:
+    """The selector's accuracy and the rule baseline's on held-out runs, by cross-validation:
+    the runs dealt at random into `folds` folds, each scored by a selector trained on the others
+    (a split by file order would hold out every run of one fault, as runs cycle through them)."""
     from vigil.commands.train_selector import log_files
     from vigil.monitor.selection import PlanSelector, examples_from_log, read_log, rule_label
 
     files = log_files(paths)
-    held = files[::every]
-    train = [f for f in files if f not in held]
-    examples = [e for f in train for e in examples_from_log(read_log(f))]
-    tests = [e for f in held for e in examples_from_log(read_log(f))]
-    if len({label for label, _, _ in examples}) < 2 or not tests:
-        return {"training_runs": len(train), "held_out_runs": len(held), "selector_accuracy": None,
+    examples = {f: examples_from_log(read_log(f)) for f in files}
+    fold_of = dict(zip(files, np.random.default_rng(seed).permutation(len(files)) % folds, strict=True))
+    selector_hits, rule_hits, trained = [], [], []
+    for fold in range(folds):
+        train = [e for f in files if fold_of[f] != fold for e in examples[f]]
+        tests = [e for f in files if fold_of[f] == fold for e in examples[f]]
+        if len({label for label, _, _ in train}) < 2 or not tests:
+            continue
+        selector = PlanSelector().fit(train)
+        selector_hits += [selector.label(g, s) == label for label, g, s in tests]
+        rule_hits += [rule_label(g, s) == label for label, g, s in tests]
+        trained.append(sum(fold_of[f] != fold for f in files))
+    if not selector_hits:
+        return {"runs": len(files), "training_runs": 0, "selector_accuracy": None,
                 "rule_baseline_accuracy": None, "note": "too few logged sub-goals to train and score"}
-    selector = PlanSelector().fit(examples)
-    return {"training_runs": len(train), "held_out_runs": len(held), "training_examples": len(examples),
-            "held_out_examples": len(tests), "selector_accuracy": selector.accuracy(tests),
-            "rule_baseline_accuracy": float(np.mean([rule_label(g, s) == label for label, g, s in tests]))}
+    labels = [label for f in files for label, _, _ in examples[f]]
+    return {"runs": len(files), "folds": folds, "training_runs": int(np.mean(trained)),
+            "examples": len(labels), "scratch_examples": labels.count("scratch"),
+            "held_out_examples": len(selector_hits), "selector_accuracy": float(np.mean(selector_hits)),
+            "rule_baseline_accuracy": float(np.mean(rule_hits))}
 
 
 def run(args: argparse.Namespace) -> int:
@@ -121,7 +131,7 @@ def run(args: argparse.Namespace) -> int:
         "planning_ms": {k: float(np.mean(v)) for k, v in times.items()},
         "subgoal_success": {k: float(np.mean(v)) for k, v in reached.items()},
         "selector_held_out_accuracy_on_examples": held_out_accuracy,
-        **(learned_from_runs(args.logs, args.held_out) if args.logs else
+        **(learned_from_runs(args.logs, args.folds) if args.logs else
            {"training_runs": 0, "selector_accuracy": None, "rule_baseline_accuracy": None}),
     }
     path = write_result("plan_selection", result, args.out)

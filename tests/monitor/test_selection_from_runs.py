@@ -57,6 +57,16 @@ def test_learned_from_runs_the_selector_beats_the_rule_and_its_file_names_its_lo
     assert [rule_label(g, s) for _, g, s in cases] == ["fetch_from_container"] * 2  # the rule cannot tell
 
 
+def test_cross_validated_over_runs_the_selector_scores_above_the_rule(tmp_path):
+    from vigil.benchmarks.plan_selection import learned_from_runs
+
+    for k, lid in enumerate([True, False] * 6):
+        (tmp_path / f"run_{k:02d}.jsonl").write_text("".join(json.dumps(e) + "\n" for e in _run(lid)))
+    scores = learned_from_runs([tmp_path], folds=3)
+    assert scores["runs"] == 12 and scores["held_out_examples"] == 12 and scores["training_runs"] == 8
+    assert scores["selector_accuracy"] == 1.0 and scores["rule_baseline_accuracy"] == 0.5
+
+
 def test_bad_model_files_and_logs_are_named(tmp_path):
     broken = tmp_path / "selector.json"
     broken.write_text("{")
