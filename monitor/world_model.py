@@ -75,11 +75,12 @@ class WorldModelConfig:
     fixed_kinds: tuple[str, ...] = ("container",)
     part_cover: float = 0.6
     # a view of a fixed kind from beyond `far_view_range` (m) and this many times farther than the
-    # view its known extent came from keeps that extent (depth noise and mask bleed grow with
-    # range; a thin lid is lost); a near view replaces an extent seen from that far even when it
-    # looks a part
+    # view its known extent came from keeps that extent (a learned mask bleeds with range and
+    # loses a thin lid); a near view replaces an extent seen from that far even when it looks a
+    # part. None: every view counts as near (masks that hold at any range, or the lid shut while
+    # the robot was away would never be seen)
     far_view_ratio: float = 1.5
-    far_view_range: float = 2.5
+    far_view_range: float | None = None
     # m the base may move and keep a CloseTo it perceived, while what it is close to is still seen
     # where it was then: a view of another part (the person's torso without the arm held out, the
     # far end of a tool by the base) changes the extent, not how near the robot stands
@@ -101,7 +102,8 @@ class WorldModelConfig:
     def __post_init__(self) -> None:
         check(self.batch_frames >= 1, f"batch_frames: {self.batch_frames} must be >= 1")
         check(self.far_view_ratio >= 1.0, f"far_view_ratio: {self.far_view_ratio} must be >= 1")
-        check(self.far_view_range >= 0.0, f"far_view_range: {self.far_view_range} m must be >= 0")
+        check(self.far_view_range is None or self.far_view_range >= 0.0,
+              f"far_view_range: {self.far_view_range} m must be >= 0, or null for none")
         check(0 < self.max_detection_depression_deg <= 90,
               f"max_detection_depression_deg: {self.max_detection_depression_deg} must be in (0, 90]")
 
@@ -416,7 +418,8 @@ class PerceivedWorld:
 
     def _farther(self, a: float, b: float) -> bool:
         """A view from `a` m is a far one beside one from `b` m (`far_view_range`, `far_view_ratio`)."""
-        return a > max(self.config.far_view_range, self.config.far_view_ratio * b)
+        c = self.config
+        return c.far_view_range is not None and a > max(c.far_view_range, c.far_view_ratio * b)
 
     def _should_see(self, point: np.ndarray, frame: Frame) -> bool:
         """`point` lies in view and nothing nearer hides it."""

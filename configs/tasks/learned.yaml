@@ -12,6 +12,7 @@ world:
   # views become remembered objects by class and place (docs/monitor.md)
   association: {mode: nearest, expected_confidence: 0.2, expected_confidence_by_class: {person: 0.5}}
   max_detection_depression_deg: 52  # steeper below the camera, the learned detector misses items (docs/configs.md)
+  far_view_range: 2.5  # m; a container seen from farther keeps a nearer view's extent (docs/monitor.md)
 monitor:
   max_replans: 5
 faults:

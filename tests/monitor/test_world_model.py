@@ -379,6 +379,10 @@ def test_a_far_view_of_the_toolbox_keeps_a_nearer_views_extent_and_a_much_nearer
 
     world.memory = {}
     assert np.allclose(see(opened, near).low, opened.low)
+    assert np.allclose(see(shut, far).high, shut.high)  # by default every view counts as near
+    world.config = replace(world.config, far_view_range=2.5)  # as perception from pixels runs
+    world.memory, world._seen_from = {}, {}
+    assert np.allclose(see(opened, near).low, opened.low)
     assert np.allclose(see(bled, far).high, opened.high)  # the nearer view's extent stays
     assert np.allclose(see(shut, far).high, opened.high)  # a lid lost from afar: still open
     assert np.allclose(see(shut, mid).high, shut.high)  # from 2.2 m: seen shut
