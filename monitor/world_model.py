@@ -117,6 +117,10 @@ class View:
     forgotten: list[str] = field(default_factory=list)
 
 
+def _largest(geometry: ObjectGeometry) -> float:
+    return float(np.max(geometry.size))
+
+
 def _distance(point: np.ndarray, g: ObjectGeometry) -> float:
     """From `point` to the nearest point of the extent `g` (0 inside it)."""
     return float(np.linalg.norm(point - np.clip(point, g.low, g.high)))
@@ -304,9 +308,14 @@ class PerceivedWorld:
             in_hand = _distance(gripper, obj.geometry) <= margin
             if obj.name == held and not in_hand:
                 continue
+            # a box of another class over what the hand holds (a "toolbox" over its end); a view
+            # reaching the hand but larger than what it holds is of something else (the toolbox
+            # below the hand that holds the tool over it)
+            over_held = in_hand and (held_extent is None
+                                     or _largest(obj.geometry) <= _largest(held_extent) + margin)
             on_held = held_extent is not None and held_extent.contains(obj.geometry, margin)
-            if held is not None and obj.name != held and (in_hand or on_held):
-                continue  # a box of another class over what the hand holds (a "toolbox" over its end)
+            if held is not None and obj.name != held and (over_held or on_held):
+                continue
             seen.add(obj.name)
             self.memory[obj.name] = self._remembered(self.memory.get(obj.name), obj, frame)
         forgotten = []

@@ -573,6 +573,10 @@ def test_the_hand_holds_what_it_took_whatever_class_a_view_at_the_hand_gives_it(
     head = SimpleNamespace(name=TOOLBOX, geometry=ObjectGeometry(end, end - 0.02, end + 0.02))
     world._update(SimpleNamespace(objects=[head]), robot.camera.read(), grip)
     assert world.memory[TOOLBOX] is box  # nor a box over the held tool's far end, away from the hand
+    below = box.shifted(np.array([0.0, 0.0, grip[2] - box.high[2]]))  # the tool held over the toolbox
+    world._update(SimpleNamespace(objects=[SimpleNamespace(name=TOOLBOX, geometry=below)]),
+                  robot.camera.read(), grip)
+    assert world.memory[TOOLBOX] is not box  # a view reaching the hand, larger than what it holds
     world.memory["brush_0"] = spanner  # however it got there, the hand holds one item: the one it took
     held = {a[2] for a in world.atoms(robot.camera.read(), grip) if a[:2] == ("holding", ROBOT)}
     assert held == {"spanner_0"}
