@@ -4,18 +4,19 @@ the paper reports: task success, failures per action and object, recovery per ac
 
 from __future__ import annotations
 
+import hashlib
 import json
 import multiprocessing
 from collections import Counter, defaultdict
 from collections.abc import Callable, Iterator
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from vigil.bench import git_commit
-from vigil.config import replace
+from vigil.config import ConfigError, replace
 from vigil.io import write_json_atomic
 
 from .runner import RunConfig, run_task, summary
@@ -110,9 +111,15 @@ def run_protocol(base: RunConfig, selected: list[Trial], results_path: Path, wor
     """Run every trial of `selected` not yet in `results_path` (a JSON list, rewritten
     atomically after each run, so a killed experiment resumes where it stopped) on `workers`
     processes; returns all run summaries, each new one stamped with the commit it ran on (a
-    resumed experiment may mix versions). Each run's event log goes to a folder beside
-    `results_path`."""
+    resumed experiment may mix versions, not run configs). Each run's event log goes to a
+    folder beside `results_path`."""
     done = json.loads(results_path.read_text()) if results_path.is_file() else []
+    config = config_digest(base)
+    others = sorted({r["config"] for r in done if r.get("config", config) != config})
+    if others:
+        listed = ", ".join(others)
+        raise ConfigError(f"{results_path} holds runs of another run config ({listed}; this one is "
+                          f"{config}): give the experiment another name, or remove the file to start over")
     commit = git_commit()
     keys = {r["key"] for r in done}
     events_dir = results_path.with_suffix("")
@@ -121,11 +128,18 @@ def run_protocol(base: RunConfig, selected: list[Trial], results_path: Path, wor
         base = replace(base, {"detector_threads": 1})
     pending = [(base, t, events_dir) for t in selected if t.key not in keys]
     for row in _finished(pending, workers):
-        done.append({**row, "commit": commit})
+        done.append({**row, "commit": commit, "config": config})
         write_json_atomic(results_path, done)
         if progress:
             progress(done[-1])
     return done
+
+
+def config_digest(base: RunConfig) -> str:
+    """A short digest of a run config, its detector's thread count left out (it follows the
+    workers): what a resumed experiment must share with the runs it continues."""
+    settings = asdict(replace(base, {"detector_threads": None}))
+    return hashlib.sha1(json.dumps(settings, sort_keys=True, default=str).encode()).hexdigest()[:12]
 
 
 def _finished(pending: list[tuple[RunConfig, Trial, Path]], workers: int) -> Iterator[dict[str, Any]]:

@@ -7,6 +7,7 @@ import json
 
 import pytest
 
+from vigil.config import ConfigError
 from vigil.monitor import experiment
 from vigil.monitor.experiment import COLLECT_FAULTS, PUT_AWAY_FAULTS, protocol_tasks, statistics, trials
 from vigil.monitor.runner import RunConfig
@@ -66,6 +67,11 @@ def test_a_killed_experiment_resumes_where_it_stopped(tmp_path, monkeypatch):
     rows = experiment.run_protocol(RunConfig(), trials(1), path)
     assert len(rows) == 11 and len(calls) == 9 and len({r["key"] for r in rows}) == 11
     assert statistics(rows)["runs_by_commit"] == {"aaa1111": 2, "bbb2222+changes": 9}
+    assert experiment.run_protocol(RunConfig(detector_threads=4), trials(1), path) == rows  # same config
+    calls.clear()
+    with pytest.raises(ConfigError, match="runs.json holds runs of another run config.*another name"):
+        experiment.run_protocol(RunConfig(search_steps=10), trials(1), path)
+    assert calls == []
 
 
 def test_a_rerun_takes_the_failed_trials_and_a_control_and_tells_what_changed():
