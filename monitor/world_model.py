@@ -309,10 +309,11 @@ class PerceivedWorld:
             if obj.name == held and not in_hand:
                 continue
             # a box of another class over what the hand holds (a "toolbox" over its end); a view
-            # reaching the hand but larger than what it holds is of something else (the toolbox
-            # below the hand that holds the tool over it)
-            over_held = in_hand and (held_extent is None
-                                     or _largest(obj.geometry) <= _largest(held_extent) + margin)
+            # of a fixed kind reaching the hand but larger than what it holds is of that (the
+            # toolbox below the hand that holds the tool over it)
+            below_held = (kind_of(obj.name) in self.config.fixed_kinds and held_extent is not None
+                          and _largest(obj.geometry) > _largest(held_extent) + margin)
+            over_held = in_hand and not below_held
             on_held = held_extent is not None and held_extent.contains(obj.geometry, margin)
             if held is not None and obj.name != held and (over_held or on_held):
                 continue
