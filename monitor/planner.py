@@ -45,6 +45,13 @@ class Step:
     def name(self) -> str:
         return self.action[0]
 
+    def applies(self, state: frozenset[Atom]) -> bool:
+        return self.requires <= state and not self.forbids & state
+
+    def after(self, state: frozenset[Atom]) -> frozenset[Atom]:
+        """The state after this step, its preconditions unchecked."""
+        return (state - self.deletes - self.releases) | self.adds
+
 
 @dataclass(frozen=True)
 class Plan:
@@ -252,9 +259,9 @@ def breadth_first(steps: list[Step], init: frozenset[Atom], goal: frozenset[Atom
         following = []
         for state in frontier:
             for step in steps:
-                if not step.requires <= state or step.forbids & state:
+                if not step.applies(state):
                     continue
-                after = (state - step.deletes - step.releases) | step.adds
+                after = step.after(state)
                 if after in parents:
                     continue
                 parents[after] = (state, step.action)
@@ -452,7 +459,7 @@ def apply(state: frozenset[Atom], step: Step) -> frozenset[Atom]:
         raise PlanningError(
             f"{step.name}({', '.join(step.action[1:])}): precondition not {_atom_text(atom)} does not hold"
         )
-    return frozenset((state - step.deletes - step.releases) | step.adds)
+    return step.after(state)
 
 
 def progress(init: frozenset[Atom], steps: tuple[Step, ...]) -> tuple[frozenset[Atom], ...]:

@@ -117,10 +117,6 @@ class View:
     forgotten: list[str] = field(default_factory=list)
 
 
-def _largest(geometry: ObjectGeometry) -> float:
-    return float(np.max(geometry.size))
-
-
 def _distance(point: np.ndarray, g: ObjectGeometry) -> float:
     """From `point` to the nearest point of the extent `g` (0 inside it)."""
     return float(np.linalg.norm(point - np.clip(point, g.low, g.high)))
@@ -312,7 +308,7 @@ class PerceivedWorld:
             # of a fixed kind reaching the hand but larger than what it holds is of that (the
             # toolbox below the hand that holds the tool over it)
             below_held = (kind_of(obj.name) in self.config.fixed_kinds and held_extent is not None
-                          and _largest(obj.geometry) > _largest(held_extent) + margin)
+                          and obj.geometry.largest_side > held_extent.largest_side + margin)
             over_held = in_hand and not below_held
             on_held = held_extent is not None and held_extent.contains(obj.geometry, margin)
             if held is not None and obj.name != held and (over_held or on_held):

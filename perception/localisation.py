@@ -46,7 +46,7 @@ class LocalisationConfig:
 
     def plausible(self, label: str, geometry: ObjectGeometry) -> bool:
         """The extent is no larger, no smaller and no wider than an object of class `label` can be."""
-        largest, widest = float(np.max(geometry.size)), float(np.max(geometry.size[:2]))
+        largest, widest = geometry.largest_side, float(np.max(geometry.size[:2]))
         return (self.min_size.get(label, 0.0) <= largest <= self.max_size.get(label, np.inf)
                 and widest <= self.max_width.get(label, np.inf))
 
@@ -68,6 +68,10 @@ class ObjectGeometry:
     @cached_property
     def size(self) -> np.ndarray:
         return self.high - self.low
+
+    @cached_property
+    def largest_side(self) -> float:
+        return float(np.max(self.size))
 
     @cached_property
     def footprint_area(self) -> float:
